@@ -1,0 +1,192 @@
+//! # swarmseg-cli — the `swarmseg` command
+//!
+//! `swarmseg run [SCENE]` runs a scene (the built-in default when none is given) and prints a
+//! human summary or, with `--json`, the SPEC §6 summary; `swarmseg check SCENE` validates a scene
+//! and prints it resolved. Bad input exits with code 2 and a message naming the key; a run that
+//! fails (divergence, an output that cannot be written) exits with 1.
+
+mod progress;
+
+use anyhow::Context;
+use clap::{Args, Parser, Subcommand};
+use std::ffi::OsString;
+use std::io::Write;
+use std::path::PathBuf;
+use swarmseg_sim::observer::Observers;
+use swarmseg_sim::{BackendKind, Observer, Scene, SceneError, SimError, Simulation, Summary};
+
+/// The default scene `swarmseg run` uses without a SCENE argument (`scenes/curve-a.toml`).
+pub const DEFAULT_SCENE: &str = include_str!("../../../scenes/curve-a.toml");
+
+/// Segregation of heterogeneous robot swarms along curves (Ferreira Filho & Pimenta, ICRA 2020)
+/// on ideal point masses or rapier rigid bodies.
+#[derive(Parser, Debug)]
+#[command(name = "swarmseg", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a scene and print its summary.
+    Run(RunArgs),
+    /// Validate a scene and print it with every default filled in.
+    Check {
+        /// The scene file (TOML, see the README for the format).
+        scene: PathBuf,
+    },
+}
+
+#[derive(Args, Debug)]
+struct RunArgs {
+    /// The scene file; without it the built-in default scene (curve A, 3 groups) runs.
+    scene: Option<PathBuf>,
+    /// Override the number of control steps.
+    #[arg(long)]
+    steps: Option<u64>,
+    /// Override the seed.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Override the backend (`ideal` or `rapier`).
+    #[arg(long, value_parser = parse_backend)]
+    backend: Option<BackendKind>,
+    /// Print the run summary as one JSON object (SPEC §6) instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+fn parse_backend(s: &str) -> Result<BackendKind, String> {
+    BackendKind::from_name(s).ok_or_else(|| format!("unknown backend {s:?} (expected `ideal` or `rapier`)"))
+}
+
+/// An error with the exit code it should produce.
+struct Failure {
+    code: i32,
+    error: anyhow::Error,
+}
+
+impl From<SceneError> for Failure {
+    fn from(e: SceneError) -> Self {
+        Failure { code: 2, error: anyhow::Error::new(e).context("invalid scene") }
+    }
+}
+
+impl From<SimError> for Failure {
+    fn from(e: SimError) -> Self {
+        match e {
+            SimError::Scene(e) => e.into(),
+            other => Failure { code: 1, error: anyhow::Error::new(other).context("run failed") },
+        }
+    }
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(error: anyhow::Error) -> Self {
+        Failure { code: 1, error }
+    }
+}
+
+/// Runs the command line `args` (including the program name), writing to `out` and `err`;
+/// returns the process exit code.
+pub fn main_with<I, T>(args: I, out: &mut dyn Write, err: &mut dyn Write) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            let text = e.render().ansi().to_string();
+            let _ = if e.use_stderr() { write!(err, "{text}") } else { write!(out, "{text}") };
+            return e.exit_code();
+        }
+    };
+    let result = match cli.command {
+        Command::Run(args) => run(args, out, err),
+        Command::Check { scene } => check(&scene, out, err),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(f) => {
+            let _ = writeln!(err, "error: {:#}", f.error);
+            f.code
+        }
+    }
+}
+
+/// Loads `path` (or the default scene) and applies the overrides, revalidating.
+fn load_scene(path: Option<&PathBuf>, steps: Option<u64>, seed: Option<u64>, backend: Option<BackendKind>) -> Result<Scene, Failure> {
+    let mut scene = match path {
+        Some(p) => Scene::load(p)?,
+        None => Scene::from_toml_str(DEFAULT_SCENE)?,
+    };
+    if steps == Some(0) {
+        return Err(SceneError::at("steps", "--steps must be at least 1").into());
+    }
+    if steps.is_some() || seed.is_some() || backend.is_some() {
+        scene.steps = steps.unwrap_or(scene.steps);
+        scene.seed = seed.unwrap_or(scene.seed);
+        scene.backend = backend.unwrap_or(scene.backend);
+        // Seed and backend change the topology and placement: validate again.
+        scene = Scene::from_toml_str(&scene.to_toml())?;
+    }
+    Ok(scene)
+}
+
+fn print_warnings(scene: &Scene, err: &mut dyn Write) {
+    for w in &scene.warnings {
+        let _ = writeln!(err, "warning: {w}");
+    }
+}
+
+fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Failure> {
+    let scene = load_scene(args.scene.as_ref(), args.steps, args.seed, args.backend)?;
+    print_warnings(&scene, err);
+    let summary = match scene.dim {
+        2 => run_dim::<2>(&scene)?,
+        _ => run_dim::<3>(&scene)?,
+    };
+    if args.json {
+        let text = serde_json::to_string_pretty(&summary).context("serialising the summary")?;
+        writeln!(out, "{text}").context("writing the summary")?;
+    } else {
+        write!(out, "{}", summary.human()).context("writing the summary")?;
+        if summary.max_penetration > 0.1 * scene.robot.radius {
+            let _ = writeln!(
+                err,
+                "warning: bodies overlapped by up to {:.4} m (more than 10% of R_b = {})",
+                summary.max_penetration, scene.robot.radius
+            );
+        }
+    }
+    Ok(())
+}
+
+fn run_dim<const D: usize>(scene: &Scene) -> Result<Summary, Failure> {
+    let mut sim = Simulation::<D>::new(scene)?;
+    let mut progress = progress::ProgressObserver::new(scene.steps);
+    let mut list: Vec<&mut dyn Observer<D>> = vec![&mut progress];
+    let mut observers = Observers(std::mem::take(&mut list));
+    Ok(sim.run(&mut observers)?)
+}
+
+fn check(path: &PathBuf, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Failure> {
+    let scene = Scene::load(path)?;
+    print_warnings(&scene, err);
+    let topology = scene.build_topology().map_err(|e| SceneError::at("topology", e.to_string()))?;
+    let _ = writeln!(
+        out,
+        "# OK: {}D scene {:?}: {} robots in {} groups, backend {}, curve {}, topology with {} edges (max degree {})",
+        scene.dim,
+        scene.name,
+        scene.robot_count(),
+        scene.groups.len(),
+        scene.backend.name(),
+        scene.curve.label(),
+        topology.edge_count(),
+        topology.max_degree()
+    );
+    write!(out, "{}", scene.to_toml()).context("writing the scene")?;
+    Ok(())
+}

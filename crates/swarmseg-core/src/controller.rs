@@ -1,0 +1,449 @@
+//! One control step of the segregation controller (SPEC §2), synchronous: every read uses the
+//! values at the start of the step.
+//!
+//! A step is, in order:
+//! 1. [`update_ranks`] — rank `r_i` (Algorithm 1, lines 7–9 and 12–14);
+//! 2. [`update_segregation_distance`] — segregation distance `b_i` (eq. 6, then consensus eq. 7);
+//! 3. [`update_offsets`] — offset `w_i` and its half-width `W_i` (lines 15–17);
+//! 4. [`desired_points`] — `d_i = r_i b_i` (eq. 5) and the desired point `s(d_i) + w_i` (eq. 3);
+//! 5. [`control`] — the control law `u_i` of eq. 11 (formation eq. 4 + collision avoidance
+//!    eq. 8–10), optionally saturated.
+//!
+//! Steps 1–3 are [`update_estimates`]; the dynamics (step 6) belong to a backend.
+
+use crate::curve::Curve;
+use crate::neighbors::{within, NeighborLists};
+use crate::params::ControllerParams;
+use crate::topology::Topology;
+use crate::Vector;
+use rand::rngs::SmallRng;
+use rand::{Rng, SeedableRng};
+
+/// What does not change during a run (MuJoCo's `mjModel`).
+pub struct Model<const D: usize> {
+    /// Gains and radii.
+    pub params: ControllerParams,
+    /// `h_i`: the hierarchy key of robot `i`'s group. Only ever *compared* (`<`, `=`): a lower
+    /// key is lower in the hierarchy (ends nearer the curve's origin).
+    pub hierarchy: Vec<i64>,
+    /// The fixed underlying topology `a_ij`.
+    pub topology: Topology,
+    /// The curve `s(d)`.
+    pub curve: Box<dyn Curve<D>>,
+}
+
+impl<const D: usize> Model<D> {
+    /// Number of robots.
+    pub fn len(&self) -> usize {
+        self.hierarchy.len()
+    }
+
+    /// True for an empty swarm.
+    pub fn is_empty(&self) -> bool {
+        self.hierarchy.is_empty()
+    }
+}
+
+/// What a step changes (MuJoCo's `mjData`): each robot's estimates and random stream.
+#[derive(Clone, Debug)]
+pub struct ControllerState<const D: usize> {
+    /// `r_i`: estimated position of robot `i`'s group in the hierarchy. Starts 0, never
+    /// decreases.
+    pub rank: Vec<u32>,
+    /// `b_i`: segregation distance. Starts 0.
+    pub distance: Vec<f64>,
+    /// `w_i`: offset of the desired point from the curve. Starts 0.
+    pub offset: Vec<Vector<D>>,
+    /// `W_i`: half-width of the box `w_i` is drawn from. Starts 0, saturates at `W_max`.
+    pub half_width: Vec<f64>,
+    rngs: Vec<SmallRng>,
+    scratch_rank: Vec<u32>,
+    scratch_distance: Vec<f64>,
+    scratch_flags: Vec<bool>,
+}
+
+/// Counts of what happened in [`update_estimates`], for reporting.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EstimateEvents {
+    /// Robots whose rank increased.
+    pub rank_changes: usize,
+    /// Robots that incremented `b_i` by `δ_b` (eq. 6).
+    pub distance_increments: usize,
+    /// Robots that drew a new offset `w_i`.
+    pub offset_draws: usize,
+}
+
+impl<const D: usize> ControllerState<D> {
+    /// The initial state of `n` robots (`r = 0, b = 0, w = 0, W = 0`); robot `i` gets its own
+    /// random stream derived from `seed` and `i`.
+    pub fn new(n: usize, seed: u64) -> Self {
+        Self {
+            rank: vec![0; n],
+            distance: vec![0.0; n],
+            offset: vec![Vector::<D>::zeros(); n],
+            half_width: vec![0.0; n],
+            rngs: (0..n).map(|i| SmallRng::seed_from_u64(stream_seed(seed, i as u64))).collect(),
+            scratch_rank: vec![0; n],
+            scratch_distance: vec![0.0; n],
+            scratch_flags: vec![false; n],
+        }
+    }
+
+    /// Number of robots.
+    pub fn len(&self) -> usize {
+        self.rank.len()
+    }
+
+    /// True for an empty swarm.
+    pub fn is_empty(&self) -> bool {
+        self.rank.is_empty()
+    }
+
+    /// `d_i = r_i b_i` (eq. 5): the distance robot `i` travels along the curve.
+    pub fn distance_travelled(&self, i: usize) -> f64 {
+        self.rank[i] as f64 * self.distance[i]
+    }
+}
+
+/// SplitMix64 of `seed` and a stream index: decorrelated seeds for per-robot streams.
+fn stream_seed(seed: u64, index: u64) -> u64 {
+    let mut z = seed ^ index.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Steps 1–3 of SPEC §2: rank, segregation distance, offsets. `comm` is `C_i` (radius `c`) from
+/// the positions at the start of the step.
+pub fn update_estimates<const D: usize>(
+    model: &Model<D>,
+    state: &mut ControllerState<D>,
+    comm: &NeighborLists,
+    dt: f64,
+) -> EstimateEvents {
+    EstimateEvents {
+        rank_changes: update_ranks(model, state, comm),
+        distance_increments: update_segregation_distance(model, state, comm, dt),
+        offset_draws: update_offsets(model, state, comm),
+    }
+}
+
+/// Step 1, the rank `r_i` (Algorithm 1, lines 7–9 and 12–14), order-independent form:
+///
+/// `r_i ← max( r_i, max{ r_j + 1 : j ∈ C_i, h_j < h_i }, max{ r_j : j ∈ C_i, h_j = h_i } )`.
+///
+/// Returns how many ranks changed.
+pub fn update_ranks<const D: usize>(
+    model: &Model<D>,
+    state: &mut ControllerState<D>,
+    comm: &NeighborLists,
+) -> usize {
+    let h = &model.hierarchy;
+    let r = &state.rank;
+    let next = &mut state.scratch_rank;
+    let mut changes = 0;
+    for i in 0..r.len() {
+        let mut ri = r[i];
+        for &j in comm.of(i) {
+            let j = j as usize;
+            if h[j] < h[i] {
+                ri = ri.max(r[j] + 1);
+            } else if h[j] == h[i] {
+                ri = ri.max(r[j]);
+            }
+        }
+        changes += usize::from(ri != r[i]);
+        next[i] = ri;
+    }
+    std::mem::swap(&mut state.rank, &mut state.scratch_rank);
+    changes
+}
+
+/// Step 2, the segregation distance `b_i`: eq. 6 then eq. 7.
+///
+/// If some `j ∈ C_i` has `h_j ≠ h_i`, `b_i ← b_i + δ_b` (once per step, however many such
+/// neighbours). Then one explicit-Euler step of the consensus eq. 7 on the post-increment values:
+/// `b_i ← b_i + dt · k_b · Σ_j a_ij (b_j − b_i)`. The sum of `b` changes only by the increments.
+///
+/// Returns how many robots incremented.
+pub fn update_segregation_distance<const D: usize>(
+    model: &Model<D>,
+    state: &mut ControllerState<D>,
+    comm: &NeighborLists,
+    dt: f64,
+) -> usize {
+    let p = &model.params;
+    let h = &model.hierarchy;
+    let b = &mut state.distance;
+    let mut increments = 0;
+    for i in 0..b.len() {
+        if comm.of(i).iter().any(|&j| h[j as usize] != h[i]) {
+            b[i] += p.delta_b;
+            increments += 1;
+        }
+    }
+    let gain = dt * p.k_b;
+    let next = &mut state.scratch_distance;
+    for i in 0..b.len() {
+        let mut flow = 0.0;
+        for &j in model.topology.neighbors(i) {
+            flow += b[j as usize] - b[i];
+        }
+        next[i] = b[i] + gain * flow;
+    }
+    std::mem::swap(&mut state.distance, &mut state.scratch_distance);
+    increments
+}
+
+/// Step 3, the offset `w_i` (Algorithm 1, lines 15–17).
+///
+/// If some `j ∈ C_i` has `h_j = h_i` and `‖w_j − w_i‖ < c_out` (the two desired points would keep
+/// collision avoidance active), then `W_i ← min(W_i + δ_W, W_max)` and `w_i` is drawn uniformly
+/// in `[−W_i, W_i]^D` from robot `i`'s own stream. Once per step.
+///
+/// Returns how many robots drew a new offset.
+pub fn update_offsets<const D: usize>(
+    model: &Model<D>,
+    state: &mut ControllerState<D>,
+    comm: &NeighborLists,
+) -> usize {
+    let p = &model.params;
+    let h = &model.hierarchy;
+    let w_max = p.w_max();
+    let flags = &mut state.scratch_flags;
+    for i in 0..flags.len() {
+        let wi = &state.offset[i];
+        flags[i] = comm.of(i).iter().any(|&j| {
+            let j = j as usize;
+            h[j] == h[i] && within(&state.offset[j], wi, p.c_out)
+        });
+    }
+    let mut draws = 0;
+    for i in 0..flags.len() {
+        if !flags[i] {
+            continue;
+        }
+        draws += 1;
+        let half = (state.half_width[i] + p.delta_w).min(w_max);
+        state.half_width[i] = half;
+        let rng = &mut state.rngs[i];
+        state.offset[i] = Vector::<D>::from_fn(|_, _| half * (2.0 * rng.random::<f64>() - 1.0));
+    }
+    draws
+}
+
+/// Step 4: the desired point of every robot, `s(d_i) + w_i` with `d_i = r_i b_i` (eq. 5), so
+/// that the error of eq. 3 is `e_i = q_i − s(d_i) − w_i = q_i − desired_i`.
+pub fn desired_points<const D: usize>(
+    model: &Model<D>,
+    state: &ControllerState<D>,
+    out: &mut Vec<Vector<D>>,
+) {
+    out.clear();
+    out.extend(
+        (0..state.len()).map(|i| model.curve.point(state.distance_travelled(i)) + state.offset[i]),
+    );
+}
+
+/// The collision-avoidance term of one pair, `−∇_{q_i} ψ_col(‖q_ij‖)` (eq. 8–10), for
+/// `q_ij = q_i − q_j` with `j ∈ K_i`:
+///
+/// `q_ij / ((max(x, c_in) − c_in)² + 1/Q_col)`, `x = ‖q_ij‖`.
+///
+/// Below `c_in` the force is held at its value at `c_in` (SPEC §2 step 5).
+#[inline]
+pub fn collision_avoidance<const D: usize>(q_ij: &Vector<D>, p: &ControllerParams) -> Vector<D> {
+    let x = q_ij.norm();
+    let gap = x.max(p.c_in) - p.c_in;
+    q_ij / (gap * gap + 1.0 / p.q_col)
+}
+
+/// Step 5, the control law of eq. 11, for every robot:
+///
+/// `u_i = −Σ_j a_ij (e_i − e_j) − γ v_i + Σ_{j ∈ K_i} q_ij / ((max(x, c_in) − c_in)² + 1/Q_col)`
+///
+/// with `e_i = q_i − desired_i` (eq. 3) and `K_i = avoid` (radius `c_out`, from the start of the
+/// step). If `u_max` is set, `u_i` is scaled to `‖u_i‖ ≤ u_max`.
+pub fn control<const D: usize>(
+    model: &Model<D>,
+    desired: &[Vector<D>],
+    q: &[Vector<D>],
+    v: &[Vector<D>],
+    avoid: &NeighborLists,
+    out: &mut [Vector<D>],
+) {
+    let p = &model.params;
+    for i in 0..q.len() {
+        let e_i = q[i] - desired[i];
+        // Formation control, eq. 4.
+        let mut u = -p.gamma * v[i];
+        for &j in model.topology.neighbors(i) {
+            let j = j as usize;
+            u -= e_i - (q[j] - desired[j]);
+        }
+        // Collision avoidance, eq. 10.
+        for &j in avoid.of(i) {
+            u += collision_avoidance(&(q[i] - q[j as usize]), p);
+        }
+        out[i] = match p.u_max {
+            Some(max) => saturate(u, max),
+            None => u,
+        };
+    }
+}
+
+/// Scales `u` to norm at most `max` (direction kept).
+#[inline]
+pub fn saturate<const D: usize>(u: Vector<D>, max: f64) -> Vector<D> {
+    let n = u.norm();
+    if n > max {
+        u * (max / n)
+    } else {
+        u
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::curve::NamedCurve;
+    use crate::topology::TopologyKind;
+
+    fn model(hierarchy: Vec<i64>, kind: TopologyKind) -> Model<2> {
+        let n = hierarchy.len();
+        let mut rng = SmallRng::seed_from_u64(1);
+        Model {
+            params: ControllerParams::default(),
+            topology: Topology::build(kind, n, &mut rng).unwrap(),
+            hierarchy,
+            curve: Box::new(NamedCurve::Line),
+        }
+    }
+
+    fn all_pairs(n: usize) -> NeighborLists {
+        let pairs: Vec<_> =
+            (0..n as u32).flat_map(|i| (i + 1..n as u32).map(move |j| (i, j))).collect();
+        NeighborLists::from_pairs(n, &pairs)
+    }
+
+    #[test]
+    fn rank_rules() {
+        // Robot 0 (h=0) sees robot 1 (h=5): robot 1 goes to r_0 + 1 = 1, robot 0 stays 0.
+        let m = model(vec![0, 5, 5], TopologyKind::Path);
+        let mut s = ControllerState::<2>::new(3, 0);
+        let comm = NeighborLists::from_pairs(3, &[(0, 1)]);
+        assert_eq!(update_ranks(&m, &mut s, &comm), 1);
+        assert_eq!(s.rank, vec![0, 1, 0]);
+        // Robot 2 (same group as 1) hears robot 1: copies its rank; synchronous, so only one
+        // hop per step.
+        let comm = NeighborLists::from_pairs(3, &[(1, 2)]);
+        update_ranks(&m, &mut s, &comm);
+        assert_eq!(s.rank, vec![0, 1, 1]);
+        // A lower-group robot with a smaller rank does not lower anyone.
+        s.rank = vec![0, 3, 3];
+        update_ranks(&m, &mut s, &all_pairs(3));
+        assert_eq!(s.rank, vec![0, 3, 3]);
+    }
+
+    #[test]
+    fn rank_update_is_synchronous() {
+        // Chain 0 (h=0) – 1 (h=1) – 2 (h=2): after one step 1 has r=1 and 2 has r=1 (it read
+        // r_1 = 0 from the start of the step), after two steps r_2 = 2.
+        let m = model(vec![0, 1, 2], TopologyKind::Path);
+        let mut s = ControllerState::<2>::new(3, 0);
+        let comm = NeighborLists::from_pairs(3, &[(0, 1), (1, 2)]);
+        update_ranks(&m, &mut s, &comm);
+        assert_eq!(s.rank, vec![0, 1, 1]);
+        update_ranks(&m, &mut s, &comm);
+        assert_eq!(s.rank, vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn distance_increments_once_per_step_and_consensus_keeps_the_sum() {
+        let m = model(vec![0, 1, 1, 1], TopologyKind::Complete);
+        let mut s = ControllerState::<2>::new(4, 0);
+        // Robot 0 sees three robots of another group: one increment, not three.
+        let comm = NeighborLists::from_pairs(4, &[(0, 1), (0, 2), (0, 3)]);
+        let dt = 0.01;
+        let n = update_segregation_distance(&m, &mut s, &comm, dt);
+        assert_eq!(n, 4);
+        let sum: f64 = s.distance.iter().sum();
+        assert!((sum - 4.0 * m.params.delta_b).abs() < 1e-15);
+        // Same group only: no increment, sum preserved, spread shrinks.
+        s.distance = vec![1.0, 0.0, 0.0, 0.0];
+        let comm = NeighborLists::from_pairs(4, &[(1, 2)]);
+        assert_eq!(update_segregation_distance(&m, &mut s, &comm, dt), 0);
+        let sum: f64 = s.distance.iter().sum();
+        assert!((sum - 1.0).abs() < 1e-12);
+        // Explicit Euler: b_0 = 1 + dt·(0 − 1)·3.
+        assert!((s.distance[0] - (1.0 - 3.0 * dt)).abs() < 1e-12);
+        assert!((s.distance[1] - dt).abs() < 1e-12);
+    }
+
+    #[test]
+    fn offsets_grow_and_saturate() {
+        let m = model(vec![0, 0], TopologyKind::Path);
+        let mut s = ControllerState::<2>::new(2, 9);
+        let comm = all_pairs(2);
+        let w_max = m.params.w_max();
+        for _ in 0..2000 {
+            // Force both to keep conflicting by resetting offsets to the same point.
+            s.offset[0] = Vector::<2>::zeros();
+            s.offset[1] = Vector::<2>::zeros();
+            assert_eq!(update_offsets(&m, &mut s, &comm), 2);
+            for i in 0..2 {
+                assert!(s.half_width[i] <= w_max + 1e-15);
+                assert!(s.offset[i].amax() <= s.half_width[i]);
+            }
+        }
+        assert!((s.half_width[0] - w_max).abs() < 1e-12);
+        // Different groups never trigger a draw.
+        let m = model(vec![0, 1], TopologyKind::Path);
+        let mut s = ControllerState::<2>::new(2, 9);
+        assert_eq!(update_offsets(&m, &mut s, &comm), 0);
+    }
+
+    #[test]
+    fn collision_force_is_held_below_c_in() {
+        let p = ControllerParams::default();
+        let at = collision_avoidance(&Vector::<2>::new(p.c_in, 0.0), &p);
+        assert!((at.x - p.c_in * p.q_col).abs() < 1e-6);
+        // Below c_in: same magnitude denominator, numerator is the (shorter) vector itself.
+        let below = collision_avoidance(&Vector::<2>::new(0.5 * p.c_in, 0.0), &p);
+        assert!((below.x - 0.5 * p.c_in * p.q_col).abs() < 1e-6);
+        // At c_out: q / (0.05² + 1/Q).
+        let out = collision_avoidance(&Vector::<2>::new(p.c_out, 0.0), &p);
+        let expect = p.c_out / (0.05f64.powi(2) + 1.0 / p.q_col);
+        assert!((out.x - expect).abs() < 1e-9);
+        assert!(out.x > 0.0, "pushes i away from j");
+    }
+
+    #[test]
+    fn control_law_matches_eq_11() {
+        let mut m = model(vec![0, 1], TopologyKind::Path);
+        m.params.u_max = None;
+        let q = [Vector::<2>::new(0.0, 0.0), Vector::<2>::new(0.12, 0.0)];
+        let v = [Vector::<2>::new(0.1, 0.0), Vector::<2>::zeros()];
+        let desired = [Vector::<2>::new(1.0, 0.0), Vector::<2>::new(0.0, 1.0)];
+        let avoid = all_pairs(2);
+        let mut u = [Vector::<2>::zeros(); 2];
+        control(&m, &desired, &q, &v, &avoid, &mut u);
+        let e0 = q[0] - desired[0];
+        let e1 = q[1] - desired[1];
+        let col = collision_avoidance(&(q[0] - q[1]), &m.params);
+        let expect0 = -(e0 - e1) - 3.0 * v[0] + col;
+        assert!((u[0] - expect0).norm() < 1e-9);
+        // Saturation keeps the direction and caps the norm.
+        m.params.u_max = Some(2.0);
+        control(&m, &desired, &q, &v, &avoid, &mut u);
+        assert!((u[0].norm() - 2.0).abs() < 1e-12);
+        assert!((u[0].normalize() - expect0.normalize()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn streams_differ_per_robot_and_repeat_per_seed() {
+        assert_ne!(stream_seed(1, 0), stream_seed(1, 1));
+        assert_ne!(stream_seed(1, 0), stream_seed(2, 0));
+        assert_eq!(stream_seed(5, 7), stream_seed(5, 7));
+    }
+}

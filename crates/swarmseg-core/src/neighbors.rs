@@ -1,0 +1,113 @@
+//! Neighbour lists in compressed (CSR) form, and the one distance predicate every neighbour
+//! search must agree on.
+
+use crate::Vector;
+
+/// `‖a − b‖ < r`, evaluated as `‖a − b‖² < r²`.
+///
+/// This is *the* predicate for `C_i` (radius `c`) and `K_i` (radius `c_out`): the BVH search, the
+/// brute-force reference and the measures all call it, so they agree exactly, ties included (a
+/// pair at exactly `r` is not a neighbour).
+#[inline]
+pub fn within<const D: usize>(a: &Vector<D>, b: &Vector<D>, r: f64) -> bool {
+    (a - b).norm_squared() < r * r
+}
+
+/// For each robot `i`, the sorted list of its neighbours `j ≠ i` (symmetric).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct NeighborLists {
+    offsets: Vec<u32>,
+    indices: Vec<u32>,
+}
+
+impl NeighborLists {
+    /// Lists for `n` robots with no neighbours.
+    pub fn empty(n: usize) -> Self {
+        Self { offsets: vec![0; n + 1], indices: Vec::new() }
+    }
+
+    /// Builds the lists from unordered pairs `(i, j)`, `i ≠ j`, each given once.
+    pub fn from_pairs(n: usize, pairs: &[(u32, u32)]) -> Self {
+        let mut counts = vec![0u32; n + 1];
+        for &(i, j) in pairs {
+            debug_assert!(i != j);
+            counts[i as usize + 1] += 1;
+            counts[j as usize + 1] += 1;
+        }
+        for k in 1..=n {
+            counts[k] += counts[k - 1];
+        }
+        let offsets = counts.clone();
+        let mut fill = counts;
+        let mut indices = vec![0u32; pairs.len() * 2];
+        for &(i, j) in pairs {
+            indices[fill[i as usize] as usize] = j;
+            fill[i as usize] += 1;
+            indices[fill[j as usize] as usize] = i;
+            fill[j as usize] += 1;
+        }
+        for k in 0..n {
+            indices[offsets[k] as usize..offsets[k + 1] as usize].sort_unstable();
+        }
+        Self { offsets, indices }
+    }
+
+    /// Number of robots.
+    pub fn len(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    /// True when there are no robots.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The neighbours of robot `i`, sorted.
+    #[inline]
+    pub fn of(&self, i: usize) -> &[u32] {
+        &self.indices[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+    }
+
+    /// Number of unordered pairs.
+    pub fn pair_count(&self) -> usize {
+        self.indices.len() / 2
+    }
+
+    /// The unordered pairs `(i, j)` with `i < j`, in lexicographic order.
+    pub fn pairs(&self) -> impl Iterator<Item = (u32, u32)> + '_ {
+        (0..self.len()).flat_map(move |i| {
+            self.of(i).iter().filter(move |&&j| j as usize > i).map(move |&j| (i as u32, j))
+        })
+    }
+
+    /// Largest number of neighbours of any robot.
+    pub fn max_degree(&self) -> usize {
+        (0..self.len()).map(|i| self.of(i).len()).max().unwrap_or(0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csr_round_trip() {
+        let pairs = [(0, 2), (1, 2), (3, 0)];
+        let lists = NeighborLists::from_pairs(4, &pairs);
+        assert_eq!(lists.of(0), &[2, 3]);
+        assert_eq!(lists.of(1), &[2]);
+        assert_eq!(lists.of(2), &[0, 1]);
+        assert_eq!(lists.of(3), &[0]);
+        let back: Vec<_> = lists.pairs().collect();
+        assert_eq!(back, vec![(0, 2), (0, 3), (1, 2)]);
+        assert_eq!(lists.max_degree(), 2);
+    }
+
+    #[test]
+    fn ties_are_not_neighbours() {
+        let a = Vector::<2>::new(0.0, 0.0);
+        let b = Vector::<2>::new(1.0, 0.0);
+        assert!(!within(&a, &b, 1.0));
+        assert!(within(&a, &b, 1.0 + 1e-12));
+    }
+}

@@ -1,0 +1,19 @@
+//! # swarmseg-geometry — neighbour search and segregation measures
+//!
+//! * [`neighbors`]: the sets `C_i` (radius `c`) and `K_i` (radius `c_out`) of every robot in one
+//!   pass, through parry's BVH ([`NeighborSearch`]), plus the brute-force reference it must
+//!   equal.
+//! * [`measures`]: the segregation error of Santos et al. (ordered-pair sum of convex-hull
+//!   intersection areas in 2D, volumes in 3D) and `mixed_pairs`.
+//!
+//! Everything is generic over the dimension `D ∈ {2, 3}`; parry2d or parry3d is picked inside.
+//! parry works in `f32`: the BVH only proposes candidate pairs (its boxes are rounded outwards),
+//! and the final test is [`swarmseg_core::within`] on the `f64` positions, so results equal the
+//! brute force exactly.
+
+pub mod hull;
+pub mod measures;
+pub mod neighbors;
+
+pub use measures::{mixed_pairs, segregation_error};
+pub use neighbors::{brute_force_pairs, BvhMode, NeighborSearch, ProximityPass};

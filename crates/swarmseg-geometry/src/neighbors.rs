@@ -1,0 +1,249 @@
+//! The neighbour sets `C_i = { j ≠ i : ‖q_i − q_j‖ < c }` and
+//! `K_i = { j ≠ i : ‖q_i − q_j‖ < c_out }` for all robots in one pass (SPEC §1).
+//!
+//! Each robot is a leaf box of half-extent `c/2` in a parry BVH; two boxes overlap exactly when
+//! the two robots are within `c` of each other along every axis, so the tree's self-traversal
+//! yields a superset of the pairs within `c`. The exact test [`within`] on the `f64` positions
+//! then keeps the true pairs, and splits off those within `c_out`.
+
+use swarmseg_core::{within, NeighborLists, Vector};
+
+mod bvh2 {
+    use parry2d as parry;
+    include!("bvh_impl.rs");
+}
+
+mod bvh3 {
+    use parry3d as parry;
+    include!("bvh_impl.rs");
+}
+
+/// How the BVH follows moving robots between queries.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum BvhMode {
+    /// Build the tree from scratch every query.
+    Rebuild,
+    /// Keep the tree's shape, move the leaves and refit the boxes (robots move little per step).
+    #[default]
+    Refit,
+}
+
+enum Tree {
+    D2(bvh2::Index),
+    D3(bvh3::Index),
+}
+
+/// A reusable neighbour search over a swarm in `D` dimensions.
+pub struct NeighborSearch<const D: usize> {
+    tree: Tree,
+    mode: BvhMode,
+    built: bool,
+    half: f64,
+    candidates: Vec<(u32, u32)>,
+}
+
+/// The result of one pass: `C_i` and `K_i` of every robot.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ProximityPass {
+    /// `C_i`: neighbours closer than `c` (communication).
+    pub comm: NeighborLists,
+    /// `K_i`: neighbours closer than `c_out` (collision avoidance).
+    pub avoid: NeighborLists,
+    /// The smallest centre distance among the pairs within `c` (`None` if there are none).
+    pub min_distance: Option<f64>,
+}
+
+impl<const D: usize> Default for NeighborSearch<D> {
+    fn default() -> Self {
+        Self::new(BvhMode::default())
+    }
+}
+
+impl<const D: usize> NeighborSearch<D> {
+    const CHECK: () = assert!(D == 2 || D == 3, "swarmseg works in 2 or 3 dimensions");
+
+    /// A search that follows the robots with `mode`.
+    pub fn new(mode: BvhMode) -> Self {
+        #[allow(clippy::let_unit_value)]
+        let _ = Self::CHECK;
+        let tree = if D == 2 { Tree::D2(Default::default()) } else { Tree::D3(Default::default()) };
+        Self { tree, mode, built: false, half: f64::NAN, candidates: Vec::new() }
+    }
+
+    /// Candidate pairs: every pair whose leaf boxes of half-extent `r/2` overlap (a superset of
+    /// the pairs within `r`), `i < j`, into `self.candidates`.
+    fn candidates(&mut self, points: &[Vector<D>], r: f64) {
+        let half = 0.5 * r;
+        let refit = self.built && self.mode == BvhMode::Refit && half == self.half;
+        let slices = points.iter().map(|p| p.as_slice());
+        match &mut self.tree {
+            Tree::D2(t) if refit => t.refit(slices, half),
+            Tree::D2(t) => t.rebuild(slices, half),
+            Tree::D3(t) if refit => t.refit(slices, half),
+            Tree::D3(t) => t.rebuild(slices, half),
+        }
+        self.built = true;
+        self.half = half;
+        let out = &mut self.candidates;
+        out.clear();
+        let mut push = |a: u32, b: u32| out.push(if a < b { (a, b) } else { (b, a) });
+        match &mut self.tree {
+            Tree::D2(t) => t.overlapping_pairs(&mut push),
+            Tree::D3(t) => t.overlapping_pairs(&mut push),
+        }
+    }
+
+    /// Every unordered pair `(i, j)`, `i < j`, with `‖q_i − q_j‖ < r`, sorted.
+    pub fn pairs_within(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+        self.candidates(points, r);
+        let mut pairs: Vec<(u32, u32)> = self
+            .candidates
+            .iter()
+            .copied()
+            .filter(|&(i, j)| within(&points[i as usize], &points[j as usize], r))
+            .collect();
+        pairs.sort_unstable();
+        pairs
+    }
+
+    /// `C_i` (radius `c`) and `K_i` (radius `c_out ≤ c`) of every robot, in one pass.
+    pub fn pass(&mut self, points: &[Vector<D>], c: f64, c_out: f64) -> ProximityPass {
+        debug_assert!(c_out <= c);
+        self.candidates(points, c);
+        let mut comm = Vec::with_capacity(self.candidates.len());
+        let mut avoid = Vec::new();
+        let mut min_sq = f64::INFINITY;
+        let (c2, c_out2) = (c * c, c_out * c_out);
+        for &(i, j) in &self.candidates {
+            let d2 = (points[i as usize] - points[j as usize]).norm_squared();
+            if d2 < c2 {
+                comm.push((i, j));
+                min_sq = min_sq.min(d2);
+                if d2 < c_out2 {
+                    avoid.push((i, j));
+                }
+            }
+        }
+        let n = points.len();
+        ProximityPass {
+            comm: NeighborLists::from_pairs(n, &comm),
+            avoid: NeighborLists::from_pairs(n, &avoid),
+            min_distance: min_sq.is_finite().then(|| min_sq.sqrt()),
+        }
+    }
+}
+
+/// The reference: every pair `(i, j)`, `i < j`, with `‖q_i − q_j‖ < r`, by testing all pairs.
+pub fn brute_force_pairs<const D: usize>(points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+    let mut out = Vec::new();
+    for i in 0..points.len() {
+        for j in i + 1..points.len() {
+            if within(&points[i], &points[j], r) {
+                out.push((i as u32, j as u32));
+            }
+        }
+    }
+    out
+}
+
+/// The smallest distance between two of `points` (`None` for fewer than two), found by
+/// doubling the search radius from `start` until a pair turns up.
+pub fn closest_pair_distance<const D: usize>(points: &[Vector<D>], start: f64) -> Option<f64> {
+    if points.len() < 2 {
+        return None;
+    }
+    let mut search = NeighborSearch::<D>::new(BvhMode::Rebuild);
+    let mut r = start.max(1e-9);
+    loop {
+        let pass = search.pass(points, r, 0.0);
+        if let Some(d) = pass.min_distance {
+            return Some(d);
+        }
+        r *= 2.0;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::rngs::SmallRng;
+    use rand::{Rng, SeedableRng};
+
+    fn cloud<const D: usize>(n: usize, extent: f64, seed: u64) -> Vec<Vector<D>> {
+        let mut rng = SmallRng::seed_from_u64(seed);
+        (0..n).map(|_| Vector::<D>::from_fn(|_, _| rng.random_range(-extent..extent))).collect()
+    }
+
+    /// Points on a lattice of spacing `r`: many pairs sit exactly at distance `r` (ties).
+    fn lattice<const D: usize>(side: usize, r: f64) -> Vec<Vector<D>> {
+        let count = side.pow(D as u32);
+        (0..count)
+            .map(|mut k| {
+                Vector::<D>::from_fn(|_, _| {
+                    let c = k % side;
+                    k /= side;
+                    c as f64 * r
+                })
+            })
+            .collect()
+    }
+
+    fn check<const D: usize>(points: &[Vector<D>], r: f64) {
+        let expect = brute_force_pairs(points, r);
+        for mode in [BvhMode::Rebuild, BvhMode::Refit] {
+            let mut s = NeighborSearch::<D>::new(mode);
+            assert_eq!(s.pairs_within(points, r), expect, "{D}D {mode:?}");
+            // Move everything a little and query again (exercises refit).
+            let moved: Vec<_> = points.iter().map(|p| p.add_scalar(0.01 * r)).collect();
+            assert_eq!(s.pairs_within(&moved, r), brute_force_pairs(&moved, r));
+        }
+    }
+
+    #[test]
+    fn bvh_equals_brute_force_random_clouds() {
+        for seed in 0..5 {
+            check::<2>(&cloud::<2>(600, 5.0, seed), 0.5);
+            check::<3>(&cloud::<3>(600, 3.0, seed), 0.6);
+        }
+    }
+
+    #[test]
+    fn bvh_equals_brute_force_with_ties() {
+        // Lattice spacing exactly r: axis neighbours are at distance r and must be excluded;
+        // a radius a hair larger must include them.
+        for r in [1.0, 0.15, 0.3] {
+            let p2 = lattice::<2>(12, r);
+            check::<2>(&p2, r);
+            check::<2>(&p2, r * (1.0 + 1e-12));
+            let p3 = lattice::<3>(6, r);
+            check::<3>(&p3, r);
+            check::<3>(&p3, r * (1.0 + 1e-12));
+        }
+        let p2 = lattice::<2>(5, 1.0);
+        assert!(brute_force_pairs(&p2, 1.0).is_empty());
+        assert_eq!(brute_force_pairs(&p2, 1.0 + 1e-12).len(), 2 * 5 * 4);
+    }
+
+    #[test]
+    fn pass_splits_comm_and_avoid() {
+        let pts = cloud::<2>(400, 4.0, 11);
+        let mut s = NeighborSearch::<2>::default();
+        let pass = s.pass(&pts, 1.0, 0.15);
+        let comm: Vec<_> = pass.comm.pairs().collect();
+        let avoid: Vec<_> = pass.avoid.pairs().collect();
+        assert_eq!(comm, brute_force_pairs(&pts, 1.0));
+        assert_eq!(avoid, brute_force_pairs(&pts, 0.15));
+        let brute_min = comm
+            .iter()
+            .map(|&(i, j)| (pts[i as usize] - pts[j as usize]).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(pass.min_distance, Some(brute_min));
+    }
+
+    #[test]
+    fn closest_pair_doubles_until_found() {
+        let pts = vec![Vector::<3>::new(0.0, 0.0, 0.0), Vector::<3>::new(7.0, 0.0, 0.0)];
+        assert_eq!(closest_pair_distance(&pts, 0.1), Some(7.0));
+        assert_eq!(closest_pair_distance(&pts[..1], 0.1), None);
+    }
+}

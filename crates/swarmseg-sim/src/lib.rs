@@ -1,0 +1,21 @@
+//! # swarmseg-sim — scenes, backends and the run loop
+//!
+//! * [`scene`]: the TOML scene format of SPEC §5, validated, with errors naming the key.
+//! * [`backend`]: the dynamics — [`backend::ideal`] (exact double integrator) and
+//!   [`backend::rapier`] (rigid bodies with real contacts).
+//! * [`run`]: [`Simulation`], one control step at a time (SPEC §2), the measures of SPEC §3,
+//!   and the [`Observer`] hook reporters plug into (progress bars, Rerun, sweeps).
+//! * [`summary`]: the run summary of SPEC §6.
+
+pub mod backend;
+pub mod expr_curve;
+pub mod observer;
+pub mod run;
+pub mod scene;
+pub mod summary;
+
+pub use backend::{Backend, StepReport};
+pub use observer::{Frame, Observer, ObserverError, StepMeasures};
+pub use run::{run_scene, run_scene_with, SimError, Simulation};
+pub use scene::{BackendKind, Scene, SceneError};
+pub use summary::Summary;

@@ -1,0 +1,319 @@
+//! The run loop: one control step of SPEC §2 at a time, the measures of SPEC §3 after each,
+//! observers called with every frame, and the summary of SPEC §6 at the end.
+//!
+//! Order within a step `k` (positions `P_{k−1}` at its start):
+//! 1. `C_i`, `K_i` come from `P_{k−1}` (computed at the end of the previous step);
+//! 2. ranks, segregation distances and offsets are updated ([`update_estimates`]);
+//! 3. desired points `s(r_i b_i) + w_i` are fixed for the step;
+//! 4. the backend integrates, calling eq. 11 for the accelerations;
+//! 5. `C_i`, `K_i` are recomputed at `P_k`, the measures of `P_k` taken, observers called.
+
+use crate::backend::ideal::IdealBackend;
+use crate::backend::rapier::RapierBackend;
+use crate::backend::{Actuator, Backend, StepReport};
+use crate::observer::{Frame, NoObserver, Observer, ObserverError, StepMeasures};
+use crate::scene::{BackendKind, Scene, SceneError, SeedPurpose};
+use crate::summary::Summary;
+use std::fmt;
+use std::time::Instant;
+use swarmseg_core::controller::{control, desired_points, update_estimates};
+use swarmseg_core::{ControllerState, Model, Vector};
+use swarmseg_geometry::neighbors::closest_pair_distance;
+use swarmseg_geometry::{mixed_pairs, segregation_error, BvhMode, NeighborSearch, ProximityPass};
+
+/// Why a run stopped.
+#[derive(Debug)]
+pub enum SimError {
+    /// The scene is unusable.
+    Scene(SceneError),
+    /// A position or velocity became NaN or infinite.
+    NonFinite {
+        /// Step at whose end it was found.
+        step: u64,
+        /// The first robot affected.
+        robot: usize,
+        /// `position` or `velocity`.
+        what: &'static str,
+    },
+    /// An observer failed (e.g. could not write its file).
+    Observer(ObserverError),
+}
+
+impl fmt::Display for SimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimError::Scene(e) => write!(f, "{e}"),
+            SimError::NonFinite { step, robot, what } => write!(
+                f,
+                "the simulation diverged: robot {robot}'s {what} is not finite at step {step} \
+                 (try more substeps, a smaller dt, or actuator limits)"
+            ),
+            SimError::Observer(e) => write!(f, "observer failed: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for SimError {}
+
+impl From<SceneError> for SimError {
+    fn from(e: SceneError) -> Self {
+        SimError::Scene(e)
+    }
+}
+
+/// Segregated means `M ≤` this and no mixed pairs (SPEC §3).
+pub const SEGREGATION_TOLERANCE: f64 = 1e-9;
+
+/// Running totals for the summary.
+#[derive(Default)]
+struct Totals {
+    segregated_since: Option<u64>,
+    collisions: u64,
+    contacts: u64,
+    max_applied: f64,
+    min_distance: Option<f64>,
+    max_contact_force: f64,
+    contact_impulse: f64,
+}
+
+/// A scene being simulated in `D` dimensions (D = the scene's `dim`).
+pub struct Simulation<const D: usize> {
+    scene: Scene,
+    model: Model<D>,
+    state: ControllerState<D>,
+    backend: Box<dyn Backend<D>>,
+    search: NeighborSearch<D>,
+    pass: ProximityPass,
+    desired: Vec<Vector<D>>,
+    group: Vec<u32>,
+    overlapping: Vec<(u32, u32)>,
+    step: u64,
+    measures: StepMeasures,
+    report: StepReport,
+    totals: Totals,
+}
+
+impl<const D: usize> Simulation<D> {
+    /// Sets up a scene at step 0. Panics if `scene.dim != D` (use [`run_scene`] to dispatch).
+    pub fn new(scene: &Scene) -> Result<Self, SimError> {
+        assert_eq!(scene.dim, D, "scene is {}D", scene.dim);
+        let topology = scene
+            .build_topology()
+            .map_err(|e| SceneError::at("topology", e.to_string()))?;
+        let model = Model {
+            params: scene.controller.clone(),
+            hierarchy: scene.hierarchy_keys(),
+            topology,
+            curve: scene.curve.build::<D>(),
+        };
+        let n = model.len();
+        let positions: Vec<Vector<D>> = scene
+            .initial_positions()?
+            .iter()
+            .map(|p| Vector::<D>::from_fn(|k, _| p[k]))
+            .collect();
+        let actuator = Actuator {
+            mass: scene.robot.mass,
+            max_force: scene.robot.max_force,
+            max_speed: scene.robot.max_speed,
+        };
+        let backend: Box<dyn Backend<D>> = match scene.backend {
+            BackendKind::Ideal => Box::new(IdealBackend::new(positions, scene.dt, scene.substeps, actuator)),
+            BackendKind::Rapier => Box::new(RapierBackend::new(&positions, scene, actuator)),
+        };
+        let mut sim = Self {
+            state: ControllerState::new(n, scene.seed_for(SeedPurpose::Controller)),
+            scene: scene.clone(),
+            model,
+            backend,
+            search: NeighborSearch::new(BvhMode::Refit),
+            pass: ProximityPass::default(),
+            desired: Vec::with_capacity(n),
+            group: scene.robot_groups(),
+            overlapping: Vec::new(),
+            step: 0,
+            measures: StepMeasures::default(),
+            report: StepReport::default(),
+            totals: Totals::default(),
+        };
+        desired_points(&sim.model, &sim.state, &mut sim.desired);
+        sim.observe(StepReport::default());
+        Ok(sim)
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Control steps done so far.
+    pub fn steps_done(&self) -> u64 {
+        self.step
+    }
+
+    /// The controller state.
+    pub fn state(&self) -> &ControllerState<D> {
+        &self.state
+    }
+
+    /// Positions now.
+    pub fn positions(&self) -> &[Vector<D>] {
+        self.backend.positions()
+    }
+
+    /// The measures of the current positions.
+    pub fn measures(&self) -> StepMeasures {
+        self.measures
+    }
+
+    /// Everything observers see, now.
+    pub fn frame(&self) -> Frame<'_, D> {
+        Frame {
+            step: self.step,
+            time: self.step as f64 * self.scene.dt,
+            scene: &self.scene,
+            model: &self.model,
+            group: &self.group,
+            positions: self.backend.positions(),
+            velocities: self.backend.velocities(),
+            state: &self.state,
+            desired: &self.desired,
+            pass: &self.pass,
+            measures: self.measures,
+            report: self.report,
+        }
+    }
+
+    /// One control step (SPEC §2).
+    pub fn step(&mut self) -> Result<(), SimError> {
+        update_estimates(&self.model, &mut self.state, &self.pass.comm, self.scene.dt);
+        desired_points(&self.model, &self.state, &mut self.desired);
+        let (model, desired, avoid) = (&self.model, &self.desired, &self.pass.avoid);
+        let report = self.backend.step(&mut |q, v, u| control(model, desired, q, v, avoid, u));
+        self.step += 1;
+        self.check_finite()?;
+        self.observe(report);
+        Ok(())
+    }
+
+    fn check_finite(&self) -> Result<(), SimError> {
+        let bad = |xs: &[Vector<D>]| xs.iter().position(|x| !x.iter().all(|c| c.is_finite()));
+        if let Some(robot) = bad(self.backend.positions()) {
+            return Err(SimError::NonFinite { step: self.step, robot, what: "position" });
+        }
+        if let Some(robot) = bad(self.backend.velocities()) {
+            return Err(SimError::NonFinite { step: self.step, robot, what: "velocity" });
+        }
+        Ok(())
+    }
+
+    /// Neighbour pass and measures at the current positions.
+    fn observe(&mut self, report: StepReport) {
+        let p = &self.scene.controller;
+        let q = self.backend.positions();
+        self.pass = self.search.pass(q, p.c, p.c_out);
+        let err = segregation_error(q, &self.group, self.scene.groups.len());
+        let mixed = mixed_pairs(&self.pass.comm, &self.group);
+        let segregated = err <= SEGREGATION_TOLERANCE && mixed == 0;
+        let b = &self.state.distance;
+        let (lo, hi, sum) = b
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY, 0.0), |(lo, hi, s), &x| (lo.min(x), hi.max(x), s + x));
+        let two_r = 2.0 * self.scene.robot.radius;
+        let overlapping: Vec<(u32, u32)> = self
+            .pass
+            .avoid
+            .pairs()
+            .filter(|&(i, j)| swarmseg_core::within(&q[i as usize], &q[j as usize], two_r))
+            .collect();
+        let started = overlapping.iter().filter(|p| self.overlapping.binary_search(p).is_err()).count();
+        self.overlapping = overlapping;
+        self.measures = StepMeasures {
+            segregation_error: err,
+            mixed_pairs: mixed,
+            segregated,
+            ranks_correct: self.state.rank.iter().zip(&self.group).all(|(&r, &g)| r == g),
+            b_mean: sum / b.len().max(1) as f64,
+            b_spread: if b.is_empty() { 0.0 } else { hi - lo },
+            collisions_started: started,
+            overlapping_pairs: self.overlapping.len(),
+        };
+        self.report = report;
+        let t = &mut self.totals;
+        t.segregated_since = match (segregated, t.segregated_since) {
+            (true, None) => Some(self.step),
+            (true, since) => since,
+            (false, _) => None,
+        };
+        t.collisions += started as u64;
+        t.contacts += report.contacts_started as u64;
+        t.max_applied = t.max_applied.max(report.max_applied);
+        t.max_contact_force = t.max_contact_force.max(report.max_contact_force);
+        t.contact_impulse += report.contact_impulse;
+        if let Some(d) = self.pass.min_distance {
+            t.min_distance = Some(t.min_distance.map_or(d, |m: f64| m.min(d)));
+        }
+    }
+
+    /// The summary of the run so far.
+    pub fn summary(&self, wall_s: f64) -> Summary {
+        let t = &self.totals;
+        // No pair ever came within `c`: fall back to the closest pair now.
+        let min_distance = t.min_distance.or_else(|| closest_pair_distance(self.backend.positions(), self.scene.controller.c));
+        let m = &self.measures;
+        Summary {
+            scene: self.scene.name.clone(),
+            backend: self.backend.name().to_string(),
+            dim: D,
+            robots: self.model.len(),
+            groups: self.scene.groups.len(),
+            steps: self.step,
+            dt: self.scene.dt,
+            segregated: m.segregated,
+            steps_to_segregation: t.segregated_since,
+            segregation_error: m.segregation_error,
+            mixed_pairs: m.mixed_pairs,
+            ranks_correct: m.ranks_correct,
+            b_mean: m.b_mean,
+            b_spread: m.b_spread,
+            min_distance,
+            collisions: t.collisions,
+            contacts: t.contacts,
+            max_applied: t.max_applied,
+            wall_s,
+            max_contact_force: t.max_contact_force,
+            contact_impulse: t.contact_impulse,
+            max_penetration: min_distance.map_or(0.0, |d| (2.0 * self.scene.robot.radius - d).max(0.0)),
+        }
+    }
+
+    /// Runs the remaining steps of the scene, calling `observer` at the start, after every
+    /// step and with the summary.
+    pub fn run(&mut self, observer: &mut dyn Observer<D>) -> Result<Summary, SimError> {
+        let start = Instant::now();
+        if self.step == 0 {
+            observer.start(&self.frame()).map_err(SimError::Observer)?;
+        }
+        while self.step < self.scene.steps {
+            self.step()?;
+            observer.step(&self.frame()).map_err(SimError::Observer)?;
+        }
+        let summary = self.summary(start.elapsed().as_secs_f64());
+        observer.finish(&summary).map_err(SimError::Observer)?;
+        Ok(summary)
+    }
+}
+
+/// Runs a scene to the end in its own dimension with `observer` watching.
+pub fn run_scene_with<O: Observer<2> + Observer<3>>(scene: &Scene, observer: &mut O) -> Result<Summary, SimError> {
+    match scene.dim {
+        2 => Simulation::<2>::new(scene)?.run(observer),
+        3 => Simulation::<3>::new(scene)?.run(observer),
+        d => Err(SceneError::at("dim", format!("must be 2 or 3, got {d}")).into()),
+    }
+}
+
+/// Runs a scene to the end, unobserved.
+pub fn run_scene(scene: &Scene) -> Result<Summary, SimError> {
+    run_scene_with(scene, &mut NoObserver)
+}

@@ -1,0 +1,94 @@
+//! The run summary of SPEC §6 (`swarmseg run SCENE --json`).
+
+use serde::{Deserialize, Serialize};
+
+/// One run's outcome. Field order is SPEC §6's; the rapier fields follow.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Scene name.
+    pub scene: String,
+    /// `ideal` or `rapier`.
+    pub backend: String,
+    /// 2 or 3.
+    pub dim: usize,
+    /// Number of robots.
+    pub robots: usize,
+    /// Number of groups.
+    pub groups: usize,
+    /// Control steps run.
+    pub steps: u64,
+    /// Control period.
+    pub dt: f64,
+    /// Segregated at the last step.
+    pub segregated: bool,
+    /// First step from which the swarm stayed segregated to the end (`None` if never).
+    pub steps_to_segregation: Option<u64>,
+    /// Segregation error at the last step.
+    pub segregation_error: f64,
+    /// Mixed pairs at the last step.
+    pub mixed_pairs: usize,
+    /// Every rank equals its hierarchy position at the last step.
+    pub ranks_correct: bool,
+    /// Mean `b` at the last step.
+    pub b_mean: f64,
+    /// `max b − min b` at the last step.
+    pub b_spread: f64,
+    /// Smallest centre distance seen in the run.
+    pub min_distance: Option<f64>,
+    /// Onsets of a pair closer than `2 R_b`.
+    pub collisions: u64,
+    /// Onsets of a rapier contact pair (0 on `ideal`).
+    pub contacts: u64,
+    /// Largest `‖m·u‖` actually applied.
+    pub max_applied: f64,
+    /// Wall-clock seconds of the run (the only field that varies between identical runs).
+    pub wall_s: f64,
+    /// Largest contact force seen, N (rapier; 0 on `ideal`).
+    pub max_contact_force: f64,
+    /// Total contact impulse of the run, N·s (rapier; 0 on `ideal`).
+    pub contact_impulse: f64,
+    /// Deepest overlap of two bodies seen, `max(0, 2 R_b − distance)`.
+    pub max_penetration: f64,
+}
+
+impl Summary {
+    /// A short human-readable report.
+    pub fn human(&self) -> String {
+        let sts = match self.steps_to_segregation {
+            Some(s) => format!("segregated from step {s}"),
+            None => "never stayed segregated".to_string(),
+        };
+        let min_d = self.min_distance.map_or("n/a".to_string(), |d| format!("{d:.4}"));
+        let mut s = format!(
+            "{scene} [{backend}, {dim}D, {robots} robots in {groups} groups, {steps} steps of {dt} s]\n\
+             segregated: {seg} ({sts})\n\
+             segregation error: {err:.3e}   mixed pairs: {mixed}   ranks correct: {ranks}\n\
+             b mean: {bm:.4}   b spread: {bs:.2e}\n\
+             min distance: {min_d}   collisions: {col}   contacts: {con}   max applied: {ma:.3} N\n",
+            scene = self.scene,
+            backend = self.backend,
+            dim = self.dim,
+            robots = self.robots,
+            groups = self.groups,
+            steps = self.steps,
+            dt = self.dt,
+            seg = if self.segregated { "yes" } else { "NO" },
+            err = self.segregation_error,
+            mixed = self.mixed_pairs,
+            ranks = if self.ranks_correct { "yes" } else { "NO" },
+            bm = self.b_mean,
+            bs = self.b_spread,
+            col = self.collisions,
+            con = self.contacts,
+            ma = self.max_applied,
+        );
+        if self.backend == "rapier" {
+            s += &format!(
+                "max contact force: {:.3} N   contact impulse: {:.3} N·s   max penetration: {:.4} m\n",
+                self.max_contact_force, self.contact_impulse, self.max_penetration
+            );
+        }
+        s += &format!("wall time: {:.2} s\n", self.wall_s);
+        s
+    }
+}
