@@ -1,1 +1,17 @@
-//! swarmseg
+//! # swarmseg
+//!
+//! Segregation of heterogeneous robot swarms along curves — the decentralized controller of
+//! Ferreira Filho & Pimenta (ICRA 2020) — on ideal point masses or rapier rigid bodies.
+//!
+//! This package re-exports the workspace's crates; each has one job:
+//!
+//! * [`swarmseg_core`] — the controller (rank `r`, distance `b`, offset `w`, eq. 11), curves,
+//!   topologies. Pure, generic over the dimension.
+//! * [`swarmseg_geometry`] — neighbour search on parry's BVH, segregation measures.
+//! * [`swarmseg_sim`] — scenes, the `ideal` and `rapier` backends, the run loop and observers.
+//! * [`swarmseg_cli`] — the `swarmseg` command.
+
+pub use swarmseg_cli;
+pub use swarmseg_core;
+pub use swarmseg_geometry;
+pub use swarmseg_sim;

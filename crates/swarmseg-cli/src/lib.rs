@@ -57,7 +57,8 @@ struct RunArgs {
 }
 
 fn parse_backend(s: &str) -> Result<BackendKind, String> {
-    BackendKind::from_name(s).ok_or_else(|| format!("unknown backend {s:?} (expected `ideal` or `rapier`)"))
+    BackendKind::from_name(s)
+        .ok_or_else(|| format!("unknown backend {s:?} (expected `ideal` or `rapier`)"))
 }
 
 /// An error with the exit code it should produce.
@@ -68,7 +69,10 @@ struct Failure {
 
 impl From<SceneError> for Failure {
     fn from(e: SceneError) -> Self {
-        Failure { code: 2, error: anyhow::Error::new(e).context("invalid scene") }
+        Failure {
+            code: 2,
+            error: anyhow::Error::new(e).context("invalid scene"),
+        }
     }
 }
 
@@ -76,7 +80,10 @@ impl From<SimError> for Failure {
     fn from(e: SimError) -> Self {
         match e {
             SimError::Scene(e) => e.into(),
-            other => Failure { code: 1, error: anyhow::Error::new(other).context("run failed") },
+            other => Failure {
+                code: 1,
+                error: anyhow::Error::new(other).context("run failed"),
+            },
         }
     }
 }
@@ -98,7 +105,11 @@ where
         Ok(cli) => cli,
         Err(e) => {
             let text = e.render().ansi().to_string();
-            let _ = if e.use_stderr() { write!(err, "{text}") } else { write!(out, "{text}") };
+            let _ = if e.use_stderr() {
+                write!(err, "{text}")
+            } else {
+                write!(out, "{text}")
+            };
             return e.exit_code();
         }
     };
@@ -116,7 +127,12 @@ where
 }
 
 /// Loads `path` (or the default scene) and applies the overrides, revalidating.
-fn load_scene(path: Option<&PathBuf>, steps: Option<u64>, seed: Option<u64>, backend: Option<BackendKind>) -> Result<Scene, Failure> {
+fn load_scene(
+    path: Option<&PathBuf>,
+    steps: Option<u64>,
+    seed: Option<u64>,
+    backend: Option<BackendKind>,
+) -> Result<Scene, Failure> {
     let mut scene = match path {
         Some(p) => Scene::load(p)?,
         None => Scene::from_toml_str(DEFAULT_SCENE)?,
@@ -171,10 +187,12 @@ fn run_dim<const D: usize>(scene: &Scene) -> Result<Summary, Failure> {
     Ok(sim.run(&mut observers)?)
 }
 
-fn check(path: &PathBuf, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Failure> {
+fn check(path: &std::path::Path, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Failure> {
     let scene = Scene::load(path)?;
     print_warnings(&scene, err);
-    let topology = scene.build_topology().map_err(|e| SceneError::at("topology", e.to_string()))?;
+    let topology = scene
+        .build_topology()
+        .map_err(|e| SceneError::at("topology", e.to_string()))?;
     let _ = writeln!(
         out,
         "# OK: {}D scene {:?}: {} robots in {} groups, backend {}, curve {}, topology with {} edges (max degree {})",

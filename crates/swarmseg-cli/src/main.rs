@@ -1,6 +1,10 @@
 //! The `swarmseg` command-line tool; everything lives in the library so tests can drive it.
 
 fn main() {
-    let code = swarmseg_cli::main_with(std::env::args_os(), &mut std::io::stdout(), &mut std::io::stderr());
+    let code = swarmseg_cli::main_with(
+        std::env::args_os(),
+        &mut std::io::stdout(),
+        &mut std::io::stderr(),
+    );
     std::process::exit(code);
 }

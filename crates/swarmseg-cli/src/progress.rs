@@ -14,10 +14,15 @@ impl ProgressObserver {
     pub fn new(steps: u64) -> Self {
         let bar = ProgressBar::with_draw_target(Some(steps), ProgressDrawTarget::stderr());
         bar.set_style(
-            ProgressStyle::with_template("{bar:40.cyan/blue} {pos}/{len} steps  {per_sec}  eta {eta}  {msg}")
-                .expect("valid template"),
+            ProgressStyle::with_template(
+                "{bar:40.cyan/blue} {pos}/{len} steps  {per_sec}  eta {eta}  {msg}",
+            )
+            .expect("valid template"),
         );
-        Self { bar, every: (steps / 200).max(1) }
+        Self {
+            bar,
+            every: (steps / 200).max(1),
+        }
     }
 }
 
@@ -26,7 +31,10 @@ impl<const D: usize> Observer<D> for ProgressObserver {
         if frame.step % self.every == 0 {
             self.bar.set_position(frame.step);
             let m = &frame.measures;
-            self.bar.set_message(format!("M = {:.2e}  mixed = {}  b = {:.3}", m.segregation_error, m.mixed_pairs, m.b_mean));
+            self.bar.set_message(format!(
+                "M = {:.2e}  mixed = {}  b = {:.3}",
+                m.segregation_error, m.mixed_pairs, m.b_mean
+            ));
         }
         Ok(())
     }

@@ -82,7 +82,9 @@ impl<const D: usize> ControllerState<D> {
             distance: vec![0.0; n],
             offset: vec![Vector::<D>::zeros(); n],
             half_width: vec![0.0; n],
-            rngs: (0..n).map(|i| SmallRng::seed_from_u64(stream_seed(seed, i as u64))).collect(),
+            rngs: (0..n)
+                .map(|i| SmallRng::seed_from_u64(stream_seed(seed, i as u64)))
+                .collect(),
             scratch_rank: vec![0; n],
             scratch_distance: vec![0.0; n],
             scratch_flags: vec![false; n],
@@ -321,8 +323,9 @@ mod tests {
     }
 
     fn all_pairs(n: usize) -> NeighborLists {
-        let pairs: Vec<_> =
-            (0..n as u32).flat_map(|i| (i + 1..n as u32).map(move |j| (i, j))).collect();
+        let pairs: Vec<_> = (0..n as u32)
+            .flat_map(|i| (i + 1..n as u32).map(move |j| (i, j)))
+            .collect();
         NeighborLists::from_pairs(n, &pairs)
     }
 

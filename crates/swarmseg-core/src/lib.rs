@@ -22,6 +22,9 @@
 //! (parameters, hierarchy, topology); [`ControllerState`] is what does (`r`, `b`, `w`, `W` and
 //! the per-robot random streams).
 
+// Index loops mirror the paper's sums over robots i and j.
+#![allow(clippy::needless_range_loop)]
+
 pub mod controller;
 pub mod curve;
 pub mod neighbors;

@@ -23,7 +23,10 @@ pub struct NeighborLists {
 impl NeighborLists {
     /// Lists for `n` robots with no neighbours.
     pub fn empty(n: usize) -> Self {
-        Self { offsets: vec![0; n + 1], indices: Vec::new() }
+        Self {
+            offsets: vec![0; n + 1],
+            indices: Vec::new(),
+        }
     }
 
     /// Builds the lists from unordered pairs `(i, j)`, `i ≠ j`, each given once.
@@ -76,7 +79,10 @@ impl NeighborLists {
     /// The unordered pairs `(i, j)` with `i < j`, in lexicographic order.
     pub fn pairs(&self) -> impl Iterator<Item = (u32, u32)> + '_ {
         (0..self.len()).flat_map(move |i| {
-            self.of(i).iter().filter(move |&&j| j as usize > i).map(move |&j| (i as u32, j))
+            self.of(i)
+                .iter()
+                .filter(move |&&j| j as usize > i)
+                .map(move |&j| (i as u32, j))
         })
     }
 

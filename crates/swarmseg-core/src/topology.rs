@@ -39,7 +39,10 @@ pub enum TopologyError {
 impl fmt::Display for TopologyError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            TopologyError::TooManyExtraEdges { requested, available } => write!(
+            TopologyError::TooManyExtraEdges {
+                requested,
+                available,
+            } => write!(
                 f,
                 "{requested} extra edges requested but only {available} non-edges exist"
             ),
@@ -136,7 +139,10 @@ impl Topology {
 
     /// The largest degree (bounds the stable consensus step: `dt·k_b·max_degree < 1`).
     pub fn max_degree(&self) -> usize {
-        (0..self.len()).map(|i| self.neighbors(i).len()).max().unwrap_or(0)
+        (0..self.len())
+            .map(|i| self.neighbors(i).len())
+            .max()
+            .unwrap_or(0)
     }
 
     /// True when every robot is reachable from robot 0 (an empty or one-robot swarm is).
@@ -183,7 +189,10 @@ fn random_tree_edges<R: Rng + ?Sized>(
     let total = n * n.saturating_sub(1) / 2;
     let available = total - edges.len();
     if extra > available {
-        return Err(TopologyError::TooManyExtraEdges { requested: extra, available });
+        return Err(TopologyError::TooManyExtraEdges {
+            requested: extra,
+            available,
+        });
     }
     if extra * 2 > available {
         // Dense request: enumerate the non-edges and pick without replacement.
@@ -221,8 +230,9 @@ mod tests {
             let mut rng = StdRng::seed_from_u64(seed);
             for n in [1usize, 2, 3, 10, 57] {
                 let extra = if n > 2 { 1 } else { 0 };
-                let t = Topology::build(TopologyKind::RandomTree { extra_edges: extra }, n, &mut rng)
-                    .unwrap();
+                let t =
+                    Topology::build(TopologyKind::RandomTree { extra_edges: extra }, n, &mut rng)
+                        .unwrap();
                 assert!(t.is_connected());
                 assert_eq!(t.edge_count(), n.saturating_sub(1) + extra);
                 for (i, j) in t.edges() {
@@ -238,7 +248,13 @@ mod tests {
         let t = Topology::build(TopologyKind::RandomTree { extra_edges: 6 }, 5, &mut rng).unwrap();
         assert_eq!(t.edge_count(), 10);
         let err = Topology::build(TopologyKind::RandomTree { extra_edges: 7 }, 5, &mut rng);
-        assert_eq!(err, Err(TopologyError::TooManyExtraEdges { requested: 7, available: 6 }));
+        assert_eq!(
+            err,
+            Err(TopologyError::TooManyExtraEdges {
+                requested: 7,
+                available: 6
+            })
+        );
     }
 
     #[test]
@@ -258,6 +274,9 @@ mod tests {
 
     #[test]
     fn disconnected_is_rejected() {
-        assert_eq!(Topology::from_edges(4, &[(0, 1), (2, 3)]), Err(TopologyError::NotConnected));
+        assert_eq!(
+            Topology::from_edges(4, &[(0, 1), (2, 3)]),
+            Err(TopologyError::NotConnected)
+        );
     }
 }

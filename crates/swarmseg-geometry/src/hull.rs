@@ -57,7 +57,11 @@ pub fn hull2(points: &[[f64; 2]], origin: [f64; 2]) -> Option<Hull2> {
 /// Area of the intersection of two convex hulls.
 pub fn intersection_area(a: &Hull2, b: &Hull2) -> f64 {
     let mut out = Vec::new();
-    parry2d::transformation::convex_polygons_intersection_points(&a.vertices, &b.vertices, &mut out);
+    parry2d::transformation::convex_polygons_intersection_points(
+        &a.vertices,
+        &b.vertices,
+        &mut out,
+    );
     if out.len() < 3 {
         return 0.0;
     }
@@ -83,7 +87,10 @@ fn extent<'a>(points: impl Iterator<Item = &'a [f64]>) -> f64 {
             hi[k] = hi[k].max(p[k]);
         }
     }
-    (0..3).map(|k| hi[k] - lo[k]).filter(|x| x.is_finite()).fold(0.0, f64::max)
+    (0..3)
+        .map(|k| hi[k] - lo[k])
+        .filter(|x| x.is_finite())
+        .fold(0.0, f64::max)
 }
 
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -93,7 +100,11 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 /// The hull of 3D points given relative to `origin`, or `None` if it has no interior.
@@ -108,12 +119,18 @@ pub fn hull3(points: &[[f64; 3]], origin: [f64; 3]) -> Option<Hull3> {
     let pts: Vec<P3> = points
         .iter()
         .map(|p| {
-            P3::new((p[0] - origin[0]) as f32, (p[1] - origin[1]) as f32, (p[2] - origin[2]) as f32)
+            P3::new(
+                (p[0] - origin[0]) as f32,
+                (p[1] - origin[1]) as f32,
+                (p[2] - origin[2]) as f32,
+            )
         })
         .collect();
     let (verts, triangles) = parry3d::transformation::try_convex_hull(&pts).ok()?;
-    let vertices: Vec<[f64; 3]> =
-        verts.iter().map(|v| [v.x as f64, v.y as f64, v.z as f64]).collect();
+    let vertices: Vec<[f64; 3]> = verts
+        .iter()
+        .map(|v| [v.x as f64, v.y as f64, v.z as f64])
+        .collect();
     from_triangles(vertices, triangles, scale)
 }
 
@@ -159,7 +176,14 @@ fn from_triangles(vertices: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>, scale: f64)
             hi[k] = hi[k].max(v[k]);
         }
     }
-    Some(Hull3 { vertices, triangles, planes, edges, volume, bounds: (lo, hi) })
+    Some(Hull3 {
+        vertices,
+        triangles,
+        planes,
+        edges,
+        volume,
+        bounds: (lo, hi),
+    })
 }
 
 impl Hull3 {
@@ -182,7 +206,11 @@ impl Hull3 {
                     continue;
                 }
                 let t = da / (da - db);
-                let p = [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])];
+                let p = [
+                    a[0] + t * (b[0] - a[0]),
+                    a[1] + t * (b[1] - a[1]),
+                    a[2] + t * (b[2] - a[2]),
+                ];
                 if other.contains(p, tol) {
                     out.push(p);
                 }
@@ -207,11 +235,17 @@ pub fn intersection_volume(a: &Hull3, b: &Hull3) -> f64 {
     if pts.len() < 4 {
         return 0.0;
     }
-    let f32_pts: Vec<P3> = pts.iter().map(|p| P3::new(p[0] as f32, p[1] as f32, p[2] as f32)).collect();
+    let f32_pts: Vec<P3> = pts
+        .iter()
+        .map(|p| P3::new(p[0] as f32, p[1] as f32, p[2] as f32))
+        .collect();
     let Ok((verts, triangles)) = parry3d::transformation::try_convex_hull(&f32_pts) else {
         return 0.0;
     };
-    let vertices = verts.iter().map(|v| [v.x as f64, v.y as f64, v.z as f64]).collect();
+    let vertices = verts
+        .iter()
+        .map(|v| [v.x as f64, v.y as f64, v.z as f64])
+        .collect();
     from_triangles(vertices, triangles, scale).map_or(0.0, |h| h.volume)
 }
 
@@ -264,26 +298,53 @@ mod tests {
     fn random_intersections_match_sampling() {
         let mut rng = SmallRng::seed_from_u64(4);
         for _ in 0..6 {
-            let a: Vec<[f64; 3]> = (0..8).map(|_| [rng.random_range(0.0..2.0), rng.random_range(0.0..2.0), rng.random_range(0.0..2.0)]).collect();
-            let b: Vec<[f64; 3]> = (0..8).map(|_| [rng.random_range(0.8..2.8), rng.random_range(0.5..2.5), rng.random_range(0.6..2.6)]).collect();
+            let a: Vec<[f64; 3]> = (0..8)
+                .map(|_| {
+                    [
+                        rng.random_range(0.0..2.0),
+                        rng.random_range(0.0..2.0),
+                        rng.random_range(0.0..2.0),
+                    ]
+                })
+                .collect();
+            let b: Vec<[f64; 3]> = (0..8)
+                .map(|_| {
+                    [
+                        rng.random_range(0.8..2.8),
+                        rng.random_range(0.5..2.5),
+                        rng.random_range(0.6..2.6),
+                    ]
+                })
+                .collect();
             let (ha, hb) = (hull3(&a, [0.0; 3]).unwrap(), hull3(&b, [0.0; 3]).unwrap());
             let exact = intersection_volume(&ha, &hb);
             let samples = 200_000;
             let mut hits = 0;
             for _ in 0..samples {
-                let p = [rng.random_range(0.0..3.0), rng.random_range(0.0..3.0), rng.random_range(0.0..3.0)];
+                let p = [
+                    rng.random_range(0.0..3.0),
+                    rng.random_range(0.0..3.0),
+                    rng.random_range(0.0..3.0),
+                ];
                 if ha.contains(p, 0.0) && hb.contains(p, 0.0) {
                     hits += 1;
                 }
             }
             let estimate = 27.0 * hits as f64 / samples as f64;
-            assert!((exact - estimate).abs() < 0.02 + 0.05 * estimate, "exact {exact} vs sampled {estimate}");
+            assert!(
+                (exact - estimate).abs() < 0.02 + 0.05 * estimate,
+                "exact {exact} vs sampled {estimate}"
+            );
         }
     }
 
     #[test]
     fn squares_overlap_area() {
-        let a = hull2(&[[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0], [1.0, 1.0]], [0.0; 2]).unwrap();
+        let a = hull2(
+            &[[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0], [1.0, 1.0]],
+            [0.0; 2],
+        )
+        .unwrap();
         let b = hull2(&[[1.0, 1.0], [3.0, 1.0], [3.0, 3.0], [1.0, 3.0]], [0.0; 2]).unwrap();
         assert!((a.area - 4.0).abs() < 1e-6);
         assert!((intersection_area(&a, &b) - 1.0).abs() < 1e-6);

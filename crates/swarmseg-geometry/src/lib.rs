@@ -11,6 +11,9 @@
 //! and the final test is [`swarmseg_core::within`] on the `f64` positions, so results equal the
 //! brute force exactly.
 
+// Index loops mirror the paper's sums over robots i and j.
+#![allow(clippy::needless_range_loop)]
+
 pub mod hull;
 pub mod measures;
 pub mod neighbors;

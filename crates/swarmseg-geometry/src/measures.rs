@@ -10,7 +10,11 @@ use swarmseg_core::{NeighborLists, Vector};
 /// A group whose points do not span `D` dimensions adds 0.
 ///
 /// `group[i]` is robot `i`'s group index in `0..groups`.
-pub fn segregation_error<const D: usize>(points: &[Vector<D>], group: &[u32], groups: usize) -> f64 {
+pub fn segregation_error<const D: usize>(
+    points: &[Vector<D>],
+    group: &[u32],
+    groups: usize,
+) -> f64 {
     assert!(D == 2 || D == 3, "swarmseg works in 2 or 3 dimensions");
     let n = points.len().max(1) as f64;
     let mut origin = [0.0; 3];
@@ -56,7 +60,9 @@ pub fn segregation_error<const D: usize>(points: &[Vector<D>], group: &[u32], gr
 
 /// Unordered pairs of robots of different groups closer than `c`, from the `C_i` lists.
 pub fn mixed_pairs(comm: &NeighborLists, group: &[u32]) -> usize {
-    comm.pairs().filter(|&(i, j)| group[i as usize] != group[j as usize]).count()
+    comm.pairs()
+        .filter(|&(i, j)| group[i as usize] != group[j as usize])
+        .count()
 }
 
 #[cfg(test)]
@@ -70,8 +76,14 @@ mod tests {
     #[test]
     fn two_overlapping_squares() {
         let pts = vec![
-            v2(0.0, 0.0), v2(2.0, 0.0), v2(2.0, 2.0), v2(0.0, 2.0),
-            v2(1.0, 1.0), v2(3.0, 1.0), v2(3.0, 3.0), v2(1.0, 3.0),
+            v2(0.0, 0.0),
+            v2(2.0, 0.0),
+            v2(2.0, 2.0),
+            v2(0.0, 2.0),
+            v2(1.0, 1.0),
+            v2(3.0, 1.0),
+            v2(3.0, 3.0),
+            v2(1.0, 3.0),
         ];
         let group = [0, 0, 0, 0, 1, 1, 1, 1];
         // |A ∩ B| = 1, counted for (A, B) and (B, A).
@@ -81,7 +93,14 @@ mod tests {
     #[test]
     fn three_groups_sum_over_ordered_pairs() {
         // Three unit-overlapping squares on a diagonal: A∩B = 1, B∩C = 1, A∩C = 0.
-        let sq = |o: f64| vec![v2(o, o), v2(o + 2.0, o), v2(o + 2.0, o + 2.0), v2(o, o + 2.0)];
+        let sq = |o: f64| {
+            vec![
+                v2(o, o),
+                v2(o + 2.0, o),
+                v2(o + 2.0, o + 2.0),
+                v2(o, o + 2.0),
+            ]
+        };
         let pts: Vec<_> = [0.0, 1.0, 2.0].iter().flat_map(|&o| sq(o)).collect();
         let group: Vec<u32> = (0..12).map(|i| i / 4).collect();
         assert!((segregation_error(&pts, &group, 3) - 4.0).abs() < 1e-5);
@@ -108,16 +127,24 @@ mod tests {
     fn degenerate_group_adds_zero() {
         // Group 1 is collinear, straight through group 0's square: no area, so M = 0.
         let pts = vec![
-            v2(0.0, 0.0), v2(2.0, 0.0), v2(2.0, 2.0), v2(0.0, 2.0),
-            v2(-1.0, 1.0), v2(1.0, 1.0), v2(3.0, 1.0),
+            v2(0.0, 0.0),
+            v2(2.0, 0.0),
+            v2(2.0, 2.0),
+            v2(0.0, 2.0),
+            v2(-1.0, 1.0),
+            v2(1.0, 1.0),
+            v2(3.0, 1.0),
         ];
         let group = [0, 0, 0, 0, 1, 1, 1];
         assert_eq!(segregation_error(&pts, &group, 2), 0.0);
         // A two-robot group in 3D, and a coplanar group: also 0.
         let pts3 = vec![
-            Vector::<3>::new(0.0, 0.0, 0.0), Vector::<3>::new(1.0, 1.0, 1.0),
-            Vector::<3>::new(0.0, 0.0, 0.5), Vector::<3>::new(1.0, 0.0, 0.5),
-            Vector::<3>::new(0.0, 1.0, 0.5), Vector::<3>::new(1.0, 1.0, 0.5),
+            Vector::<3>::new(0.0, 0.0, 0.0),
+            Vector::<3>::new(1.0, 1.0, 1.0),
+            Vector::<3>::new(0.0, 0.0, 0.5),
+            Vector::<3>::new(1.0, 0.0, 0.5),
+            Vector::<3>::new(0.0, 1.0, 0.5),
+            Vector::<3>::new(1.0, 1.0, 0.5),
         ];
         assert_eq!(segregation_error(&pts3, &[0, 0, 1, 1, 1, 1], 2), 0.0);
     }

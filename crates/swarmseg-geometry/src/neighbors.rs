@@ -66,8 +66,18 @@ impl<const D: usize> NeighborSearch<D> {
     pub fn new(mode: BvhMode) -> Self {
         #[allow(clippy::let_unit_value)]
         let _ = Self::CHECK;
-        let tree = if D == 2 { Tree::D2(Default::default()) } else { Tree::D3(Default::default()) };
-        Self { tree, mode, built: false, half: f64::NAN, candidates: Vec::new() }
+        let tree = if D == 2 {
+            Tree::D2(Default::default())
+        } else {
+            Tree::D3(Default::default())
+        };
+        Self {
+            tree,
+            mode,
+            built: false,
+            half: f64::NAN,
+            candidates: Vec::new(),
+        }
     }
 
     /// Candidate pairs: every pair whose leaf boxes of half-extent `r/2` overlap (a superset of
@@ -104,6 +114,11 @@ impl<const D: usize> NeighborSearch<D> {
             .collect();
         pairs.sort_unstable();
         pairs
+    }
+
+    /// The neighbour lists of radius `r`: `{ j ≠ i : ‖q_i − q_j‖ < r }` for every robot.
+    pub fn lists_within(&mut self, points: &[Vector<D>], r: f64) -> NeighborLists {
+        NeighborLists::from_pairs(points.len(), &self.pairs_within(points, r))
     }
 
     /// `C_i` (radius `c`) and `K_i` (radius `c_out ≤ c`) of every robot, in one pass.
@@ -171,7 +186,9 @@ mod tests {
 
     fn cloud<const D: usize>(n: usize, extent: f64, seed: u64) -> Vec<Vector<D>> {
         let mut rng = SmallRng::seed_from_u64(seed);
-        (0..n).map(|_| Vector::<D>::from_fn(|_, _| rng.random_range(-extent..extent))).collect()
+        (0..n)
+            .map(|_| Vector::<D>::from_fn(|_, _| rng.random_range(-extent..extent)))
+            .collect()
     }
 
     /// Points on a lattice of spacing `r`: many pairs sit exactly at distance `r` (ties).
@@ -242,7 +259,10 @@ mod tests {
 
     #[test]
     fn closest_pair_doubles_until_found() {
-        let pts = vec![Vector::<3>::new(0.0, 0.0, 0.0), Vector::<3>::new(7.0, 0.0, 0.0)];
+        let pts = vec![
+            Vector::<3>::new(0.0, 0.0, 0.0),
+            Vector::<3>::new(7.0, 0.0, 0.0),
+        ];
         assert_eq!(closest_pair_distance(&pts, 0.1), Some(7.0));
         assert_eq!(closest_pair_distance(&pts[..1], 0.1), None);
     }

@@ -25,8 +25,14 @@ pub struct ExprError {
 
 impl std::fmt::Debug for ExprCurve {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let parts: Vec<String> = self.components.iter().map(|c| c.expr.unparse().to_string()).collect();
-        f.debug_struct("ExprCurve").field("components", &parts).finish()
+        let parts: Vec<String> = self
+            .components
+            .iter()
+            .map(|c| c.expr.unparse().to_string())
+            .collect();
+        f.debug_struct("ExprCurve")
+            .field("components", &parts)
+            .finish()
     }
 }
 
@@ -36,17 +42,29 @@ impl ExprCurve {
     pub fn compile(components: &[(&'static str, &str)]) -> Result<Self, ExprError> {
         let mut out = Vec::with_capacity(components.len());
         for &(name, text) in components {
-            let err = |message: String| ExprError { component: name, message };
+            let err = |message: String| ExprError {
+                component: name,
+                message,
+            };
             let expr = exmex::parse::<f64>(text)
                 .map_err(|e| err(format!("cannot parse {text:?}: {e}")))?;
             let vars = expr.var_names();
             if let Some(bad) = vars.iter().find(|v| v.as_str() != "d") {
-                return Err(err(format!("unknown variable `{bad}` in {text:?} (the only variable is `d`)")));
+                return Err(err(format!(
+                    "unknown variable `{bad}` in {text:?} (the only variable is `d`)"
+                )));
             }
-            let component = Component { uses_d: !vars.is_empty(), expr };
-            let at0 = component.eval(0.0).map_err(|e| err(format!("cannot evaluate {text:?} at d = 0: {e}")))?;
+            let component = Component {
+                uses_d: !vars.is_empty(),
+                expr,
+            };
+            let at0 = component
+                .eval(0.0)
+                .map_err(|e| err(format!("cannot evaluate {text:?} at d = 0: {e}")))?;
             if !at0.is_finite() {
-                return Err(err(format!("{text:?} is not finite at d = 0 (it gives {at0})")));
+                return Err(err(format!(
+                    "{text:?} is not finite at d = 0 (it gives {at0})"
+                )));
             }
             out.push(component);
         }
@@ -96,7 +114,10 @@ mod tests {
 
     #[test]
     fn bad_expressions_are_rejected() {
-        assert_eq!(ExprCurve::compile(&[("x", "d*")]).unwrap_err().component, "x");
+        assert_eq!(
+            ExprCurve::compile(&[("x", "d*")]).unwrap_err().component,
+            "x"
+        );
         let e = ExprCurve::compile(&[("x", "d"), ("y", "t*2")]).unwrap_err();
         assert_eq!(e.component, "y");
         assert!(e.message.contains("`t`"), "{}", e.message);

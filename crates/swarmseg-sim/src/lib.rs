@@ -7,6 +7,9 @@
 //!   and the [`Observer`] hook reporters plug into (progress bars, Rerun, sweeps).
 //! * [`summary`]: the run summary of SPEC §6.
 
+// Index loops mirror the paper's sums over robots i and j.
+#![allow(clippy::needless_range_loop)]
+
 pub mod backend;
 pub mod expr_curve;
 pub mod observer;

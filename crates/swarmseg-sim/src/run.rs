@@ -83,6 +83,7 @@ pub struct Simulation<const D: usize> {
     state: ControllerState<D>,
     backend: Box<dyn Backend<D>>,
     search: NeighborSearch<D>,
+    substep_search: NeighborSearch<D>,
     pass: ProximityPass,
     desired: Vec<Vector<D>>,
     group: Vec<u32>,
@@ -118,7 +119,12 @@ impl<const D: usize> Simulation<D> {
             max_speed: scene.robot.max_speed,
         };
         let backend: Box<dyn Backend<D>> = match scene.backend {
-            BackendKind::Ideal => Box::new(IdealBackend::new(positions, scene.dt, scene.substeps, actuator)),
+            BackendKind::Ideal => Box::new(IdealBackend::new(
+                positions,
+                scene.dt,
+                scene.substeps,
+                actuator,
+            )),
             BackendKind::Rapier => Box::new(RapierBackend::new(&positions, scene, actuator)),
         };
         let mut sim = Self {
@@ -127,6 +133,7 @@ impl<const D: usize> Simulation<D> {
             model,
             backend,
             search: NeighborSearch::new(BvhMode::Refit),
+            substep_search: NeighborSearch::new(BvhMode::Refit),
             pass: ProximityPass::default(),
             desired: Vec::with_capacity(n),
             group: scene.robot_groups(),
@@ -189,7 +196,19 @@ impl<const D: usize> Simulation<D> {
         update_estimates(&self.model, &mut self.state, &self.pass.comm, self.scene.dt);
         desired_points(&self.model, &self.state, &mut self.desired);
         let (model, desired, avoid) = (&self.model, &self.desired, &self.pass.avoid);
-        let report = self.backend.step(&mut |q, v, u| control(model, desired, q, v, avoid, u));
+        let (substep_search, c_out) = (&mut self.substep_search, model.params.c_out);
+        let mut substep = 0;
+        let report = self.backend.step(&mut |q, v, u| {
+            // Sub-step 0 uses `K_i` of the step's start; later sub-steps refresh it, or a pair
+            // closing in during the step would meet the stiff potential deep inside `c_out`.
+            if substep == 0 {
+                control(model, desired, q, v, avoid, u);
+            } else {
+                let fresh = substep_search.lists_within(q, c_out);
+                control(model, desired, q, v, &fresh, u);
+            }
+            substep += 1;
+        });
         self.step += 1;
         self.check_finite()?;
         self.observe(report);
@@ -199,10 +218,18 @@ impl<const D: usize> Simulation<D> {
     fn check_finite(&self) -> Result<(), SimError> {
         let bad = |xs: &[Vector<D>]| xs.iter().position(|x| !x.iter().all(|c| c.is_finite()));
         if let Some(robot) = bad(self.backend.positions()) {
-            return Err(SimError::NonFinite { step: self.step, robot, what: "position" });
+            return Err(SimError::NonFinite {
+                step: self.step,
+                robot,
+                what: "position",
+            });
         }
         if let Some(robot) = bad(self.backend.velocities()) {
-            return Err(SimError::NonFinite { step: self.step, robot, what: "velocity" });
+            return Err(SimError::NonFinite {
+                step: self.step,
+                robot,
+                what: "velocity",
+            });
         }
         Ok(())
     }
@@ -216,9 +243,10 @@ impl<const D: usize> Simulation<D> {
         let mixed = mixed_pairs(&self.pass.comm, &self.group);
         let segregated = err <= SEGREGATION_TOLERANCE && mixed == 0;
         let b = &self.state.distance;
-        let (lo, hi, sum) = b
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY, 0.0), |(lo, hi, s), &x| (lo.min(x), hi.max(x), s + x));
+        let (lo, hi, sum) = b.iter().fold(
+            (f64::INFINITY, f64::NEG_INFINITY, 0.0),
+            |(lo, hi, s), &x| (lo.min(x), hi.max(x), s + x),
+        );
         let two_r = 2.0 * self.scene.robot.radius;
         let overlapping: Vec<(u32, u32)> = self
             .pass
@@ -226,13 +254,21 @@ impl<const D: usize> Simulation<D> {
             .pairs()
             .filter(|&(i, j)| swarmseg_core::within(&q[i as usize], &q[j as usize], two_r))
             .collect();
-        let started = overlapping.iter().filter(|p| self.overlapping.binary_search(p).is_err()).count();
+        let started = overlapping
+            .iter()
+            .filter(|p| self.overlapping.binary_search(p).is_err())
+            .count();
         self.overlapping = overlapping;
         self.measures = StepMeasures {
             segregation_error: err,
             mixed_pairs: mixed,
             segregated,
-            ranks_correct: self.state.rank.iter().zip(&self.group).all(|(&r, &g)| r == g),
+            ranks_correct: self
+                .state
+                .rank
+                .iter()
+                .zip(&self.group)
+                .all(|(&r, &g)| r == g),
             b_mean: sum / b.len().max(1) as f64,
             b_spread: if b.is_empty() { 0.0 } else { hi - lo },
             collisions_started: started,
@@ -259,7 +295,9 @@ impl<const D: usize> Simulation<D> {
     pub fn summary(&self, wall_s: f64) -> Summary {
         let t = &self.totals;
         // No pair ever came within `c`: fall back to the closest pair now.
-        let min_distance = t.min_distance.or_else(|| closest_pair_distance(self.backend.positions(), self.scene.controller.c));
+        let min_distance = t
+            .min_distance
+            .or_else(|| closest_pair_distance(self.backend.positions(), self.scene.controller.c));
         let m = &self.measures;
         Summary {
             scene: self.scene.name.clone(),
@@ -283,7 +321,8 @@ impl<const D: usize> Simulation<D> {
             wall_s,
             max_contact_force: t.max_contact_force,
             contact_impulse: t.contact_impulse,
-            max_penetration: min_distance.map_or(0.0, |d| (2.0 * self.scene.robot.radius - d).max(0.0)),
+            max_penetration: min_distance
+                .map_or(0.0, |d| (2.0 * self.scene.robot.radius - d).max(0.0)),
         }
     }
 
@@ -305,7 +344,10 @@ impl<const D: usize> Simulation<D> {
 }
 
 /// Runs a scene to the end in its own dimension with `observer` watching.
-pub fn run_scene_with<O: Observer<2> + Observer<3>>(scene: &Scene, observer: &mut O) -> Result<Summary, SimError> {
+pub fn run_scene_with<O: Observer<2> + Observer<3>>(
+    scene: &Scene,
+    observer: &mut O,
+) -> Result<Summary, SimError> {
     match scene.dim {
         2 => Simulation::<2>::new(scene)?.run(observer),
         3 => Simulation::<3>::new(scene)?.run(observer),

@@ -28,7 +28,10 @@ pub struct SceneError {
 impl SceneError {
     /// An error about `key`.
     pub fn at(key: impl Into<String>, message: impl Into<String>) -> Self {
-        Self { key: Some(key.into()), message: message.into() }
+        Self {
+            key: Some(key.into()),
+            message: message.into(),
+        }
     }
 }
 
@@ -190,8 +193,10 @@ impl CurveSpec {
         match self {
             CurveSpec::Named(c) => Box::new(*c),
             CurveSpec::Expr(parts) => {
-                let named: Vec<(&'static str, &str)> =
-                    ["x", "y", "z"].into_iter().zip(parts.iter().map(String::as_str)).collect();
+                let named: Vec<(&'static str, &str)> = ["x", "y", "z"]
+                    .into_iter()
+                    .zip(parts.iter().map(String::as_str))
+                    .collect();
                 Box::new(ExprCurve::compile(&named).expect("validated expression"))
             }
         }
@@ -323,8 +328,10 @@ impl Scene {
 
     /// Parses and validates a scene from TOML text.
     pub fn from_toml_str(text: &str) -> Result<Self, SceneError> {
-        let raw: RawScene = toml::from_str(text)
-            .map_err(|e| SceneError { key: None, message: format!("invalid scene TOML: {e}") })?;
+        let raw: RawScene = toml::from_str(text).map_err(|e| SceneError {
+            key: None,
+            message: format!("invalid scene TOML: {e}"),
+        })?;
         resolve(raw)
     }
 
@@ -344,7 +351,10 @@ impl Scene {
 
     /// Each robot's hierarchy key `h_i`.
     pub fn hierarchy_keys(&self) -> Vec<i64> {
-        self.groups.iter().flat_map(|g| std::iter::repeat_n(g.key, g.size)).collect()
+        self.groups
+            .iter()
+            .flat_map(|g| std::iter::repeat_n(g.key, g.size))
+            .collect()
     }
 
     /// The seed of one purpose, derived from [`Scene::seed`].
@@ -362,9 +372,19 @@ impl Scene {
     pub fn initial_positions(&self) -> Result<Vec<Vec<f64>>, SceneError> {
         match &self.init {
             InitSpec::Explicit { positions } => Ok(positions.clone()),
-            InitSpec::Uniform { center, half_extent, min_separation } => {
+            InitSpec::Uniform {
+                center,
+                half_extent,
+                min_separation,
+            } => {
                 let mut rng = SmallRng::seed_from_u64(self.seed_for(SeedPurpose::Init));
-                place_uniform(self.robot_count(), center, half_extent, *min_separation, &mut rng)
+                place_uniform(
+                    self.robot_count(),
+                    center,
+                    half_extent,
+                    *min_separation,
+                    &mut rng,
+                )
             }
         }
     }
@@ -372,7 +392,10 @@ impl Scene {
     /// The complete scene as TOML, every default written out; parses back to the same scene.
     pub fn to_toml(&self) -> String {
         let curve = match &self.curve {
-            CurveSpec::Named(c) => RawCurve { kind: Some(c.name().into()), ..Default::default() },
+            CurveSpec::Named(c) => RawCurve {
+                kind: Some(c.name().into()),
+                ..Default::default()
+            },
             CurveSpec::Expr(p) => RawCurve {
                 kind: Some("expr".into()),
                 x: p.first().cloned(),
@@ -387,7 +410,11 @@ impl Scene {
             TopologyKind::Complete => ("complete", None),
         };
         let init = match &self.init {
-            InitSpec::Uniform { center, half_extent, min_separation } => RawInit {
+            InitSpec::Uniform {
+                center,
+                half_extent,
+                min_separation,
+            } => RawInit {
                 kind: Some("uniform".into()),
                 center: Some(center.clone()),
                 half_extent: Some(half_extent.clone()),
@@ -426,7 +453,10 @@ impl Scene {
                 k_b: Some(c.k_b),
                 u_max: c.u_max,
             }),
-            topology: Some(RawTopology { kind: Some(kind.into()), extra_edges: extra }),
+            topology: Some(RawTopology {
+                kind: Some(kind.into()),
+                extra_edges: extra,
+            }),
             init: Some(init),
             robot: Some(RawRobot {
                 radius: Some(self.robot.radius),
@@ -458,7 +488,10 @@ fn finite(key: &str, v: f64) -> Result<f64, SceneError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(SceneError::at(key, format!("must be a finite number, got {v}")))
+        Err(SceneError::at(
+            key,
+            format!("must be a finite number, got {v}"),
+        ))
     }
 }
 
@@ -467,7 +500,10 @@ fn positive(key: &str, v: f64) -> Result<f64, SceneError> {
     if v > 0.0 {
         Ok(v)
     } else {
-        Err(SceneError::at(key, format!("must be greater than 0, got {v}")))
+        Err(SceneError::at(
+            key,
+            format!("must be greater than 0, got {v}"),
+        ))
     }
 }
 
@@ -482,7 +518,10 @@ fn non_negative(key: &str, v: f64) -> Result<f64, SceneError> {
 
 fn vector(key: &str, v: &[f64], dim: usize) -> Result<Vec<f64>, SceneError> {
     if v.len() != dim {
-        return Err(SceneError::at(key, format!("must have {dim} components (dim = {dim}), got {}", v.len())));
+        return Err(SceneError::at(
+            key,
+            format!("must have {dim} components (dim = {dim}), got {}", v.len()),
+        ));
     }
     for (k, x) in v.iter().enumerate() {
         finite(&format!("{key}[{k}]"), *x)?;
@@ -514,17 +553,20 @@ fn resolve(raw: RawScene) -> Result<Scene, SceneError> {
     let backend = match raw.backend.as_deref() {
         None => BackendKind::Ideal,
         Some(b) => BackendKind::from_name(b).ok_or_else(|| {
-            SceneError::at("backend", format!("unknown backend {b:?} (expected \"ideal\" or \"rapier\")"))
+            SceneError::at(
+                "backend",
+                format!("unknown backend {b:?} (expected \"ideal\" or \"rapier\")"),
+            )
         })?,
     };
 
     let curve = resolve_curve(raw.curve.ok_or_else(|| missing("curve"))?, dim)?;
     let groups = resolve_groups(raw.groups.ok_or_else(|| missing("groups"))?)?;
     let controller = resolve_controller(raw.controller.unwrap_or_default())?;
-    let topology = resolve_topology(raw.topology.unwrap_or_default())?;
     let robot = resolve_robot(raw.robot.unwrap_or_default(), &controller)?;
     let physics = resolve_physics(raw.physics.unwrap_or_default())?;
     let n: usize = groups.iter().map(|g| g.size).sum();
+    let topology = resolve_topology(raw.topology.unwrap_or_default(), n)?;
     let init = resolve_init(raw.init.unwrap_or_default(), dim, n, &controller)?;
 
     // Lay the groups out in hierarchy order (a stable sort by key), permuting explicit
@@ -541,7 +583,11 @@ fn resolve(raw: RawScene) -> Result<Scene, SceneError> {
             }
             let sorted = order
                 .iter()
-                .flat_map(|&k| positions[starts[k]..starts[k] + groups[k].size].iter().cloned())
+                .flat_map(|&k| {
+                    positions[starts[k]..starts[k] + groups[k].size]
+                        .iter()
+                        .cloned()
+                })
                 .collect();
             InitSpec::Explicit { positions: sorted }
         }
@@ -567,7 +613,9 @@ fn resolve(raw: RawScene) -> Result<Scene, SceneError> {
         warnings: Vec::new(),
     };
 
-    let topo = scene.build_topology().map_err(|e| SceneError::at("topology.extra_edges", e.to_string()))?;
+    let topo = scene
+        .build_topology()
+        .map_err(|e| SceneError::at("topology.extra_edges", e.to_string()))?;
     let degree = topo.max_degree();
     let stiffness = scene.dt * scene.controller.k_b * degree as f64;
     if stiffness >= 1.0 {
@@ -591,16 +639,28 @@ fn resolve_curve(raw: RawCurve, dim: usize) -> Result<CurveSpec, SceneError> {
     if kind != "expr" {
         let named = NamedCurve::from_name(&kind).ok_or_else(|| {
             let names: Vec<_> = NamedCurve::ALL.iter().map(|c| c.name()).collect();
-            SceneError::at("curve.kind", format!("unknown curve {kind:?} (expected one of {}, or \"expr\")", names.join(", ")))
+            SceneError::at(
+                "curve.kind",
+                format!(
+                    "unknown curve {kind:?} (expected one of {}, or \"expr\")",
+                    names.join(", ")
+                ),
+            )
         })?;
         if named.dim() != dim {
             return Err(SceneError::at(
                 "curve.kind",
-                format!("curve {kind:?} is {}D but the scene has dim = {dim}", named.dim()),
+                format!(
+                    "curve {kind:?} is {}D but the scene has dim = {dim}",
+                    named.dim()
+                ),
             ));
         }
         if let Some((c, _)) = comps.iter().find(|(_, v)| v.is_some()) {
-            return Err(SceneError::at(format!("curve.{c}"), format!("only for kind = \"expr\" (kind is {kind:?})")));
+            return Err(SceneError::at(
+                format!("curve.{c}"),
+                format!("only for kind = \"expr\" (kind is {kind:?})"),
+            ));
         }
         return Ok(CurveSpec::Named(named));
     }
@@ -610,23 +670,35 @@ fn resolve_curve(raw: RawCurve, dim: usize) -> Result<CurveSpec, SceneError> {
             (true, Some(text)) => parts.push((*c, text.as_str())),
             (true, None) => return Err(missing(&format!("curve.{c}"))),
             (false, Some(_)) => {
-                return Err(SceneError::at(format!("curve.{c}"), format!("not allowed when dim = {dim}")))
+                return Err(SceneError::at(
+                    format!("curve.{c}"),
+                    format!("not allowed when dim = {dim}"),
+                ))
             }
             (false, None) => {}
         }
     }
-    ExprCurve::compile(&parts).map_err(|e| SceneError::at(format!("curve.{}", e.component), e.message))?;
-    Ok(CurveSpec::Expr(parts.iter().map(|(_, t)| t.to_string()).collect()))
+    ExprCurve::compile(&parts)
+        .map_err(|e| SceneError::at(format!("curve.{}", e.component), e.message))?;
+    Ok(CurveSpec::Expr(
+        parts.iter().map(|(_, t)| t.to_string()).collect(),
+    ))
 }
 
 fn resolve_groups(raw: RawGroups) -> Result<Vec<Group>, SceneError> {
     let sizes = raw.sizes.ok_or_else(|| missing("groups.sizes"))?;
     if sizes.is_empty() {
-        return Err(SceneError::at("groups.sizes", "must list at least one group"));
+        return Err(SceneError::at(
+            "groups.sizes",
+            "must list at least one group",
+        ));
     }
     for (k, &s) in sizes.iter().enumerate() {
         if s <= 0 {
-            return Err(SceneError::at(format!("groups.sizes[{k}]"), format!("a group needs at least one robot, got {s}")));
+            return Err(SceneError::at(
+                format!("groups.sizes[{k}]"),
+                format!("a group needs at least one robot, got {s}"),
+            ));
         }
     }
     let names = match raw.names {
@@ -664,7 +736,11 @@ fn resolve_groups(raw: RawGroups) -> Result<Vec<Group>, SceneError> {
         .iter()
         .zip(names)
         .zip(order)
-        .map(|((&size, name), key)| Group { name, size: size as usize, key })
+        .map(|((&size, name), key)| Group {
+            name,
+            size: size as usize,
+            key,
+        })
         .collect())
 }
 
@@ -679,7 +755,10 @@ fn resolve_controller(raw: RawController) -> Result<ControllerParams, SceneError
         delta_w: non_negative("controller.delta_w", raw.delta_w.unwrap_or(d.delta_w))?,
         q_col: positive("controller.q_col", raw.q_col.unwrap_or(d.q_col))?,
         k_b: non_negative("controller.k_b", raw.k_b.unwrap_or(d.k_b))?,
-        u_max: raw.u_max.map(|u| positive("controller.u_max", u)).transpose()?,
+        u_max: raw
+            .u_max
+            .map(|u| positive("controller.u_max", u))
+            .transpose()?,
     };
     if p.c_in >= p.c_out {
         return Err(SceneError::at(
@@ -696,19 +775,30 @@ fn resolve_controller(raw: RawController) -> Result<ControllerParams, SceneError
     Ok(p)
 }
 
-fn resolve_topology(raw: RawTopology) -> Result<TopologyKind, SceneError> {
+fn resolve_topology(raw: RawTopology, n: usize) -> Result<TopologyKind, SceneError> {
     let kind = raw.kind.as_deref().unwrap_or("random-tree");
     let extra = match raw.extra_edges {
         Some(e) if e < 0 => {
-            return Err(SceneError::at("topology.extra_edges", format!("must be 0 or more, got {e}")))
+            return Err(SceneError::at(
+                "topology.extra_edges",
+                format!("must be 0 or more, got {e}"),
+            ))
         }
         e => e,
     };
     let only_tree = || {
-        SceneError::at("topology.extra_edges", format!("only for kind = \"random-tree\" (kind is {kind:?})"))
+        SceneError::at(
+            "topology.extra_edges",
+            format!("only for kind = \"random-tree\" (kind is {kind:?})"),
+        )
     };
     match kind {
-        "random-tree" => Ok(TopologyKind::RandomTree { extra_edges: extra.unwrap_or(1) as usize }),
+        "random-tree" => {
+            // The default is the authors' one extra edge, when the swarm has a non-edge left.
+            let non_edges = (n * n.saturating_sub(1) / 2).saturating_sub(n.saturating_sub(1));
+            let extra_edges = extra.map_or(1.min(non_edges), |e| e as usize);
+            Ok(TopologyKind::RandomTree { extra_edges })
+        }
         "ring" | "path" | "complete" if extra.is_some() => Err(only_tree()),
         "ring" => Ok(TopologyKind::Ring),
         "path" => Ok(TopologyKind::Path),
@@ -731,32 +821,61 @@ fn resolve_robot(raw: RawRobot, c: &ControllerParams) -> Result<RobotSpec, Scene
     Ok(RobotSpec {
         radius,
         mass: positive("robot.mass", raw.mass.unwrap_or(1.0))?,
-        max_force: raw.max_force.map(|f| positive("robot.max_force", f)).transpose()?,
-        max_speed: raw.max_speed.map(|s| positive("robot.max_speed", s)).transpose()?,
+        max_force: raw
+            .max_force
+            .map(|f| positive("robot.max_force", f))
+            .transpose()?,
+        max_speed: raw
+            .max_speed
+            .map(|s| positive("robot.max_speed", s))
+            .transpose()?,
     })
 }
 
 fn resolve_physics(raw: RawPhysics) -> Result<PhysicsSpec, SceneError> {
     let restitution = non_negative("physics.restitution", raw.restitution.unwrap_or(0.0))?;
     if restitution > 1.0 {
-        return Err(SceneError::at("physics.restitution", format!("must be at most 1, got {restitution}")));
+        return Err(SceneError::at(
+            "physics.restitution",
+            format!("must be at most 1, got {restitution}"),
+        ));
     }
-    Ok(PhysicsSpec { restitution, friction: non_negative("physics.friction", raw.friction.unwrap_or(0.5))? })
+    Ok(PhysicsSpec {
+        restitution,
+        friction: non_negative("physics.friction", raw.friction.unwrap_or(0.5))?,
+    })
 }
 
-fn resolve_init(raw: RawInit, dim: usize, n: usize, c: &ControllerParams) -> Result<InitSpec, SceneError> {
+fn resolve_init(
+    raw: RawInit,
+    dim: usize,
+    n: usize,
+    c: &ControllerParams,
+) -> Result<InitSpec, SceneError> {
     let kind = raw.kind.as_deref().unwrap_or("uniform");
     match kind {
         "uniform" => {
             if raw.positions.is_some() {
-                return Err(SceneError::at("init.positions", "only for kind = \"explicit\""));
+                return Err(SceneError::at(
+                    "init.positions",
+                    "only for kind = \"explicit\"",
+                ));
             }
-            let center = vector("init.center", raw.center.as_deref().unwrap_or(&vec![0.0; dim]), dim)?;
-            let half_extent = vector("init.half_extent", raw.half_extent.as_deref().unwrap_or(&vec![2.0; dim]), dim)?;
+            let center = vector(
+                "init.center",
+                raw.center.as_deref().unwrap_or(&vec![0.0; dim]),
+                dim,
+            )?;
+            let half_extent = vector(
+                "init.half_extent",
+                raw.half_extent.as_deref().unwrap_or(&vec![2.0; dim]),
+                dim,
+            )?;
             for (k, h) in half_extent.iter().enumerate() {
                 positive(&format!("init.half_extent[{k}]"), *h)?;
             }
-            let min_separation = non_negative("init.min_separation", raw.min_separation.unwrap_or(c.c_out))?;
+            let min_separation =
+                non_negative("init.min_separation", raw.min_separation.unwrap_or(c.c_out))?;
             // Cheap volume bound before any sampling: each robot claims a ball of diameter
             // `min_separation`; a random packing fills well under half the box.
             let box_volume: f64 = half_extent.iter().map(|h| 2.0 * h).product();
@@ -774,12 +893,23 @@ fn resolve_init(raw: RawInit, dim: usize, n: usize, c: &ControllerParams) -> Res
                     ),
                 ));
             }
-            Ok(InitSpec::Uniform { center, half_extent, min_separation })
+            Ok(InitSpec::Uniform {
+                center,
+                half_extent,
+                min_separation,
+            })
         }
         "explicit" => {
-            for key in [("center", raw.center.is_some()), ("half_extent", raw.half_extent.is_some()), ("min_separation", raw.min_separation.is_some())] {
+            for key in [
+                ("center", raw.center.is_some()),
+                ("half_extent", raw.half_extent.is_some()),
+                ("min_separation", raw.min_separation.is_some()),
+            ] {
                 if key.1 {
-                    return Err(SceneError::at(format!("init.{}", key.0), "only for kind = \"uniform\""));
+                    return Err(SceneError::at(
+                        format!("init.{}", key.0),
+                        "only for kind = \"uniform\"",
+                    ));
                 }
             }
             let positions = raw.positions.ok_or_else(|| missing("init.positions"))?;
@@ -837,7 +967,9 @@ fn place_uniform(
                 ),
             ));
         }
-        let p: Vec<f64> = (0..dim).map(|d| center[d] + half[d] * (2.0 * rng.random::<f64>() - 1.0)).collect();
+        let p: Vec<f64> = (0..dim)
+            .map(|d| center[d] + half[d] * (2.0 * rng.random::<f64>() - 1.0))
+            .collect();
         let k = key(&p);
         let mut ok = true;
         if min_sep > 0.0 {

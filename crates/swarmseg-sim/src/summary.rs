@@ -58,7 +58,9 @@ impl Summary {
             Some(s) => format!("segregated from step {s}"),
             None => "never stayed segregated".to_string(),
         };
-        let min_d = self.min_distance.map_or("n/a".to_string(), |d| format!("{d:.4}"));
+        let min_d = self
+            .min_distance
+            .map_or("n/a".to_string(), |d| format!("{d:.4}"));
         let mut s = format!(
             "{scene} [{backend}, {dim}D, {robots} robots in {groups} groups, {steps} steps of {dt} s]\n\
              segregated: {seg} ({sts})\n\

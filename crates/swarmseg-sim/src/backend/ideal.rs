@@ -20,7 +20,14 @@ impl<const D: usize> IdealBackend<D> {
     /// Robots at rest at `positions`.
     pub fn new(positions: Vec<Vector<D>>, dt: f64, substeps: u32, actuator: Actuator) -> Self {
         let n = positions.len();
-        Self { q: positions, v: vec![Vector::<D>::zeros(); n], u: vec![Vector::<D>::zeros(); n], dt, substeps, actuator }
+        Self {
+            q: positions,
+            v: vec![Vector::<D>::zeros(); n],
+            u: vec![Vector::<D>::zeros(); n],
+            dt,
+            substeps,
+            actuator,
+        }
     }
 }
 
@@ -46,7 +53,10 @@ impl<const D: usize> Backend<D> for IdealBackend<D> {
                 self.q[i] += self.v[i] * h;
             }
         }
-        StepReport { max_applied, ..Default::default() }
+        StepReport {
+            max_applied,
+            ..Default::default()
+        }
     }
 
     fn name(&self) -> &'static str {
@@ -60,7 +70,11 @@ mod tests {
 
     #[test]
     fn constant_acceleration_semi_implicit_euler() {
-        let act = Actuator { mass: 2.0, max_force: None, max_speed: None };
+        let act = Actuator {
+            mass: 2.0,
+            max_force: None,
+            max_speed: None,
+        };
         let mut b = IdealBackend::<2>::new(vec![Vector::<2>::zeros()], 0.1, 2, act);
         let r = b.step(&mut |_, _, u| u[0] = Vector::<2>::new(1.0, 0.0));
         // h = 0.05: v = 0.05, q = 0.0025; v = 0.1, q = 0.0025 + 0.005.
@@ -71,7 +85,11 @@ mod tests {
 
     #[test]
     fn force_and_speed_limits() {
-        let act = Actuator { mass: 1.0, max_force: Some(0.5), max_speed: Some(0.02) };
+        let act = Actuator {
+            mass: 1.0,
+            max_force: Some(0.5),
+            max_speed: Some(0.02),
+        };
         let mut b = IdealBackend::<3>::new(vec![Vector::<3>::zeros()], 0.01, 1, act);
         for _ in 0..100 {
             let r = b.step(&mut |_, _, u| u[0] = Vector::<3>::new(30.0, 40.0, 0.0));

@@ -8,7 +8,8 @@ use swarmseg_core::Vector;
 
 /// The control callback a backend calls: given positions and velocities, write the
 /// accelerations `u_i` the controller asks for.
-pub type ControlFn<'a, const D: usize> = dyn FnMut(&[Vector<D>], &[Vector<D>], &mut [Vector<D>]) + 'a;
+pub type ControlFn<'a, const D: usize> =
+    dyn FnMut(&[Vector<D>], &[Vector<D>], &mut [Vector<D>]) + 'a;
 
 /// What a backend saw during one control step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

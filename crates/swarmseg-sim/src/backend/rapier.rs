@@ -44,8 +44,8 @@ pub(crate) struct Contacts {
 }
 
 enum AnyWorld {
-    D2(world2::World),
-    D3(world3::World),
+    D2(Box<world2::World>),
+    D3(Box<world3::World>),
 }
 
 /// Robots as rapier rigid bodies.
@@ -71,8 +71,8 @@ impl<const D: usize> RapierBackend<D> {
         };
         let slices = positions.iter().map(|p| p.as_slice());
         let world = match D {
-            2 => AnyWorld::D2(world2::World::new(slices, &params)),
-            3 => AnyWorld::D3(world3::World::new(slices, &params)),
+            2 => AnyWorld::D2(Box::new(world2::World::new(slices, &params))),
+            3 => AnyWorld::D3(Box::new(world3::World::new(slices, &params))),
             _ => unreachable!("swarmseg works in 2 or 3 dimensions"),
         };
         let n = positions.len();
@@ -90,7 +90,11 @@ impl<const D: usize> RapierBackend<D> {
     }
 
     fn read_back(&mut self) {
-        let slots = self.q.iter_mut().zip(self.v.iter_mut()).map(|(q, v)| (q.as_mut_slice(), v.as_mut_slice()));
+        let slots = self
+            .q
+            .iter_mut()
+            .zip(self.v.iter_mut())
+            .map(|(q, v)| (q.as_mut_slice(), v.as_mut_slice()));
         match &self.world {
             AnyWorld::D2(w) => w.read(slots),
             AnyWorld::D3(w) => w.read(slots),
@@ -117,7 +121,10 @@ impl<const D: usize> Backend<D> for RapierBackend<D> {
             AnyWorld::D2(w) => w.set_forces(forces),
             AnyWorld::D3(w) => w.set_forces(forces),
         };
-        let mut report = StepReport { max_applied, ..Default::default() };
+        let mut report = StepReport {
+            max_applied,
+            ..Default::default()
+        };
         for _ in 0..self.substeps {
             let c = match &mut self.world {
                 AnyWorld::D2(w) => w.step(),

@@ -33,9 +33,11 @@ pub(crate) struct World {
 
 impl World {
     pub(crate) fn new<'a>(positions: impl Iterator<Item = &'a [f64]>, params: &WorldParams) -> Self {
-        let mut world = PhysicsWorld::default();
-        world.gravity = RVec::ZERO;
-        world.integration_parameters = IntegrationParameters { dt: params.h as f32, ..Default::default() };
+        let mut world = PhysicsWorld {
+            gravity: RVec::ZERO,
+            integration_parameters: IntegrationParameters { dt: params.h as f32, ..Default::default() },
+            ..Default::default()
+        };
         let mut bodies = Vec::new();
         for (i, p) in positions.enumerate() {
             let body = RigidBodyBuilder::dynamic()

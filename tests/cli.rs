@@ -1,0 +1,98 @@
+//! The `swarmseg` command end to end (in-process): run on the default scene, `--json` fields,
+//! overrides, `check` round-trips, `--help` everywhere.
+
+mod common;
+
+use swarmseg::swarmseg_sim::Scene;
+
+const SPEC_FIELDS: [&str; 19] = [
+    "scene",
+    "backend",
+    "dim",
+    "robots",
+    "groups",
+    "steps",
+    "dt",
+    "segregated",
+    "steps_to_segregation",
+    "segregation_error",
+    "mixed_pairs",
+    "ranks_correct",
+    "b_mean",
+    "b_spread",
+    "min_distance",
+    "collisions",
+    "contacts",
+    "max_applied",
+    "wall_s",
+];
+
+#[test]
+fn run_default_scene_human_summary() {
+    let (code, out, err) = common::cli(&["run", "--steps", "300"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("curve-a [ideal, 2D, 13 robots in 3 groups, 300 steps"),
+        "{out}"
+    );
+}
+
+#[test]
+fn robotarium_json_is_segregated_without_collisions() {
+    let path = common::root().join("scenes/robotarium.toml");
+    let (code, out, err) = common::cli(&["run", path.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("one JSON object");
+    for f in SPEC_FIELDS {
+        assert!(v.get(f).is_some(), "missing field {f}");
+    }
+    assert_eq!(v["segregated"], true);
+    assert_eq!(v["collisions"], 0);
+    assert_eq!(v["robots"], 11);
+    assert_eq!(v["groups"], 6);
+}
+
+#[test]
+fn same_seed_same_numbers_other_seed_other_numbers() {
+    let run = |seed: &str| {
+        let (code, out, _) = common::cli(&["run", "--steps", "2000", "--seed", seed, "--json"]);
+        assert_eq!(code, 0);
+        let mut v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        v.as_object_mut().unwrap().remove("wall_s");
+        v
+    };
+    assert_eq!(run("3"), run("3"));
+    assert_ne!(run("3"), run("4"));
+}
+
+#[test]
+fn check_prints_a_resolved_scene_that_parses_back() {
+    let path = common::root().join("scenes/helicoid-3d.toml");
+    let (code, out, err) = common::cli(&["check", path.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.starts_with("# OK: 3D scene \"helicoid-3d\": 41 robots in 7 groups"),
+        "{out}"
+    );
+    let again = Scene::from_toml_str(&out).expect("resolved scene parses");
+    assert_eq!(again, common::shipped("helicoid-3d"));
+}
+
+#[test]
+fn help_on_every_command() {
+    for args in [
+        vec!["--help"],
+        vec!["run", "--help"],
+        vec!["check", "--help"],
+    ] {
+        let (code, out, _) = common::cli(&args);
+        assert_eq!(code, 0);
+        assert!(out.contains("Usage"), "{args:?}: {out}");
+    }
+    let (code, _, err) = common::cli(&["run", "--steps", "many"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--steps"), "{err}");
+    let (code, _, err) = common::cli(&["run", "--steps", "0"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("steps"), "{err}");
+}
