@@ -13,6 +13,7 @@ use std::ffi::OsString;
 use std::io::Write;
 use std::path::PathBuf;
 use swarmseg_sim::observer::Observers;
+use swarmseg_rerun::{RerunObserver, RerunOptions, RerunTarget};
 use swarmseg_sim::{BackendKind, Observer, Scene, SceneError, SimError, Simulation, Summary};
 
 /// The default scene `swarmseg run` uses without a SCENE argument (`scenes/curve-a.toml`).
@@ -54,6 +55,39 @@ struct RunArgs {
     /// Print the run summary as one JSON object (SPEC §6) instead of text.
     #[arg(long)]
     json: bool,
+    /// Log the run to Rerun: `save FILE.rrd`, `spawn` (start a viewer) or `connect [URL]`.
+    #[arg(long, num_args = 1..=2, value_names = ["MODE", "ARG"])]
+    rerun: Option<Vec<String>>,
+    /// With --rerun: log every K-th step (default: about 2,000 frames per run).
+    #[arg(long, value_name = "K", requires = "rerun")]
+    log_every: Option<u64>,
+    /// With --rerun: also log communication and collision-avoidance links.
+    #[arg(long, requires = "rerun")]
+    rerun_links: bool,
+}
+
+/// Parses the words after `--rerun`.
+fn rerun_target(words: &[String]) -> Result<RerunTarget, Failure> {
+    let bad = |m: String| Failure { code: 2, error: anyhow::anyhow!("--rerun: {m}") };
+    match words {
+        [mode, file] if mode == "save" => {
+            let path = PathBuf::from(file);
+            if !swarmseg_rerun::is_rrd(&path) {
+                return Err(bad(format!("the file should end in .rrd, got {file:?}")));
+            }
+            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                if !dir.is_dir() {
+                    return Err(bad(format!("directory {} does not exist", dir.display())));
+                }
+            }
+            Ok(RerunTarget::Save(path))
+        }
+        [mode] if mode == "save" => Err(bad("`save` needs a file name, e.g. --rerun save run.rrd".into())),
+        [mode] if mode == "spawn" => Ok(RerunTarget::Spawn),
+        [mode] if mode == "connect" => Ok(RerunTarget::Connect(None)),
+        [mode, url] if mode == "connect" => Ok(RerunTarget::Connect(Some(url.clone()))),
+        _ => Err(bad(format!("expected `save FILE.rrd`, `spawn` or `connect [URL]`, got {:?}", words.join(" ")))),
+    }
 }
 
 fn parse_backend(s: &str) -> Result<BackendKind, String> {
@@ -158,10 +192,34 @@ fn print_warnings(scene: &Scene, err: &mut dyn Write) {
 
 fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Failure> {
     let scene = load_scene(args.scene.as_ref(), args.steps, args.seed, args.backend)?;
+    let target = args.rerun.as_deref().map(rerun_target).transpose()?;
+    if args.log_every == Some(0) {
+        return Err(Failure { code: 2, error: anyhow::anyhow!("--log-every must be at least 1") });
+    }
     print_warnings(&scene, err);
-    let summary = match scene.dim {
-        2 => run_dim::<2>(&scene)?,
-        _ => run_dim::<3>(&scene)?,
+    let mut rerun = match &target {
+        Some(t) => {
+            let mut options = RerunOptions::default_for(scene.steps);
+            options.log_every = args.log_every.unwrap_or(options.log_every);
+            options.links = args.rerun_links;
+            Some(RerunObserver::open(t, &scene.name, options).map_err(anyhow::Error::new)?)
+        }
+        None => None,
+    };
+    let result = match scene.dim {
+        2 => run_dim::<2>(&scene, rerun.as_mut()),
+        _ => run_dim::<3>(&scene, rerun.as_mut()),
+    };
+    let summary = match result {
+        Ok(s) => s,
+        Err(e) => {
+            // Nothing half-written: a failed run leaves no recording behind.
+            drop(rerun);
+            if let Some(RerunTarget::Save(path)) = &target {
+                let _ = std::fs::remove_file(path);
+            }
+            return Err(e);
+        }
     };
     if args.json {
         let text = serde_json::to_string_pretty(&summary).context("serialising the summary")?;
@@ -179,12 +237,14 @@ fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Fa
     Ok(())
 }
 
-fn run_dim<const D: usize>(scene: &Scene) -> Result<Summary, Failure> {
+fn run_dim<const D: usize>(scene: &Scene, rerun: Option<&mut RerunObserver>) -> Result<Summary, Failure> {
     let mut sim = Simulation::<D>::new(scene)?;
     let mut progress = progress::ProgressObserver::new(scene.steps);
     let mut list: Vec<&mut dyn Observer<D>> = vec![&mut progress];
-    let mut observers = Observers(std::mem::take(&mut list));
-    Ok(sim.run(&mut observers)?)
+    if let Some(r) = rerun {
+        list.push(r);
+    }
+    Ok(sim.run(&mut Observers(list))?)
 }
 
 fn check(path: &std::path::Path, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Failure> {

@@ -187,6 +187,11 @@ fn from_triangles(vertices: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>, scale: f64)
 }
 
 impl Hull3 {
+    /// The hull's unique edges, as index pairs into [`Hull3::vertices`].
+    pub fn edges(&self) -> &[(u32, u32)] {
+        &self.edges
+    }
+
     fn contains(&self, p: [f64; 3], tol: f64) -> bool {
         self.planes.iter().all(|(n, off)| dot(*n, p) <= off + tol)
     }
