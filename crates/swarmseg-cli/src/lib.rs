@@ -12,8 +12,8 @@ use clap::{Args, Parser, Subcommand};
 use std::ffi::OsString;
 use std::io::Write;
 use std::path::PathBuf;
-use swarmseg_sim::observer::Observers;
 use swarmseg_rerun::{RerunObserver, RerunOptions, RerunTarget};
+use swarmseg_sim::observer::Observers;
 use swarmseg_sim::{BackendKind, Observer, Scene, SceneError, SimError, Simulation, Summary};
 
 /// The default scene `swarmseg run` uses without a SCENE argument (`scenes/curve-a.toml`).
@@ -68,7 +68,10 @@ struct RunArgs {
 
 /// Parses the words after `--rerun`.
 fn rerun_target(words: &[String]) -> Result<RerunTarget, Failure> {
-    let bad = |m: String| Failure { code: 2, error: anyhow::anyhow!("--rerun: {m}") };
+    let bad = |m: String| Failure {
+        code: 2,
+        error: anyhow::anyhow!("--rerun: {m}"),
+    };
     match words {
         [mode, file] if mode == "save" => {
             let path = PathBuf::from(file);
@@ -82,11 +85,16 @@ fn rerun_target(words: &[String]) -> Result<RerunTarget, Failure> {
             }
             Ok(RerunTarget::Save(path))
         }
-        [mode] if mode == "save" => Err(bad("`save` needs a file name, e.g. --rerun save run.rrd".into())),
+        [mode] if mode == "save" => Err(bad(
+            "`save` needs a file name, e.g. --rerun save run.rrd".into()
+        )),
         [mode] if mode == "spawn" => Ok(RerunTarget::Spawn),
         [mode] if mode == "connect" => Ok(RerunTarget::Connect(None)),
         [mode, url] if mode == "connect" => Ok(RerunTarget::Connect(Some(url.clone()))),
-        _ => Err(bad(format!("expected `save FILE.rrd`, `spawn` or `connect [URL]`, got {:?}", words.join(" ")))),
+        _ => Err(bad(format!(
+            "expected `save FILE.rrd`, `spawn` or `connect [URL]`, got {:?}",
+            words.join(" ")
+        ))),
     }
 }
 
@@ -194,7 +202,10 @@ fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Fa
     let scene = load_scene(args.scene.as_ref(), args.steps, args.seed, args.backend)?;
     let target = args.rerun.as_deref().map(rerun_target).transpose()?;
     if args.log_every == Some(0) {
-        return Err(Failure { code: 2, error: anyhow::anyhow!("--log-every must be at least 1") });
+        return Err(Failure {
+            code: 2,
+            error: anyhow::anyhow!("--log-every must be at least 1"),
+        });
     }
     print_warnings(&scene, err);
     let mut rerun = match &target {
@@ -237,7 +248,10 @@ fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Fa
     Ok(())
 }
 
-fn run_dim<const D: usize>(scene: &Scene, rerun: Option<&mut RerunObserver>) -> Result<Summary, Failure> {
+fn run_dim<const D: usize>(
+    scene: &Scene,
+    rerun: Option<&mut RerunObserver>,
+) -> Result<Summary, Failure> {
     let mut sim = Simulation::<D>::new(scene)?;
     let mut progress = progress::ProgressObserver::new(scene.steps);
     let mut list: Vec<&mut dyn Observer<D>> = vec![&mut progress];

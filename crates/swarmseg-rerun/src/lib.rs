@@ -25,7 +25,6 @@ use swarmseg_core::Vector;
 use swarmseg_geometry::hull::{hull2, hull3};
 use swarmseg_sim::{Frame, Observer, ObserverError, Summary};
 
-
 /// Where a recording goes.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum RerunTarget {
@@ -50,7 +49,10 @@ impl RerunOptions {
     /// The default cadence: about 2,000 logged frames per run, so a 20,000-step run scrubs
     /// smoothly in the viewer.
     pub fn default_for(steps: u64) -> Self {
-        Self { log_every: steps.div_ceil(2000).max(1), links: false }
+        Self {
+            log_every: steps.div_ceil(2000).max(1),
+            links: false,
+        }
     }
 }
 
@@ -78,8 +80,16 @@ pub struct RerunObserver {
 /// The colour of group `k`: a fixed palette, then golden-angle hues.
 pub fn group_color(k: usize) -> Rgba32 {
     const PALETTE: [(u8, u8, u8); 10] = [
-        (230, 25, 75), (60, 180, 75), (0, 130, 200), (255, 190, 0), (145, 30, 180),
-        (70, 240, 240), (245, 130, 48), (240, 50, 230), (128, 128, 0), (0, 128, 128),
+        (230, 25, 75),
+        (60, 180, 75),
+        (0, 130, 200),
+        (255, 190, 0),
+        (145, 30, 180),
+        (70, 240, 240),
+        (245, 130, 48),
+        (240, 50, 230),
+        (128, 128, 0),
+        (0, 128, 128),
     ];
     if let Some(&(r, g, b)) = PALETTE.get(k) {
         return Rgba32::from_rgb(r, g, b);
@@ -99,7 +109,11 @@ pub fn group_color(k: usize) -> Rgba32 {
 
 impl RerunObserver {
     /// Opens a recording for `scene_name` at `target`.
-    pub fn open(target: &RerunTarget, scene_name: &str, options: RerunOptions) -> Result<Self, RerunError> {
+    pub fn open(
+        target: &RerunTarget,
+        scene_name: &str,
+        options: RerunOptions,
+    ) -> Result<Self, RerunError> {
         let builder = RecordingStreamBuilder::new("swarmseg").recording_name(scene_name);
         let sink = |what: String| move |source| RerunError::Sink { what, source };
         let rec = match target {
@@ -107,7 +121,8 @@ impl RerunObserver {
                 .save(path)
                 .map_err(sink(format!("cannot write {}", path.display())))?,
             RerunTarget::Spawn => builder.spawn().map_err(sink(
-                "cannot start the Rerun viewer (install it with `pip install rerun-sdk==0.36.3`)".into(),
+                "cannot start the Rerun viewer (install it with `pip install rerun-sdk==0.36.3`)"
+                    .into(),
             ))?,
             RerunTarget::Connect(url) => match url {
                 Some(u) => builder.connect_grpc_opts(u.clone()),
@@ -119,21 +134,33 @@ impl RerunObserver {
     }
 
     /// Logs into an in-memory recording (for tests and embedding).
-    pub fn memory(options: RerunOptions) -> Result<(Self, rerun::sink::MemorySinkStorage), RerunError> {
-        let (rec, storage) = RecordingStreamBuilder::new("swarmseg")
-            .memory()
-            .map_err(|source| RerunError::Sink { what: "cannot create a memory recording".into(), source })?;
+    pub fn memory(
+        options: RerunOptions,
+    ) -> Result<(Self, rerun::sink::MemorySinkStorage), RerunError> {
+        let (rec, storage) =
+            RecordingStreamBuilder::new("swarmseg")
+                .memory()
+                .map_err(|source| RerunError::Sink {
+                    what: "cannot create a memory recording".into(),
+                    source,
+                })?;
         Ok((Self::new(rec, options), storage))
     }
 
     /// Wraps an existing recording stream.
     pub fn new(rec: RecordingStream, options: RerunOptions) -> Self {
-        Self { rec, options, last_step: 0 }
+        Self {
+            rec,
+            options,
+            last_step: 0,
+        }
     }
 
     /// Writes the recording out (blocks until the sink has everything).
     pub fn flush(&self) -> Result<(), ObserverError> {
-        self.rec.flush_blocking().map_err(|e| Box::new(e) as ObserverError)
+        self.rec
+            .flush_blocking()
+            .map_err(|e| Box::new(e) as ObserverError)
     }
 
     fn log_frame<const D: usize>(&self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
@@ -151,12 +178,21 @@ impl RerunObserver {
             segments(rec, "swarm/links/avoid", f.positions, f.pass.avoid.pairs())?;
         }
         let m = &f.measures;
-        rec.log("metrics/segregation_error", &Scalars::single(m.segregation_error))?;
-        rec.log("metrics/mixed_pairs", &Scalars::single(m.mixed_pairs as f64))?;
+        rec.log(
+            "metrics/segregation_error",
+            &Scalars::single(m.segregation_error),
+        )?;
+        rec.log(
+            "metrics/mixed_pairs",
+            &Scalars::single(m.mixed_pairs as f64),
+        )?;
         rec.log("metrics/b_mean", &Scalars::single(m.b_mean))?;
         rec.log("metrics/b_spread", &Scalars::single(m.b_spread))?;
         if f.scene.backend == swarmseg_sim::BackendKind::Rapier {
-            rec.log("metrics/contacts", &Scalars::single(f.report.contacts_active as f64))?;
+            rec.log(
+                "metrics/contacts",
+                &Scalars::single(f.report.contacts_active as f64),
+            )?;
         }
         let groups = f.scene.groups.len();
         let mut sums = vec![(0u64, 0u64); groups];
@@ -173,17 +209,31 @@ impl RerunObserver {
 
     fn log_curve<const D: usize>(&self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
         let s = f.state;
-        let d_max = (0..s.len()).map(|i| s.distance_travelled(i)).fold(0.0, f64::max);
+        let d_max = (0..s.len())
+            .map(|i| s.distance_travelled(i))
+            .fold(0.0, f64::max);
         let end = (d_max * 1.25).max(0.1);
         let n = 400;
-        let pts: Vec<Vector<D>> = (0..=n).map(|k| f.model.curve.point(end * k as f64 / n as f64)).collect();
-        strips(&self.rec, "swarm/curve", vec![pts], Rgba32::from_rgb(200, 200, 200))
+        let pts: Vec<Vector<D>> = (0..=n)
+            .map(|k| f.model.curve.point(end * k as f64 / n as f64))
+            .collect();
+        strips(
+            &self.rec,
+            "swarm/curve",
+            vec![pts],
+            Rgba32::from_rgb(200, 200, 200),
+        )
     }
 
     fn log_hulls<const D: usize>(&self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
         for (k, g) in f.scene.groups.iter().enumerate() {
-            let members: Vec<&Vector<D>> =
-                f.positions.iter().zip(f.group).filter(|(_, &gi)| gi as usize == k).map(|(p, _)| p).collect();
+            let members: Vec<&Vector<D>> = f
+                .positions
+                .iter()
+                .zip(f.group)
+                .filter(|(_, &gi)| gi as usize == k)
+                .map(|(p, _)| p)
+                .collect();
             let path = format!("swarm/hulls/{}", g.name);
             let lines: Vec<Vec<Vector<D>>> = if D == 2 {
                 let pts: Vec<[f64; 2]> = members.iter().map(|p| [p[0], p[1]]).collect();
@@ -192,7 +242,11 @@ impl RerunObserver {
                         let mut ring: Vec<Vector<D>> = h
                             .vertices
                             .iter()
-                            .map(|v| Vector::<D>::from_fn(|i, _| if i == 0 { v.x as f64 } else { v.y as f64 }))
+                            .map(|v| {
+                                Vector::<D>::from_fn(
+                                    |i, _| if i == 0 { v.x as f64 } else { v.y as f64 },
+                                )
+                            })
                             .collect();
                         ring.push(ring[0]);
                         vec![ring]
@@ -206,7 +260,10 @@ impl RerunObserver {
                         .edges()
                         .iter()
                         .map(|&(a, b)| {
-                            [a, b].iter().map(|&i| Vector::<D>::from_fn(|k, _| h.vertices[i as usize][k])).collect()
+                            [a, b]
+                                .iter()
+                                .map(|&i| Vector::<D>::from_fn(|k, _| h.vertices[i as usize][k]))
+                                .collect()
                         })
                         .collect(),
                     None => Vec::new(),
@@ -228,10 +285,16 @@ fn points<const D: usize>(
     let ids = class_ids.iter().copied();
     if D == 2 {
         let p = pts.iter().map(|p| (p[0] as f32, p[1] as f32));
-        rec.log(path, &Points2D::new(p).with_radii([radius]).with_class_ids(ids))?;
+        rec.log(
+            path,
+            &Points2D::new(p).with_radii([radius]).with_class_ids(ids),
+        )?;
     } else {
         let p = pts.iter().map(|p| (p[0] as f32, p[1] as f32, p[2] as f32));
-        rec.log(path, &Points3D::new(p).with_radii([radius]).with_class_ids(ids))?;
+        rec.log(
+            path,
+            &Points3D::new(p).with_radii([radius]).with_class_ids(ids),
+        )?;
     }
     Ok(())
 }
@@ -243,12 +306,18 @@ fn strips<const D: usize>(
     color: Rgba32,
 ) -> Result<(), ObserverError> {
     if D == 2 {
-        let l = lines.iter().map(|s| s.iter().map(|p| [p[0] as f32, p[1] as f32]).collect::<Vec<_>>());
+        let l = lines.iter().map(|s| {
+            s.iter()
+                .map(|p| [p[0] as f32, p[1] as f32])
+                .collect::<Vec<_>>()
+        });
         rec.log(path, &LineStrips2D::new(l).with_colors([color]))?;
     } else {
-        let l = lines
-            .iter()
-            .map(|s| s.iter().map(|p| [p[0] as f32, p[1] as f32, p[2] as f32]).collect::<Vec<_>>());
+        let l = lines.iter().map(|s| {
+            s.iter()
+                .map(|p| [p[0] as f32, p[1] as f32, p[2] as f32])
+                .collect::<Vec<_>>()
+        });
         rec.log(path, &LineStrips3D::new(l).with_colors([color]))?;
     }
     Ok(())
@@ -260,7 +329,9 @@ fn segments<const D: usize>(
     pts: &[Vector<D>],
     pairs: impl Iterator<Item = (u32, u32)>,
 ) -> Result<(), ObserverError> {
-    let lines: Vec<Vec<Vector<D>>> = pairs.map(|(i, j)| vec![pts[i as usize], pts[j as usize]]).collect();
+    let lines: Vec<Vec<Vector<D>>> = pairs
+        .map(|(i, j)| vec![pts[i as usize], pts[j as usize]])
+        .collect();
     strips(rec, path, lines, Rgba32::from_rgb(120, 120, 120))
 }
 
@@ -273,7 +344,8 @@ impl<const D: usize> Observer<D> for RerunObserver {
             .enumerate()
             .map(|(k, g)| (k as u16, g.name.as_str(), group_color(k)))
             .collect();
-        self.rec.log_static("swarm", &AnnotationContext::new(classes))?;
+        self.rec
+            .log_static("swarm", &AnnotationContext::new(classes))?;
         self.last_step = f.scene.steps;
         self.log_frame(f)
     }

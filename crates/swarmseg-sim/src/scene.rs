@@ -144,6 +144,7 @@ struct RawRobot {
 struct RawPhysics {
     restitution: Option<f64>,
     friction: Option<f64>,
+    solver_iterations: Option<u32>,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -261,6 +262,10 @@ pub struct PhysicsSpec {
     pub restitution: f64,
     /// Coefficient of friction.
     pub friction: f64,
+    /// rapier's solver iterations per rapier step (rapier's default 4). rapier integrates each
+    /// step in this many sub-steps; 1 makes its integration plain semi-implicit Euler, the same
+    /// as the ideal backend's.
+    pub solver_iterations: u32,
 }
 
 /// A validated scene with every default filled in: the immutable model of a run.
@@ -467,6 +472,7 @@ impl Scene {
             physics: Some(RawPhysics {
                 restitution: Some(self.physics.restitution),
                 friction: Some(self.physics.friction),
+                solver_iterations: Some(self.physics.solver_iterations),
             }),
         };
         toml::to_string(&raw).expect("a resolved scene serialises")
@@ -840,9 +846,17 @@ fn resolve_physics(raw: RawPhysics) -> Result<PhysicsSpec, SceneError> {
             format!("must be at most 1, got {restitution}"),
         ));
     }
+    let solver_iterations = raw.solver_iterations.unwrap_or(4);
+    if solver_iterations == 0 {
+        return Err(SceneError::at(
+            "physics.solver_iterations",
+            "must be at least 1",
+        ));
+    }
     Ok(PhysicsSpec {
         restitution,
         friction: non_negative("physics.friction", raw.friction.unwrap_or(0.5))?,
+        solver_iterations,
     })
 }
 

@@ -32,6 +32,7 @@ pub(crate) struct WorldParams {
     mass: f64,
     restitution: f64,
     friction: f64,
+    solver_iterations: u32,
 }
 
 /// What one rapier step saw.
@@ -68,6 +69,7 @@ impl<const D: usize> RapierBackend<D> {
             mass: scene.robot.mass,
             restitution: scene.physics.restitution,
             friction: scene.physics.friction,
+            solver_iterations: scene.physics.solver_iterations,
         };
         let slices = positions.iter().map(|p| p.as_slice());
         let world = match D {

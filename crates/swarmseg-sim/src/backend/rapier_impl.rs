@@ -29,13 +29,18 @@ pub(crate) struct World {
     touching: HashSet<(u32, u32)>,
     scratch: HashSet<(u32, u32)>,
     h: f64,
+    touch_tolerance: f64,
 }
 
 impl World {
     pub(crate) fn new<'a>(positions: impl Iterator<Item = &'a [f64]>, params: &WorldParams) -> Self {
         let mut world = PhysicsWorld {
             gravity: RVec::ZERO,
-            integration_parameters: IntegrationParameters { dt: params.h as f32, ..Default::default() },
+            integration_parameters: IntegrationParameters {
+                dt: params.h as f32,
+                num_solver_iterations: params.solver_iterations as usize,
+                ..Default::default()
+            },
             ..Default::default()
         };
         let mut bodies = Vec::new();
@@ -54,7 +59,14 @@ impl World {
             let (handle, _) = world.insert(body, collider);
             bodies.push(handle);
         }
-        Self { world, bodies, touching: HashSet::new(), scratch: HashSet::new(), h: params.h }
+        Self {
+            world,
+            bodies,
+            touching: HashSet::new(),
+            scratch: HashSet::new(),
+            h: params.h,
+            touch_tolerance: 1e-3 * params.radius,
+        }
     }
 
     /// Replaces (does not add to) each body's persistent user force; returns the largest
@@ -88,8 +100,11 @@ impl World {
         let mut c = Contacts::default();
         self.scratch.clear();
         for pair in self.world.narrow_phase.contact_pairs() {
-            let touching = pair.manifolds().iter().any(|m| m.points.iter().any(|p| p.dist <= 0.0));
+            // Touching: the solver pushed the pair apart this step, or a contact point is at
+            // (or within a hair of) zero distance. rapier rests bodies a few µm apart.
             let impulse = pair.total_impulse_magnitude() as f64;
+            let touching = impulse > 0.0
+                || pair.manifolds().iter().any(|m| m.points.iter().any(|p| (p.dist as f64) <= self.touch_tolerance));
             c.impulse += impulse;
             c.max_force = c.max_force.max(impulse / self.h);
             if touching {

@@ -1,0 +1,159 @@
+//! The rapier backend: rigid bodies with real contacts, force actuation and saturation.
+
+mod common;
+
+use swarmseg::swarmseg_sim::observer::{Frame, Observer, ObserverError};
+use swarmseg::swarmseg_sim::{run_scene, BackendKind, Scene, Simulation};
+
+fn on_rapier(name: &str) -> Scene {
+    let mut scene = common::shipped(name);
+    scene.backend = BackendKind::Rapier;
+    scene
+}
+
+#[test]
+fn robotarium_on_rapier_segregates_without_contact() {
+    let s = run_scene(&on_rapier("robotarium")).unwrap();
+    assert_eq!(s.backend, "rapier");
+    assert!(s.segregated && s.ranks_correct, "{s:?}");
+    assert_eq!(s.contacts, 0, "{s:?}");
+    assert_eq!(s.collisions, 0, "{s:?}");
+}
+
+#[test]
+fn helicoid_on_rapier_segregates_without_contact() {
+    let s = run_scene(&on_rapier("helicoid-3d")).unwrap();
+    assert_eq!(s.dim, 3);
+    assert!(s.segregated && s.ranks_correct, "{s:?}");
+    assert_eq!(s.contacts, 0, "{s:?}");
+}
+
+/// Checks at every step that no applied force exceeds the limit, and records the deepest
+/// overlap of two bodies actually seen.
+struct SaturationWatch {
+    max_force: f64,
+    radius: f64,
+    steps_at_limit: u64,
+    deepest: f64,
+}
+
+impl<const D: usize> Observer<D> for SaturationWatch {
+    fn step(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
+        let applied = f.report.max_applied;
+        assert!(
+            applied <= self.max_force * (1.0 + 1e-6),
+            "step {}: applied {applied} N > {} N",
+            f.step,
+            self.max_force
+        );
+        if applied >= self.max_force * (1.0 - 1e-6) {
+            self.steps_at_limit += 1;
+        }
+        for (i, j) in f.pass.avoid.pairs() {
+            let d = (f.positions[i as usize] - f.positions[j as usize]).norm();
+            self.deepest = self.deepest.max(2.0 * self.radius - d);
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn saturation_holds_every_step_and_the_summary_says_if_it_segregated() {
+    let mut scene = on_rapier("robotarium");
+    scene.robot.max_force = Some(0.05); // the controller asks for up to ~180 N here
+    scene.steps = 3000;
+    let mut watch = SaturationWatch {
+        max_force: 0.05,
+        radius: scene.robot.radius,
+        steps_at_limit: 0,
+        deepest: 0.0,
+    };
+    let s = Simulation::<2>::new(&scene)
+        .unwrap()
+        .run(&mut watch)
+        .unwrap();
+    assert!(s.max_applied <= 0.05 * (1.0 + 1e-6), "{s:?}");
+    assert!(
+        watch.steps_at_limit > 100,
+        "the limit was actually reached: {}",
+        watch.steps_at_limit
+    );
+    // Either outcome is legitimate; the summary must tell which, consistently.
+    assert_eq!(
+        s.segregated,
+        s.segregation_error <= 1e-9 && s.mixed_pairs == 0
+    );
+    assert_eq!(s.steps_to_segregation.is_some(), s.segregated);
+}
+
+#[test]
+fn weak_avoidance_and_tight_saturation_make_real_contacts() {
+    let scene = common::shipped("saturated-contact");
+    assert_eq!(scene.backend, BackendKind::Rapier);
+    let limit = scene.robot.max_force.unwrap();
+    let mut watch = SaturationWatch {
+        max_force: limit,
+        radius: scene.robot.radius,
+        steps_at_limit: 0,
+        deepest: 0.0,
+    };
+    let s = Simulation::<2>::new(&scene)
+        .unwrap()
+        .run(&mut watch)
+        .unwrap();
+    assert!(s.contacts > 0, "bodies should touch: {s:?}");
+    assert!(
+        s.max_contact_force > 0.0 && s.contact_impulse > 0.0,
+        "{s:?}"
+    );
+    // Rigid bodies do not interpenetrate beyond the reported bound, and the bound is small.
+    assert!(
+        watch.deepest <= s.max_penetration + 1e-12,
+        "seen {} > reported {}",
+        watch.deepest,
+        s.max_penetration
+    );
+    assert!(s.max_penetration < 0.1 * scene.robot.radius, "{s:?}");
+    // The same scene on point masses overlaps: that is what rigid bodies add.
+    let mut ideal = scene.clone();
+    ideal.backend = BackendKind::Ideal;
+    let si = run_scene(&ideal).unwrap();
+    assert!(
+        si.collisions > 0 && si.max_penetration > s.max_penetration,
+        "{si:?}"
+    );
+}
+
+/// Tolerance of the rapier-vs-ideal comparison over 500 contact-free steps (`curve-a`, one
+/// sub-step, rapier with one solver iteration so that both integrate with one semi-implicit
+/// Euler step of the same force). What is left is rounding: rapier works in `f32` (≈1.2e-7
+/// relative, 2.4e-7 m at 2 m) and the ideal backend in `f64`, and the damped dynamics carry it
+/// along. Measured: 2.7e-6 m. 1e-4 m leaves a factor ≈40 for other platforms and is 1/500 of
+/// the 5 cm avoidance band. (With rapier's default 4 solver iterations rapier integrates each
+/// step in 4 sub-steps, an O(h²·u) difference per step that the random offsets amplify:
+/// 0.17 m after 500 steps. That is a different integrator, not a disagreement.)
+const AGREEMENT_TOLERANCE: f64 = 1e-4;
+
+#[test]
+fn rapier_and_ideal_agree_without_contact() {
+    let mut ideal = common::shipped("curve-a");
+    ideal.steps = 500;
+    let mut rapier = ideal.clone();
+    rapier.backend = BackendKind::Rapier;
+    // One solver iteration: rapier's step is then one semi-implicit Euler step, like ideal's.
+    rapier.physics.solver_iterations = 1;
+    let mut a = Simulation::<2>::new(&ideal).unwrap();
+    let mut b = Simulation::<2>::new(&rapier).unwrap();
+    let mut worst = 0.0f64;
+    for _ in 0..500 {
+        a.step().unwrap();
+        b.step().unwrap();
+        for (p, q) in a.positions().iter().zip(b.positions()) {
+            worst = worst.max((p - q).norm());
+        }
+        assert_eq!(b.frame().report.contacts_started, 0);
+    }
+    assert!(worst < AGREEMENT_TOLERANCE, "largest deviation {worst} m");
+    assert!(worst > 0.0, "the backends are different code paths");
+    eprintln!("rapier vs ideal, 500 steps: largest deviation {worst:.3e} m");
+}
