@@ -9,9 +9,11 @@
 //!   topologies. Pure, generic over the dimension.
 //! * [`swarmseg_geometry`] — neighbour search on parry's BVH, segregation measures.
 //! * [`swarmseg_sim`] — scenes, the `ideal` and `rapier` backends, the run loop and observers.
+//! * [`swarmseg_rerun`] — the Rerun observer (watch runs in the viewer).
 //! * [`swarmseg_cli`] — the `swarmseg` command.
 
 pub use swarmseg_cli;
 pub use swarmseg_core;
 pub use swarmseg_geometry;
+pub use swarmseg_rerun;
 pub use swarmseg_sim;

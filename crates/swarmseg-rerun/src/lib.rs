@@ -75,6 +75,8 @@ pub struct RerunObserver {
     rec: RecordingStream,
     options: RerunOptions,
     last_step: u64,
+    /// The end of the curve's logged range of `d` (re-logged when the range in use grows).
+    curve_end: f64,
 }
 
 /// The colour of group `k`: a fixed palette, then golden-angle hues.
@@ -153,6 +155,7 @@ impl RerunObserver {
             rec,
             options,
             last_step: 0,
+            curve_end: 0.0,
         }
     }
 
@@ -163,15 +166,15 @@ impl RerunObserver {
             .map_err(|e| Box::new(e) as ObserverError)
     }
 
-    fn log_frame<const D: usize>(&self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
+    fn log_frame<const D: usize>(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
+        self.rec.set_time_sequence("step", f.step as i64);
+        self.rec.set_duration_secs("sim_time", f.time);
+        self.log_curve(f)?;
         let rec = &self.rec;
-        rec.set_time_sequence("step", f.step as i64);
-        rec.set_duration_secs("sim_time", f.time);
         let class_ids: Vec<u16> = f.group.iter().map(|&g| g as u16).collect();
         let radius = f.scene.robot.radius as f32;
         points(rec, "swarm/robots", f.positions, radius, &class_ids)?;
         points(rec, "swarm/desired", f.desired, 0.3 * radius, &class_ids)?;
-        self.log_curve(f)?;
         self.log_hulls(f)?;
         if self.options.links {
             segments(rec, "swarm/links/comm", f.positions, f.pass.comm.pairs())?;
@@ -207,13 +210,20 @@ impl RerunObserver {
         Ok(())
     }
 
-    fn log_curve<const D: usize>(&self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
+    fn log_curve<const D: usize>(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
         let s = f.state;
         let d_max = (0..s.len())
             .map(|i| s.distance_travelled(i))
             .fold(0.0, f64::max);
+        // Show the curve a quarter beyond the farthest desired point; log it again only when
+        // that range has grown past what was logged, so long runs do not carry one curve per
+        // frame.
+        if self.curve_end > 0.0 && d_max * 1.1 <= self.curve_end {
+            return Ok(());
+        }
         let end = (d_max * 1.25).max(0.1);
-        let n = 400;
+        self.curve_end = end;
+        let n = 300;
         let pts: Vec<Vector<D>> = (0..=n)
             .map(|k| f.model.curve.point(end * k as f64 / n as f64))
             .collect();
