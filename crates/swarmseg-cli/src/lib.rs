@@ -5,7 +5,9 @@
 //! and prints it resolved. Bad input exits with code 2 and a message naming the key; a run that
 //! fails (divergence, an output that cannot be written) exits with 1.
 
+mod plot;
 mod progress;
+mod sweep_cmd;
 
 use anyhow::Context;
 use clap::{Args, Parser, Subcommand};
@@ -37,6 +39,10 @@ enum Command {
         /// The scene file (TOML, see the README for the format).
         scene: PathBuf,
     },
+    /// Run a Monte-Carlo sweep (runs in parallel) and write CSVs, a plot and a summary table.
+    Sweep(sweep_cmd::SweepArgs),
+    /// Merge the output folders of the shards of one sweep into what one unsharded run writes.
+    SweepMerge(sweep_cmd::MergeArgs),
 }
 
 #[derive(Args, Debug)]
@@ -64,6 +70,9 @@ struct RunArgs {
     /// With --rerun: also log communication and collision-avoidance links.
     #[arg(long, requires = "rerun")]
     rerun_links: bool,
+    /// Draw the final configuration and the error over time into FILE.png.
+    #[arg(long, value_name = "FILE.png")]
+    plot: Option<PathBuf>,
 }
 
 /// Parses the words after `--rerun`.
@@ -104,7 +113,7 @@ fn parse_backend(s: &str) -> Result<BackendKind, String> {
 }
 
 /// An error with the exit code it should produce.
-struct Failure {
+pub(crate) struct Failure {
     code: i32,
     error: anyhow::Error,
 }
@@ -158,6 +167,8 @@ where
     let result = match cli.command {
         Command::Run(args) => run(args, out, err),
         Command::Check { scene } => check(&scene, out, err),
+        Command::Sweep(args) => sweep_cmd::sweep(args, out, err),
+        Command::SweepMerge(args) => sweep_cmd::merge(args, out),
     };
     match result {
         Ok(()) => 0,
@@ -207,7 +218,19 @@ fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Fa
             error: anyhow::anyhow!("--log-every must be at least 1"),
         });
     }
+    if let Some(p) = &args.plot {
+        if p.extension().is_none_or(|e| e != "png") {
+            return Err(Failure {
+                code: 2,
+                error: anyhow::anyhow!("--plot: the file should end in .png, got {}", p.display()),
+            });
+        }
+    }
     print_warnings(&scene, err);
+    let mut figure = args
+        .plot
+        .as_ref()
+        .map(|_| sweep_cmd::FigureRecorder::new(&scene));
     let mut rerun = match &target {
         Some(t) => {
             let mut options = RerunOptions::default_for(scene.steps);
@@ -218,8 +241,8 @@ fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Fa
         None => None,
     };
     let result = match scene.dim {
-        2 => run_dim::<2>(&scene, rerun.as_mut()),
-        _ => run_dim::<3>(&scene, rerun.as_mut()),
+        2 => run_dim::<2>(&scene, rerun.as_mut(), figure.as_mut()),
+        _ => run_dim::<3>(&scene, rerun.as_mut(), figure.as_mut()),
     };
     let summary = match result {
         Ok(s) => s,
@@ -232,6 +255,10 @@ fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Fa
             return Err(e);
         }
     };
+    if let (Some(path), Some(fig)) = (&args.plot, &figure) {
+        fig.draw(path, &scene, &summary)
+            .map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))?;
+    }
     if args.json {
         let text = serde_json::to_string_pretty(&summary).context("serialising the summary")?;
         writeln!(out, "{text}").context("writing the summary")?;
@@ -251,12 +278,16 @@ fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Fa
 fn run_dim<const D: usize>(
     scene: &Scene,
     rerun: Option<&mut RerunObserver>,
+    figure: Option<&mut sweep_cmd::FigureRecorder>,
 ) -> Result<Summary, Failure> {
     let mut sim = Simulation::<D>::new(scene)?;
     let mut progress = progress::ProgressObserver::new(scene.steps);
     let mut list: Vec<&mut dyn Observer<D>> = vec![&mut progress];
     if let Some(r) = rerun {
         list.push(r);
+    }
+    if let Some(f) = figure {
+        list.push(f);
     }
     Ok(sim.run(&mut Observers(list))?)
 }

@@ -16,6 +16,7 @@ pub mod observer;
 pub mod run;
 pub mod scene;
 pub mod summary;
+pub mod sweep;
 
 pub use backend::{Backend, StepReport};
 pub use observer::{Frame, Observer, ObserverError, StepMeasures};

@@ -1,0 +1,225 @@
+//! PNG figures with plotters: the Fig. 2-style sweep plot and the final configuration of a run.
+
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::Once;
+use swarmseg_sim::sweep::CellSeries;
+
+static FONT: Once = Once::new();
+
+/// Registers the bundled DejaVu Sans as `sans-serif` (no system fonts needed).
+fn fonts() {
+    FONT.call_once(|| {
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            include_bytes!("../assets/DejaVuSans.ttf"),
+        );
+    });
+}
+
+/// The colour of group or curve `k` (same palette as the Rerun observer).
+pub fn color(k: usize) -> RGBColor {
+    let c = swarmseg_rerun::group_color(k).to_array();
+    RGBColor(c[0], c[1], c[2])
+}
+
+type PlotResult = Result<(), Box<dyn std::error::Error>>;
+
+/// Mean segregation error against iterations (log scale), one line per cell, shaded ±1 std —
+/// the layout of the paper's Fig. 2.
+pub fn sweep_figure(path: &Path, series: &[CellSeries], title: &str) -> PlotResult {
+    fonts();
+    let root = BitMapBackend::new(path, (1000, 640)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let max_step = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .max()
+        .unwrap_or(10)
+        .max(10);
+    let max_err = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.2 + p.3))
+        .fold(0.0f64, f64::max)
+        .max(1e-6);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 24))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d((1u64..max_step).log_scale(), 0.0..max_err * 1.05)?;
+    chart
+        .configure_mesh()
+        .x_desc("iterations (log scale)")
+        .y_desc("mean segregation error")
+        .label_style(("sans-serif", 15))
+        .draw()?;
+    for (k, s) in series.iter().enumerate() {
+        let c = color(k);
+        let pts: Vec<_> = s.points.iter().filter(|p| p.0 >= 1).collect();
+        let band: Vec<(u64, f64)> = pts
+            .iter()
+            .map(|p| (p.0, p.2 + p.3))
+            .chain(pts.iter().rev().map(|p| (p.0, (p.2 - p.3).max(0.0))))
+            .collect();
+        chart.draw_series(std::iter::once(Polygon::new(band, c.mix(0.18).filled())))?;
+        chart
+            .draw_series(LineSeries::new(
+                pts.iter().map(|p| (p.0, p.2)),
+                c.stroke_width(2),
+            ))?
+            .label(format!(
+                "{} ({} runs)",
+                s.cell,
+                pts.first().map_or(0, |p| p.1)
+            ))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
+
+/// What a run figure shows.
+pub struct RunFigure<'a> {
+    /// Title.
+    pub title: String,
+    /// Final positions (x, y) and group of each robot.
+    pub robots: Vec<(f64, f64, usize)>,
+    /// Robot radius.
+    pub radius: f64,
+    /// The curve, as (x, y) samples.
+    pub curve: Vec<(f64, f64)>,
+    /// Each group's hull ring (x, y), closed.
+    pub hulls: Vec<(usize, Vec<(f64, f64)>)>,
+    /// Group names.
+    pub names: &'a [String],
+    /// (step, segregation error, mixed pairs) over the run.
+    pub series: Vec<(u64, f64, usize)>,
+}
+
+/// Final configuration (left) and error over time (right).
+pub fn run_figure(path: &Path, f: &RunFigure<'_>) -> PlotResult {
+    fonts();
+    let root = BitMapBackend::new(path, (1400, 640)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (left, right) = root.split_horizontally(700);
+    let xs = f
+        .robots
+        .iter()
+        .map(|r| r.0)
+        .chain(f.curve.iter().map(|p| p.0));
+    let ys = f
+        .robots
+        .iter()
+        .map(|r| r.1)
+        .chain(f.curve.iter().map(|p| p.1));
+    let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    });
+    let (y0, y1) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+        (a.min(y), b.max(y))
+    });
+    let span = ((x1 - x0).max(y1 - y0) * 0.55).max(0.5);
+    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+    let mut chart = ChartBuilder::on(&left)
+        .caption(&f.title, ("sans-serif", 20))
+        .margin(15)
+        .x_label_area_size(35)
+        .y_label_area_size(50)
+        .build_cartesian_2d(cx - span..cx + span, cy - span..cy + span)?;
+    chart
+        .configure_mesh()
+        .x_desc("x (m)")
+        .y_desc("y (m)")
+        .label_style(("sans-serif", 13))
+        .draw()?;
+    chart.draw_series(LineSeries::new(
+        f.curve.iter().copied(),
+        RGBColor(170, 170, 170).stroke_width(2),
+    ))?;
+    for (g, ring) in &f.hulls {
+        chart.draw_series(LineSeries::new(
+            ring.iter().copied(),
+            color(*g).stroke_width(1),
+        ))?;
+    }
+    let px_per_m = 560.0 / (2.0 * span);
+    let r_px = ((f.radius * px_per_m) as i32).max(3);
+    for (g, name) in f.names.iter().enumerate() {
+        chart
+            .draw_series(
+                f.robots
+                    .iter()
+                    .filter(|r| r.2 == g)
+                    .map(|r| Circle::new((r.0, r.1), r_px, color(g).filled())),
+            )?
+            .label(name.clone())
+            .legend(move |(x, y)| Circle::new((x + 8, y), 5, color(g).filled()));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()?;
+
+    let max_step = f.series.last().map_or(10, |s| s.0).max(10);
+    let max_err = f
+        .series
+        .iter()
+        .map(|s| s.1)
+        .fold(0.0f64, f64::max)
+        .max(1e-6);
+    let max_mixed = f.series.iter().map(|s| s.2).max().unwrap_or(1).max(1) as f64;
+    let mut chart = ChartBuilder::on(&right)
+        .caption("segregation error and mixed pairs", ("sans-serif", 20))
+        .margin(15)
+        .x_label_area_size(35)
+        .y_label_area_size(60)
+        .right_y_label_area_size(50)
+        .build_cartesian_2d((1u64..max_step).log_scale(), 0.0..max_err * 1.05)?
+        .set_secondary_coord((1u64..max_step).log_scale(), 0.0..max_mixed * 1.05);
+    chart
+        .configure_mesh()
+        .x_desc("step (log scale)")
+        .y_desc("segregation error")
+        .label_style(("sans-serif", 13))
+        .draw()?;
+    chart
+        .configure_secondary_axes()
+        .y_desc("mixed pairs")
+        .label_style(("sans-serif", 13))
+        .draw()?;
+    chart
+        .draw_series(LineSeries::new(
+            f.series.iter().filter(|s| s.0 >= 1).map(|s| (s.0, s.1)),
+            color(2).stroke_width(2),
+        ))?
+        .label("segregation error")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color(2).stroke_width(3)));
+    chart
+        .draw_secondary_series(LineSeries::new(
+            f.series
+                .iter()
+                .filter(|s| s.0 >= 1)
+                .map(|s| (s.0, s.2 as f64)),
+            color(0).stroke_width(2),
+        ))?
+        .label("mixed pairs")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color(0).stroke_width(3)));
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()?;
+    root.present()?;
+    Ok(())
+}

@@ -1,0 +1,206 @@
+//! `swarmseg sweep`, `swarmseg sweep-merge` and the `run --plot` recorder.
+
+use crate::plot::{run_figure, sweep_figure, RunFigure};
+use crate::Failure;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use swarmseg_core::Vector;
+use swarmseg_geometry::hull::hull2;
+use swarmseg_sim::sweep::{aggregate, execute, merge as merge_dirs, Shard, Sweep};
+use swarmseg_sim::{Frame, Observer, ObserverError, Scene, Summary};
+
+#[derive(Args, Debug)]
+pub(crate) struct SweepArgs {
+    /// The sweep file (TOML; see scenes/sweeps/fig2.toml).
+    spec: PathBuf,
+    /// Output folder (created).
+    #[arg(long, default_value = "out/sweep")]
+    out: PathBuf,
+    /// Run only the K-th of N disjoint slices of the sweep (merge them with sweep-merge).
+    #[arg(long, value_name = "K/N", value_parser = Shard::parse)]
+    shard: Option<Shard>,
+}
+
+#[derive(Args, Debug)]
+pub(crate) struct MergeArgs {
+    /// The shard output folders.
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+    /// Where to write the merged sweep.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+fn fail(code: i32, e: impl std::fmt::Display) -> Failure {
+    Failure {
+        code,
+        error: anyhow::anyhow!("{e}"),
+    }
+}
+
+/// Writes `steps.csv`, `summary.md` and `fig.png` from a folder's `runs.csv` and `series.csv`.
+fn finish(dir: &Path, title: &str) -> Result<(), Failure> {
+    let series = aggregate(dir).map_err(|e| fail(1, e))?;
+    sweep_figure(&dir.join("fig.png"), &series, title)
+        .map_err(|e| fail(1, format!("cannot draw fig.png: {e}")))?;
+    Ok(())
+}
+
+pub(crate) fn sweep(
+    args: SweepArgs,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), Failure> {
+    let sweep = Sweep::load(&args.spec).map_err(|e| fail(2, format!("invalid sweep: {e}")))?;
+    let shard = args.shard.unwrap_or(Shard::ALL);
+    let mine = sweep.runs.iter().filter(|r| shard.owns(r.index)).count();
+    let bar = ProgressBar::with_draw_target(Some(mine as u64), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40.cyan/blue} {pos}/{len} runs  {elapsed} eta {eta}")
+            .expect("template"),
+    );
+    let start = std::time::Instant::now();
+    let tick = || bar.inc(1);
+    execute(&sweep, shard, &args.out, &tick).map_err(|e| fail(1, e))?;
+    bar.finish_and_clear();
+    let title = args
+        .spec
+        .file_stem()
+        .map_or("sweep".into(), |s| s.to_string_lossy().to_string());
+    finish(&args.out, &title)?;
+    let _ = writeln!(
+        err,
+        "{mine} runs ({} of the sweep's {}) in {:.1} s on {} threads",
+        if shard == Shard::ALL {
+            "all".to_string()
+        } else {
+            format!("shard {}/{}", shard.index, shard.count)
+        },
+        sweep.runs.len(),
+        start.elapsed().as_secs_f64(),
+        rayon::current_num_threads()
+    );
+    let md = std::fs::read_to_string(args.out.join("summary.md")).unwrap_or_default();
+    let _ = write!(out, "{md}");
+    Ok(())
+}
+
+pub(crate) fn merge(args: MergeArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    merge_dirs(&args.dirs, &args.out).map_err(|e| fail(2, e))?;
+    finish(&args.out, "sweep")?;
+    let md = std::fs::read_to_string(args.out.join("summary.md")).unwrap_or_default();
+    let _ = write!(out, "{md}");
+    Ok(())
+}
+
+/// Collects what `run --plot` draws.
+pub(crate) struct FigureRecorder {
+    every: u64,
+    series: Vec<(u64, f64, usize)>,
+    robots: Vec<(f64, f64, usize)>,
+    curve: Vec<(f64, f64)>,
+    hulls: Vec<(usize, Vec<(f64, f64)>)>,
+}
+
+impl FigureRecorder {
+    pub(crate) fn new(scene: &Scene) -> Self {
+        Self {
+            every: (scene.steps / 1000).max(1),
+            series: Vec::new(),
+            robots: Vec::new(),
+            curve: Vec::new(),
+            hulls: Vec::new(),
+        }
+    }
+
+    fn capture<const D: usize>(&mut self, f: &Frame<'_, D>) {
+        self.robots = f
+            .positions
+            .iter()
+            .zip(f.group)
+            .map(|(p, &g)| (p[0], p[1], g as usize))
+            .collect();
+        let s = f.state;
+        let end = (0..s.len())
+            .map(|i| s.distance_travelled(i))
+            .fold(0.0, f64::max)
+            .max(0.1)
+            * 1.2;
+        self.curve = (0..=300)
+            .map(|k| {
+                let p: Vector<D> = f.model.curve.point(end * k as f64 / 300.0);
+                (p[0], p[1])
+            })
+            .collect();
+        self.hulls.clear();
+        for g in 0..f.scene.groups.len() {
+            let pts: Vec<[f64; 2]> = self
+                .robots
+                .iter()
+                .filter(|r| r.2 == g)
+                .map(|r| [r.0, r.1])
+                .collect();
+            if let Some(h) = hull2(&pts, [0.0, 0.0]) {
+                let mut ring: Vec<(f64, f64)> = h
+                    .vertices
+                    .iter()
+                    .map(|v| (v.x as f64, v.y as f64))
+                    .collect();
+                ring.push(ring[0]);
+                self.hulls.push((g, ring));
+            }
+        }
+    }
+
+    pub(crate) fn draw(
+        &self,
+        path: &Path,
+        scene: &Scene,
+        summary: &Summary,
+    ) -> Result<(), Box<dyn std::error::Error>> {
+        let names: Vec<String> = scene.groups.iter().map(|g| g.name.clone()).collect();
+        let verdict = match summary.steps_to_segregation {
+            Some(s) => format!("segregated from step {s}"),
+            None => "not segregated".into(),
+        };
+        let projection = if scene.dim == 3 {
+            ", x-y projection"
+        } else {
+            ""
+        };
+        let fig = RunFigure {
+            title: format!(
+                "{} [{}] after {} steps: {verdict}{projection}",
+                scene.name, summary.backend, summary.steps
+            ),
+            robots: self.robots.clone(),
+            radius: scene.robot.radius,
+            curve: self.curve.clone(),
+            hulls: self.hulls.clone(),
+            names: &names,
+            series: self.series.clone(),
+        };
+        run_figure(path, &fig)
+    }
+}
+
+impl<const D: usize> Observer<D> for FigureRecorder {
+    fn start(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
+        self.series
+            .push((0, f.measures.segregation_error, f.measures.mixed_pairs));
+        self.capture(f);
+        Ok(())
+    }
+    fn step(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
+        if f.step % self.every == 0 || f.step == f.scene.steps {
+            self.series
+                .push((f.step, f.measures.segregation_error, f.measures.mixed_pairs));
+        }
+        if f.step == f.scene.steps {
+            self.capture(f);
+        }
+        Ok(())
+    }
+}
