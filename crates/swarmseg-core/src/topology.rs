@@ -53,11 +53,10 @@ impl fmt::Display for TopologyError {
 
 impl std::error::Error for TopologyError {}
 
-/// A symmetric adjacency `a_ij ∈ {0, 1}` in compressed form.
+/// A symmetric adjacency `a_ij ∈ {0, 1}`, stored as neighbour lists.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Topology {
-    offsets: Vec<u32>,
-    indices: Vec<u32>,
+    lists: crate::NeighborLists,
 }
 
 impl Topology {
@@ -86,15 +85,7 @@ impl Topology {
 
     /// Builds a topology from undirected edges, each given once; checks it is connected.
     pub fn from_edges(n: usize, edges: &[(u32, u32)]) -> Result<Self, TopologyError> {
-        let lists = crate::NeighborLists::from_pairs(n, edges);
-        let mut offsets = Vec::with_capacity(n + 1);
-        let mut indices = Vec::with_capacity(edges.len() * 2);
-        offsets.push(0);
-        for i in 0..n {
-            indices.extend_from_slice(lists.of(i));
-            offsets.push(indices.len() as u32);
-        }
-        let t = Self { offsets, indices };
+        let t = Self { lists: crate::NeighborLists::from_pairs(n, edges) };
         if !t.is_connected() {
             return Err(TopologyError::NotConnected);
         }
@@ -103,7 +94,7 @@ impl Topology {
 
     /// Number of robots.
     pub fn len(&self) -> usize {
-        self.offsets.len() - 1
+        self.lists.len()
     }
 
     /// True for an empty swarm.
@@ -114,22 +105,17 @@ impl Topology {
     /// The robots `j` with `a_ij = 1`, sorted.
     #[inline]
     pub fn neighbors(&self, i: usize) -> &[u32] {
-        &self.indices[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+        self.lists.of(i)
     }
 
     /// Number of undirected edges.
     pub fn edge_count(&self) -> usize {
-        self.indices.len() / 2
+        self.lists.pair_count()
     }
 
     /// The undirected edges `(i, j)`, `i < j`.
     pub fn edges(&self) -> impl Iterator<Item = (u32, u32)> + '_ {
-        (0..self.len()).flat_map(move |i| {
-            self.neighbors(i)
-                .iter()
-                .filter(move |&&j| j as usize > i)
-                .map(move |&j| (i as u32, j))
-        })
+        self.lists.pairs()
     }
 
     /// `a_ij`.
