@@ -85,7 +85,9 @@ impl Topology {
 
     /// Builds a topology from undirected edges, each given once; checks it is connected.
     pub fn from_edges(n: usize, edges: &[(u32, u32)]) -> Result<Self, TopologyError> {
-        let t = Self { lists: crate::NeighborLists::from_pairs(n, edges) };
+        let t = Self {
+            lists: crate::NeighborLists::from_pairs(n, edges),
+        };
         if !t.is_connected() {
             return Err(TopologyError::NotConnected);
         }
