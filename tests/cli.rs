@@ -92,6 +92,9 @@ fn help_on_every_command() {
     let (code, _, err) = common::cli(&["run", "--steps", "many"]);
     assert_eq!(code, 2);
     assert!(err.contains("--steps"), "{err}");
+    let (code, _, err) = common::cli(&["run", "--seed", "18446744073709551615"]);
+    assert_eq!(code, 2, "a seed beyond TOML's integers is bad input, not a panic");
+    assert!(err.contains("--seed"), "{err}");
     let (code, _, err) = common::cli(&["run", "--steps", "0"]);
     assert_eq!(code, 2);
     assert!(err.contains("steps"), "{err}");

@@ -52,8 +52,8 @@ struct RunArgs {
     /// Override the number of control steps.
     #[arg(long)]
     steps: Option<u64>,
-    /// Override the seed.
-    #[arg(long)]
+    /// Override the seed (0 to 2^63 − 1, the range of a TOML integer).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(..=i64::MAX as u64))]
     seed: Option<u64>,
     /// Override the backend (`ideal` or `rapier`).
     #[arg(long, value_parser = parse_backend)]

@@ -275,7 +275,8 @@ pub struct Scene {
     pub name: String,
     /// 2 or 3.
     pub dim: usize,
-    /// Seed of every random choice (topology, placement, offsets).
+    /// Seed of every random choice (topology, placement, offsets). At most `i64::MAX`, the
+    /// range of a TOML integer (so that [`Scene::to_toml`] can write it).
     pub seed: u64,
     /// Control steps to run.
     pub steps: u64,

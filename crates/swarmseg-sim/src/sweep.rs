@@ -221,13 +221,14 @@ impl Sweep {
             };
             for r in 0..raw.runs as usize {
                 let index = c * raw.runs as usize + r;
-                let seed = derive_seed(master, index as u64);
+                // TOML integers are i64: keep seeds in that range so the scene and runs.csv agree.
+                let seed = derive_seed(master, index as u64) & i64::MAX as u64;
                 let mut v = base_value.clone();
                 for (p, value) in params.iter().zip(values) {
                     set_path(&mut v, p, value.clone())
                         .map_err(|m| bad(format!("vary.\"{p}\""), m))?;
                 }
-                set_path(&mut v, "seed", toml::Value::Integer(seed as i64 & i64::MAX))
+                set_path(&mut v, "seed", toml::Value::Integer(seed as i64))
                     .expect("top level");
                 set_path(&mut v, "steps", toml::Value::Integer(steps as i64)).expect("top level");
                 let mut rng = SmallRng::seed_from_u64(derive_seed(seed, 99));
