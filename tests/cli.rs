@@ -93,9 +93,33 @@ fn help_on_every_command() {
     assert_eq!(code, 2);
     assert!(err.contains("--steps"), "{err}");
     let (code, _, err) = common::cli(&["run", "--seed", "18446744073709551615"]);
-    assert_eq!(code, 2, "a seed beyond TOML's integers is bad input, not a panic");
+    assert_eq!(
+        code, 2,
+        "a seed beyond TOML's integers is bad input, not a panic"
+    );
     assert!(err.contains("--seed"), "{err}");
     let (code, _, err) = common::cli(&["run", "--steps", "0"]);
     assert_eq!(code, 2);
     assert!(err.contains("steps"), "{err}");
+}
+
+#[test]
+fn divergence_stops_with_the_robot_and_step_named() {
+    // sqrt(0.001 − d) is finite at d = 0 (so the scene is valid) and NaN once r·b > 0.001.
+    let dir = std::env::temp_dir().join(format!("swarmseg-nan-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("nan.toml");
+    std::fs::write(
+        &path,
+        "dim = 2\nsteps = 5000\n[curve]\nkind = \"expr\"\nx = \"d\"\ny = \"sqrt(0.001 - d)\"\n\
+         [groups]\nsizes = [3, 3]\n[init]\nhalf_extent = [0.6, 0.6]\n",
+    )
+    .unwrap();
+    let (code, out, err) = common::cli(&["run", path.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(out.is_empty(), "no garbage summary: {out}");
+    assert!(
+        err.contains("robot") && err.contains("not finite at step"),
+        "{err}"
+    );
 }

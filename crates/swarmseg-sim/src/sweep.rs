@@ -228,8 +228,7 @@ impl Sweep {
                     set_path(&mut v, p, value.clone())
                         .map_err(|m| bad(format!("vary.\"{p}\""), m))?;
                 }
-                set_path(&mut v, "seed", toml::Value::Integer(seed as i64))
-                    .expect("top level");
+                set_path(&mut v, "seed", toml::Value::Integer(seed as i64)).expect("top level");
                 set_path(&mut v, "steps", toml::Value::Integer(steps as i64)).expect("top level");
                 let mut rng = SmallRng::seed_from_u64(derive_seed(seed, 99));
                 if groups_range.is_some() || sizes_range.is_some() {
@@ -658,18 +657,10 @@ pub fn aggregate(dir: &Path) -> Result<Vec<CellSeries>, String> {
     for cell in &order {
         let s = stats.get_mut(cell).expect("cell stats");
         s.sts.sort_unstable();
+        // Runs that never segregated rank above every finite value ("never").
         let pct = |q: f64| -> String {
-            if s.sts.len() < s.runs || s.sts.is_empty() {
-                // Runs that never segregated count as "beyond the run" for percentiles.
-                let k = ((q * s.runs as f64).ceil() as usize).clamp(1, s.runs);
-                return if k <= s.sts.len() {
-                    s.sts[k - 1].to_string()
-                } else {
-                    "never".into()
-                };
-            }
-            let k = ((q * s.runs as f64).ceil() as usize).clamp(1, s.runs);
-            s.sts[k - 1].to_string()
+            let k = ((q * s.runs as f64).ceil() as usize).clamp(1, s.runs.max(1));
+            s.sts.get(k - 1).map_or("never".into(), |v| v.to_string())
         };
         let _ = writeln!(
             md,
