@@ -151,3 +151,83 @@ impl<const D: usize> Backend<D> for RapierBackend<D> {
         "rapier"
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lone_robot_scene(dim: usize, mass: f64) -> Scene {
+        let (curve, p) = if dim == 2 {
+            ("line", "[[0.0, 0.0]]")
+        } else {
+            ("line3d", "[[0.0, 0.0, 0.0]]")
+        };
+        Scene::from_toml_str(&format!(
+            "dim = {dim}\ndt = 0.01\nbackend = \"rapier\"\n[curve]\nkind = \"{curve}\"\n[groups]\nsizes = [1]\n\
+             [init]\nkind = \"explicit\"\npositions = {p}\n[robot]\nmass = {mass}\n[physics]\nsolver_iterations = 1\n"
+        ))
+        .unwrap()
+    }
+
+    /// The body's mass is `m` (not left to density), and the user force is replaced every
+    /// step, not accumulated: a constant `u` gives the same `Δv = u·dt` each step.
+    fn constant_acceleration<const D: usize>() {
+        let scene = lone_robot_scene(D, 2.5);
+        let act = Actuator {
+            mass: 2.5,
+            max_force: None,
+            max_speed: None,
+        };
+        let mut b = RapierBackend::<D>::new(&[Vector::<D>::zeros()], &scene, act);
+        let mut last = 0.0;
+        for k in 1..=3 {
+            let r = b.step(&mut |_, _, u| {
+                u[0] = Vector::<D>::from_fn(|i, _| if i == 0 { 1.0 } else { 0.0 })
+            });
+            let v = b.velocities()[0][0];
+            assert!(
+                (v - last - 0.01).abs() < 1e-6,
+                "step {k}: Δv = {}",
+                v - last
+            );
+            assert!(
+                (r.max_applied - 2.5).abs() < 1e-6,
+                "m·u read back: {}",
+                r.max_applied
+            );
+            last = v;
+        }
+        // Semi-implicit Euler: x = h²·(1 + 2 + 3)·a.
+        assert!(
+            (b.positions()[0][0] - 6.0 * 1e-4).abs() < 1e-7,
+            "{}",
+            b.positions()[0][0]
+        );
+    }
+
+    #[test]
+    fn mass_is_explicit_and_forces_are_replaced_2d() {
+        constant_acceleration::<2>();
+    }
+
+    #[test]
+    fn mass_is_explicit_and_forces_are_replaced_3d() {
+        constant_acceleration::<3>();
+    }
+
+    #[test]
+    fn max_force_clamps_what_rapier_gets() {
+        let scene = lone_robot_scene(2, 1.0);
+        let act = Actuator {
+            mass: 1.0,
+            max_force: Some(0.3),
+            max_speed: Some(0.002),
+        };
+        let mut b = RapierBackend::<2>::new(&[Vector::<2>::zeros()], &scene, act);
+        for _ in 0..20 {
+            let r = b.step(&mut |_, _, u| u[0] = Vector::<2>::new(30.0, 40.0));
+            assert!(r.max_applied <= 0.3 + 1e-6, "{}", r.max_applied);
+            assert!(b.velocities()[0].norm() <= 0.002 + 1e-6);
+        }
+    }
+}
