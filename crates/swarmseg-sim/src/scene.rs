@@ -888,6 +888,12 @@ fn resolve_init(
             )?;
             for (k, h) in half_extent.iter().enumerate() {
                 positive(&format!("init.half_extent[{k}]"), *h)?;
+                if !(center[k] - h).is_finite() || !(center[k] + h).is_finite() {
+                    return Err(SceneError::at(
+                        format!("init.half_extent[{k}]"),
+                        "center ± half_extent must stay finite",
+                    ));
+                }
             }
             let min_separation =
                 non_negative("init.min_separation", raw.min_separation.unwrap_or(c.c_out))?;
@@ -992,7 +998,11 @@ fn place_uniform(
             'search: for dx in span(0) {
                 for dy in span(1) {
                     for dz in span(2) {
-                        if let Some(list) = grid.get(&[k[0] + dx, k[1] + dy, k[2] + dz]) {
+                        if let Some(list) = grid.get(&[
+                            k[0].saturating_add(dx),
+                            k[1].saturating_add(dy),
+                            k[2].saturating_add(dz),
+                        ]) {
                             for &j in list {
                                 let q = &out[j as usize];
                                 let d2: f64 = p.iter().zip(q).map(|(a, b)| (a - b) * (a - b)).sum();

@@ -1,0 +1,22 @@
+//! A checked-in corpus of malformed scenes (`tests/corpus/malformed-scenes/`): each is
+//! rejected with an error, through the library and the CLI (exit 2), and none panics.
+
+mod common;
+
+#[test]
+fn every_malformed_scene_is_rejected_without_panic() {
+    let dir = common::root().join("tests/corpus/malformed-scenes");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.display().to_string();
+        let lib = std::panic::catch_unwind(|| swarmseg::swarmseg_sim::Scene::load(&path));
+        let result = lib.unwrap_or_else(|_| panic!("{name}: Scene::load panicked"));
+        assert!(result.is_err(), "{name} should be rejected");
+        let (code, out, err) = common::cli(&["check", &name]);
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(out.is_empty() && err.starts_with("error:"), "{name}: {err}");
+        seen += 1;
+    }
+    assert!(seen >= 10, "corpus has {seen} files");
+}
