@@ -32,7 +32,7 @@ pub enum SimError {
         step: u64,
         /// The first robot affected.
         robot: usize,
-        /// `position` or `velocity`.
+        /// `control input`, `position` or `velocity`.
         what: &'static str,
     },
     /// An observer failed (e.g. could not write its file).
@@ -198,6 +198,7 @@ impl<const D: usize> Simulation<D> {
         let (model, desired, avoid) = (&self.model, &self.desired, &self.pass.avoid);
         let (substep_search, c_out) = (&mut self.substep_search, model.params.c_out);
         let mut substep = 0;
+        let mut bad_control = None;
         let report = self.backend.step(&mut |q, v, u| {
             // Sub-step 0 uses `K_i` of the step's start; later sub-steps refresh it, or a pair
             // closing in during the step would meet the stiff potential deep inside `c_out`.
@@ -208,8 +209,23 @@ impl<const D: usize> Simulation<D> {
                 control(model, desired, q, v, &fresh, u);
             }
             substep += 1;
+            // A non-finite command never reaches the physics (rapier would choke on it): the
+            // step is finished with zero force and the run stops below, naming the robot.
+            for (i, ui) in u.iter_mut().enumerate() {
+                if !ui.iter().all(|c| c.is_finite()) {
+                    bad_control.get_or_insert(i);
+                    *ui = Vector::<D>::zeros();
+                }
+            }
         });
         self.step += 1;
+        if let Some(robot) = bad_control {
+            return Err(SimError::NonFinite {
+                step: self.step,
+                robot,
+                what: "control input",
+            });
+        }
         self.check_finite()?;
         self.observe(report);
         Ok(())
