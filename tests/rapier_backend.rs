@@ -57,21 +57,27 @@ impl<const D: usize> Observer<D> for SaturationWatch {
     }
 }
 
+/// Runs a 2D scene under a [`SaturationWatch`] at its `max_force`.
+fn watched(scene: &Scene) -> (swarmseg::swarmseg_sim::Summary, SaturationWatch) {
+    let mut watch = SaturationWatch {
+        max_force: scene.robot.max_force.expect("a saturated scene"),
+        radius: scene.robot.radius,
+        steps_at_limit: 0,
+        deepest: 0.0,
+    };
+    let s = Simulation::<2>::new(scene)
+        .unwrap()
+        .run(&mut watch)
+        .unwrap();
+    (s, watch)
+}
+
 #[test]
 fn saturation_holds_every_step_and_the_summary_says_if_it_segregated() {
     let mut scene = on_rapier("robotarium");
     scene.robot.max_force = Some(0.05); // the controller asks for up to ~180 N here
     scene.steps = 3000;
-    let mut watch = SaturationWatch {
-        max_force: 0.05,
-        radius: scene.robot.radius,
-        steps_at_limit: 0,
-        deepest: 0.0,
-    };
-    let s = Simulation::<2>::new(&scene)
-        .unwrap()
-        .run(&mut watch)
-        .unwrap();
+    let (s, watch) = watched(&scene);
     assert!(s.max_applied <= 0.05 * (1.0 + 1e-6), "{s:?}");
     assert!(
         watch.steps_at_limit > 100,
@@ -90,17 +96,7 @@ fn saturation_holds_every_step_and_the_summary_says_if_it_segregated() {
 fn weak_avoidance_and_tight_saturation_make_real_contacts() {
     let scene = common::shipped("saturated-contact");
     assert_eq!(scene.backend, BackendKind::Rapier);
-    let limit = scene.robot.max_force.unwrap();
-    let mut watch = SaturationWatch {
-        max_force: limit,
-        radius: scene.robot.radius,
-        steps_at_limit: 0,
-        deepest: 0.0,
-    };
-    let s = Simulation::<2>::new(&scene)
-        .unwrap()
-        .run(&mut watch)
-        .unwrap();
+    let (s, watch) = watched(&scene);
     assert!(s.contacts > 0, "bodies should touch: {s:?}");
     assert!(
         s.max_contact_force > 0.0 && s.contact_impulse > 0.0,

@@ -26,6 +26,18 @@ pub fn color(k: usize) -> RGBColor {
 
 type PlotResult = Result<(), Box<dyn std::error::Error>>;
 
+/// Draws a chart's series legend in the house style.
+macro_rules! legend {
+    ($chart:expr, $size:expr) => {
+        $chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", $size))
+            .draw()?
+    };
+}
+
 /// Mean segregation error against iterations (log scale), one line per cell, shaded ±1 std —
 /// the layout of the paper's Fig. 2.
 pub fn sweep_figure(path: &Path, series: &[CellSeries], title: &str) -> PlotResult {
@@ -76,12 +88,7 @@ pub fn sweep_figure(path: &Path, series: &[CellSeries], title: &str) -> PlotResu
             ))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 15))
-        .draw()?;
+    legend!(chart, 15);
     root.present()?;
     Ok(())
 }
@@ -163,12 +170,7 @@ pub fn run_figure(path: &Path, f: &RunFigure<'_>) -> PlotResult {
             .label(name.clone())
             .legend(move |(x, y)| Circle::new((x + 8, y), 5, color(g).filled()));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .draw()?;
+    legend!(chart, 13);
 
     let max_step = f.series.last().map_or(10, |s| s.0).max(10);
     let max_err = f
@@ -214,12 +216,7 @@ pub fn run_figure(path: &Path, f: &RunFigure<'_>) -> PlotResult {
         ))?
         .label("mixed pairs")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color(0).stroke_width(3)));
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .draw()?;
+    legend!(chart, 13);
     root.present()?;
     Ok(())
 }
