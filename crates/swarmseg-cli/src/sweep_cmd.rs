@@ -143,12 +143,7 @@ impl FigureRecorder {
                 .map(|r| [r.0, r.1])
                 .collect();
             if let Some(h) = hull2(&pts, [0.0, 0.0]) {
-                let mut ring: Vec<(f64, f64)> = h
-                    .vertices
-                    .iter()
-                    .map(|v| (v.x as f64, v.y as f64))
-                    .collect();
-                ring.push(ring[0]);
+                let ring = h.closed_ring().iter().map(|p| (p[0], p[1])).collect();
                 self.hulls.push((g, ring));
             }
         }

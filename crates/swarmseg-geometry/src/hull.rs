@@ -54,6 +54,19 @@ pub fn hull2(points: &[[f64; 2]], origin: [f64; 2]) -> Option<Hull2> {
     (vertices.len() >= 3 && area > DEGENERATE * extent * extent).then_some(Hull2 { vertices, area })
 }
 
+impl Hull2 {
+    /// The hull's vertices as a closed ring (first vertex repeated at the end), in `f64`.
+    pub fn closed_ring(&self) -> Vec<[f64; 2]> {
+        let mut ring: Vec<[f64; 2]> = self
+            .vertices
+            .iter()
+            .map(|v| [v.x as f64, v.y as f64])
+            .collect();
+        ring.push(ring[0]);
+        ring
+    }
+}
+
 /// Area of the intersection of two convex hulls.
 pub fn intersection_area(a: &Hull2, b: &Hull2) -> f64 {
     let mut out = Vec::new();

@@ -248,19 +248,11 @@ impl RerunObserver {
             let lines: Vec<Vec<Vector<D>>> = if D == 2 {
                 let pts: Vec<[f64; 2]> = members.iter().map(|p| [p[0], p[1]]).collect();
                 match hull2(&pts, [0.0, 0.0]) {
-                    Some(h) => {
-                        let mut ring: Vec<Vector<D>> = h
-                            .vertices
-                            .iter()
-                            .map(|v| {
-                                Vector::<D>::from_fn(
-                                    |i, _| if i == 0 { v.x as f64 } else { v.y as f64 },
-                                )
-                            })
-                            .collect();
-                        ring.push(ring[0]);
-                        vec![ring]
-                    }
+                    Some(h) => vec![h
+                        .closed_ring()
+                        .iter()
+                        .map(|p| Vector::<D>::from_fn(|i, _| p[i]))
+                        .collect()],
                     None => Vec::new(),
                 }
             } else {

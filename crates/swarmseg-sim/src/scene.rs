@@ -313,17 +313,12 @@ pub enum SeedPurpose {
     Init,
     /// The controller's per-robot streams.
     Controller,
-    /// Fault injection.
-    Faults,
 }
 
 impl Scene {
     /// Reads and validates a scene file.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
-            key: None,
-            message: format!("cannot read {}: {e}", path.display()),
-        })?;
+        let text = read_text(path)?;
         Self::from_toml_str(&text).map_err(|mut e| {
             if e.key.is_none() {
                 e.message = format!("{}: {}", path.display(), e.message);
@@ -478,6 +473,14 @@ impl Scene {
         };
         toml::to_string(&raw).expect("a resolved scene serialises")
     }
+}
+
+/// A file's text, or an error naming the file.
+pub(crate) fn read_text(path: &Path) -> Result<String, SceneError> {
+    std::fs::read_to_string(path).map_err(|e| SceneError {
+        key: None,
+        message: format!("cannot read {}: {e}", path.display()),
+    })
 }
 
 /// SplitMix64 of a seed and a purpose.

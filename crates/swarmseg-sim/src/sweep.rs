@@ -142,10 +142,7 @@ fn set_path(root: &mut toml::Value, path: &str, value: toml::Value) -> Result<()
 impl Sweep {
     /// Reads and plans a sweep file; `base` is resolved relative to the file.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
-            key: None,
-            message: format!("cannot read {}: {e}", path.display()),
-        })?;
+        let text = crate::scene::read_text(path)?;
         let raw: RawSweep = toml::from_str(&text).map_err(|e| SceneError {
             key: None,
             message: format!("invalid sweep TOML in {}: {e}", path.display()),
