@@ -23,6 +23,8 @@ pub(crate) struct Index {
     bvh: Bvh,
     workspace: BvhWorkspace,
     leaves: usize,
+    updates: Vec<(Aabb, u32, f32)>,
+    statuses: Vec<parry::partitioning::BvhLeafUpdateStatus>,
 }
 
 impl Index {
@@ -33,7 +35,9 @@ impl Index {
         self.bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &aabbs);
     }
 
-    /// Moves the leaves to the new boxes and refits the tree (topology kept).
+    /// Moves the leaves to the new boxes and refits the tree, then lets parry re-optimise a
+    /// slice of it (as rapier's broad phase does every step): robots travel far over a run,
+    /// and a tree only ever refitted degrades until its traversal costs 50× a fresh one's.
     pub(crate) fn refit<'a>(&mut self, points: impl ExactSizeIterator<Item = &'a [f64]>, half: f64) {
         if points.len() != self.leaves {
             return self.rebuild(points, half);
@@ -42,10 +46,35 @@ impl Index {
             self.bvh.insert_or_update_partially(leaf_aabb(p, half), i as u32, 0.0);
         }
         self.bvh.refit(&mut self.workspace);
+        self.bvh.optimize_incremental(&mut self.workspace);
+    }
+
+    /// [`Self::refit`] on all threads: the leaf boxes are computed and written in parallel
+    /// (parry's batch update) and the tree refitted in parallel.
+    pub(crate) fn refit_parallel(&mut self, points: &[&[f64]], half: f64) {
+        use rayon::prelude::*;
+        if points.len() != self.leaves {
+            return self.rebuild(points.iter().copied(), half);
+        }
+        self.updates.clear();
+        points
+            .par_iter()
+            .enumerate()
+            .map(|(i, p)| (leaf_aabb(p, half), i as u32, 0.0))
+            .collect_into_vec(&mut self.updates);
+        self.bvh
+            .insert_or_update_batch_partially_parallel(&self.updates, &mut self.statuses);
+        self.bvh.refit_parallel(&mut self.workspace);
+        self.bvh.optimize_incremental(&mut self.workspace);
     }
 
     /// Calls `f(i, j)` for every pair of leaves whose boxes overlap.
     pub(crate) fn overlapping_pairs(&mut self, f: &mut impl FnMut(u32, u32)) {
         self.bvh.traverse_bvtt_single_tree::<false>(&mut self.workspace, f);
+    }
+
+    /// The pairs of [`Self::overlapping_pairs`], traversed on all threads (same order).
+    pub(crate) fn overlapping_pairs_parallel(&self) -> Vec<(u32, u32)> {
+        self.bvh.traverse_bvtt_single_tree_parallel::<false>()
     }
 }

@@ -23,7 +23,10 @@ mod bvh3 {
 pub enum BvhMode {
     /// Build the tree from scratch every query.
     Rebuild,
-    /// Keep the tree's shape, move the leaves and refit the boxes (robots move little per step).
+    /// Keep the tree's shape, move the leaves and refit the boxes (robots move little per
+    /// step); rebuild once the robots have moved, on average, a quarter of the radius since the
+    /// last build (a refitted tree's traversal degrades as its leaves drift: 30× slower than a
+    /// fresh tree's after 40 steps of a dispersing start, measured in docs/benchmarks.md).
     #[default]
     Refit,
 }
@@ -34,12 +37,18 @@ enum Tree {
 }
 
 /// A reusable neighbour search over a swarm in `D` dimensions.
+///
+/// Single-threaded by default; [`NeighborSearch::parallel`] spreads the tree update, the
+/// traversal and the exact test over rayon's threads. Both give the same pairs.
 pub struct NeighborSearch<const D: usize> {
     tree: Tree,
     mode: BvhMode,
+    parallel: bool,
     built: bool,
     half: f64,
     candidates: Vec<(u32, u32)>,
+    /// Positions at the last rebuild (refit mode).
+    anchor: Vec<Vector<D>>,
 }
 
 /// The result of one pass: `C_i` and `K_i` of every robot.
@@ -74,44 +83,133 @@ impl<const D: usize> NeighborSearch<D> {
         Self {
             tree,
             mode,
+            parallel: false,
             built: false,
             half: f64::NAN,
             candidates: Vec::new(),
+            anchor: Vec::new(),
         }
     }
 
+    /// Spread the work over rayon's threads (`true`) or keep it on the caller's (`false`).
+    pub fn parallel(mut self, parallel: bool) -> Self {
+        self.parallel = parallel;
+        self
+    }
+
     /// Candidate pairs: every pair whose leaf boxes of half-extent `r/2` overlap (a superset of
-    /// the pairs within `r`), `i < j`, into `self.candidates`.
+    /// the pairs within `r`), `i < j` or `i > j`, into `self.candidates`.
+    /// Whether the refit mode may refit (not rebuild) for `points` at radius `r`: same radius
+    /// and swarm size, and a mean displacement since the last rebuild below `r/4`.
+    fn may_refit(&mut self, points: &[Vector<D>], half: f64) -> bool {
+        if !(self.built && self.mode == BvhMode::Refit && half == self.half)
+            || points.len() != self.anchor.len()
+        {
+            return false;
+        }
+        let moved: f64 = points
+            .iter()
+            .zip(&self.anchor)
+            .map(|(p, a)| (p - a).norm())
+            .sum();
+        moved < 0.5 * half * points.len() as f64
+    }
+
     fn candidates(&mut self, points: &[Vector<D>], r: f64) {
         let half = 0.5 * r;
-        let refit = self.built && self.mode == BvhMode::Refit && half == self.half;
-        let slices = points.iter().map(|p| p.as_slice());
-        match &mut self.tree {
-            Tree::D2(t) if refit => t.refit(slices, half),
-            Tree::D2(t) => t.rebuild(slices, half),
-            Tree::D3(t) if refit => t.refit(slices, half),
-            Tree::D3(t) => t.rebuild(slices, half),
+        let refit = self.may_refit(points, half);
+        if !refit && self.mode == BvhMode::Refit {
+            self.anchor.clear();
+            self.anchor.extend_from_slice(points);
+        }
+        if self.parallel && refit {
+            let slices: Vec<&[f64]> = points.iter().map(|p| p.as_slice()).collect();
+            match &mut self.tree {
+                Tree::D2(t) => t.refit_parallel(&slices, half),
+                Tree::D3(t) => t.refit_parallel(&slices, half),
+            }
+        } else {
+            let slices = points.iter().map(|p| p.as_slice());
+            match &mut self.tree {
+                Tree::D2(t) if refit => t.refit(slices, half),
+                Tree::D2(t) => t.rebuild(slices, half),
+                Tree::D3(t) if refit => t.refit(slices, half),
+                Tree::D3(t) => t.rebuild(slices, half),
+            }
         }
         self.built = true;
         self.half = half;
+        if self.parallel {
+            self.candidates = match &self.tree {
+                Tree::D2(t) => t.overlapping_pairs_parallel(),
+                Tree::D3(t) => t.overlapping_pairs_parallel(),
+            };
+            return;
+        }
         let out = &mut self.candidates;
         out.clear();
-        let mut push = |a: u32, b: u32| out.push(if a < b { (a, b) } else { (b, a) });
+        let mut push = |a: u32, b: u32| out.push((a, b));
         match &mut self.tree {
             Tree::D2(t) => t.overlapping_pairs(&mut push),
             Tree::D3(t) => t.overlapping_pairs(&mut push),
         }
     }
 
+    /// Times the two tree phases of one query — updating the tree (refit, or rebuild on first
+    /// use) and traversing it — and returns them with the number of candidate pairs (before
+    /// the exact test). This is the breakdown docs/benchmarks.md reports.
+    pub fn profile_phases(
+        &mut self,
+        points: &[Vector<D>],
+        r: f64,
+    ) -> (std::time::Duration, std::time::Duration, usize) {
+        let parallel = std::mem::replace(&mut self.parallel, false);
+        let start = std::time::Instant::now();
+        let half = 0.5 * r;
+        let slices = points.iter().map(|p| p.as_slice());
+        let refit = self.may_refit(points, half);
+        if !refit && self.mode == BvhMode::Refit {
+            self.anchor.clear();
+            self.anchor.extend_from_slice(points);
+        }
+        match &mut self.tree {
+            Tree::D2(t) if refit => t.refit(slices, half),
+            Tree::D2(t) => t.rebuild(slices, half),
+            Tree::D3(t) if refit => t.refit(slices, half),
+            Tree::D3(t) => t.rebuild(slices, half),
+        }
+        (self.built, self.half) = (true, half);
+        let update = start.elapsed();
+        let start = std::time::Instant::now();
+        let out = &mut self.candidates;
+        out.clear();
+        let mut push = |a: u32, b: u32| out.push((a, b));
+        match &mut self.tree {
+            Tree::D2(t) => t.overlapping_pairs(&mut push),
+            Tree::D3(t) => t.overlapping_pairs(&mut push),
+        }
+        self.parallel = parallel;
+        (update, start.elapsed(), self.candidates.len())
+    }
+
+    /// Every unordered pair with `‖q_i − q_j‖ < r`, as `(i, j)` with `i < j`, in the tree's
+    /// order (the all-pairs query itself; [`Self::pairs_within`] sorts it).
+    pub fn pairs_unsorted(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+        self.candidates(points, r);
+        let keep = |&(a, b): &(u32, u32)| {
+            within(&points[a as usize], &points[b as usize], r).then_some((a.min(b), a.max(b)))
+        };
+        if self.parallel {
+            use rayon::prelude::*;
+            self.candidates.par_iter().filter_map(keep).collect()
+        } else {
+            self.candidates.iter().filter_map(keep).collect()
+        }
+    }
+
     /// Every unordered pair `(i, j)`, `i < j`, with `‖q_i − q_j‖ < r`, sorted.
     pub fn pairs_within(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
-        self.candidates(points, r);
-        let mut pairs: Vec<(u32, u32)> = self
-            .candidates
-            .iter()
-            .copied()
-            .filter(|&(i, j)| within(&points[i as usize], &points[j as usize], r))
-            .collect();
+        let mut pairs = self.pairs_unsorted(points, r);
         pairs.sort_unstable();
         pairs
     }
@@ -129,7 +227,8 @@ impl<const D: usize> NeighborSearch<D> {
         let mut avoid = Vec::new();
         let mut min_sq = f64::INFINITY;
         let (c2, c_out2) = (c * c, c_out * c_out);
-        for &(i, j) in &self.candidates {
+        for &(a, b) in &self.candidates {
+            let (i, j) = (a.min(b), a.max(b));
             let d2 = (points[i as usize] - points[j as usize]).norm_squared();
             if d2 < c2 {
                 comm.push((i, j));
@@ -208,11 +307,17 @@ mod tests {
     fn check<const D: usize>(points: &[Vector<D>], r: f64) {
         let expect = brute_force_pairs(points, r);
         for mode in [BvhMode::Rebuild, BvhMode::Refit] {
-            let mut s = NeighborSearch::<D>::new(mode);
-            assert_eq!(s.pairs_within(points, r), expect, "{D}D {mode:?}");
-            // Move everything a little and query again (exercises refit).
-            let moved: Vec<_> = points.iter().map(|p| p.add_scalar(0.01 * r)).collect();
-            assert_eq!(s.pairs_within(&moved, r), brute_force_pairs(&moved, r));
+            for parallel in [false, true] {
+                let mut s = NeighborSearch::<D>::new(mode).parallel(parallel);
+                assert_eq!(
+                    s.pairs_within(points, r),
+                    expect,
+                    "{D}D {mode:?} {parallel}"
+                );
+                // Move everything a little and query again (exercises refit).
+                let moved: Vec<_> = points.iter().map(|p| p.add_scalar(0.01 * r)).collect();
+                assert_eq!(s.pairs_within(&moved, r), brute_force_pairs(&moved, r));
+            }
         }
     }
 
