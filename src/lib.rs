@@ -9,11 +9,15 @@
 //!   topologies. Pure, generic over the dimension.
 //! * [`swarmseg_geometry`] — neighbour search on parry's BVH, segregation measures.
 //! * [`swarmseg_sim`] — scenes, the `ideal` and `rapier` backends, the run loop and observers.
-//! * [`swarmseg_rerun`] — the Rerun observer (watch runs in the viewer).
+//! * `swarmseg_rerun` — the Rerun observer (watch runs in the viewer; cargo feature `rerun`,
+//!   on by default).
+//! * [`swarmseg_bench`] — the neighbour-query methods and step workloads the benchmarks compare.
 //! * [`swarmseg_cli`] — the `swarmseg` command.
 
+pub use swarmseg_bench;
 pub use swarmseg_cli;
 pub use swarmseg_core;
 pub use swarmseg_geometry;
+#[cfg(feature = "rerun")]
 pub use swarmseg_rerun;
 pub use swarmseg_sim;

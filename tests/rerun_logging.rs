@@ -7,6 +7,7 @@ mod common;
 use rerun::log::{Chunk, LogMsg};
 use std::collections::BTreeSet;
 use std::process::Command;
+use swarmseg::swarmseg_rerun::rerun;
 use swarmseg::swarmseg_rerun::{RerunObserver, RerunOptions};
 use swarmseg::swarmseg_sim::{run_scene, Scene, Simulation};
 

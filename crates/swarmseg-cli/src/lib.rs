@@ -5,16 +5,17 @@
 //! and prints it resolved. Bad input exits with code 2 and a message naming the key; a run that
 //! fails (divergence, an output that cannot be written) exits with 1.
 
+mod bench_cmd;
 mod plot;
 mod progress;
 mod sweep_cmd;
+mod viewer;
 
 use anyhow::Context;
 use clap::{Args, Parser, Subcommand};
 use std::ffi::OsString;
 use std::io::Write;
 use std::path::PathBuf;
-use swarmseg_rerun::{RerunObserver, RerunOptions, RerunTarget};
 use swarmseg_sim::observer::Observers;
 use swarmseg_sim::{BackendKind, Observer, Scene, SceneError, SimError, Simulation, Summary};
 
@@ -43,6 +44,8 @@ enum Command {
     Sweep(sweep_cmd::SweepArgs),
     /// Merge the output folders of the shards of one sweep into what one unsharded run writes.
     SweepMerge(sweep_cmd::MergeArgs),
+    /// Quick benchmarks without criterion (`neighbors`, `step`) and the report of a criterion run.
+    Bench(bench_cmd::BenchArgs),
 }
 
 #[derive(Args, Debug)]
@@ -73,38 +76,6 @@ struct RunArgs {
     /// Draw the final configuration and the error over time into FILE.png.
     #[arg(long, value_name = "FILE.png")]
     plot: Option<PathBuf>,
-}
-
-/// Parses the words after `--rerun`.
-fn rerun_target(words: &[String]) -> Result<RerunTarget, Failure> {
-    let bad = |m: String| Failure {
-        code: 2,
-        error: anyhow::anyhow!("--rerun: {m}"),
-    };
-    match words {
-        [mode, file] if mode == "save" => {
-            let path = PathBuf::from(file);
-            if !swarmseg_rerun::is_rrd(&path) {
-                return Err(bad(format!("the file should end in .rrd, got {file:?}")));
-            }
-            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-                if !dir.is_dir() {
-                    return Err(bad(format!("directory {} does not exist", dir.display())));
-                }
-            }
-            Ok(RerunTarget::Save(path))
-        }
-        [mode] if mode == "save" => Err(bad(
-            "`save` needs a file name, e.g. --rerun save run.rrd".into()
-        )),
-        [mode] if mode == "spawn" => Ok(RerunTarget::Spawn),
-        [mode] if mode == "connect" => Ok(RerunTarget::Connect(None)),
-        [mode, url] if mode == "connect" => Ok(RerunTarget::Connect(Some(url.clone()))),
-        _ => Err(bad(format!(
-            "expected `save FILE.rrd`, `spawn` or `connect [URL]`, got {:?}",
-            words.join(" ")
-        ))),
-    }
 }
 
 fn parse_backend(s: &str) -> Result<BackendKind, String> {
@@ -169,6 +140,7 @@ where
         Command::Check { scene } => check(&scene, out, err),
         Command::Sweep(args) => sweep_cmd::sweep(args, out, err),
         Command::SweepMerge(args) => sweep_cmd::merge(args, out),
+        Command::Bench(args) => bench_cmd::bench(args, out),
     };
     match result {
         Ok(()) => 0,
@@ -211,7 +183,7 @@ fn print_warnings(scene: &Scene, err: &mut dyn Write) {
 
 fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Failure> {
     let scene = load_scene(args.scene.as_ref(), args.steps, args.seed, args.backend)?;
-    let target = args.rerun.as_deref().map(rerun_target).transpose()?;
+    let target = args.rerun.as_deref().map(viewer::parse).transpose()?;
     if args.log_every == Some(0) {
         return Err(Failure {
             code: 2,
@@ -232,12 +204,7 @@ fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Fa
         .as_ref()
         .map(|_| sweep_cmd::FigureRecorder::new(&scene));
     let mut rerun = match &target {
-        Some(t) => {
-            let mut options = RerunOptions::default_for(scene.steps);
-            options.log_every = args.log_every.unwrap_or(options.log_every);
-            options.links = args.rerun_links;
-            Some(RerunObserver::open(t, &scene.name, options).map_err(anyhow::Error::new)?)
-        }
+        Some(t) => Some(viewer::open(t, &scene, args.log_every, args.rerun_links)?),
         None => None,
     };
     let result = match scene.dim {
@@ -248,10 +215,7 @@ fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Fa
         Ok(s) => s,
         Err(e) => {
             // Nothing half-written: a failed run leaves no recording behind.
-            drop(rerun);
-            if let Some(RerunTarget::Save(path)) = &target {
-                let _ = std::fs::remove_file(path);
-            }
+            viewer::discard(rerun, target.as_ref());
             return Err(e);
         }
     };
@@ -277,7 +241,7 @@ fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Fa
 
 fn run_dim<const D: usize>(
     scene: &Scene,
-    rerun: Option<&mut RerunObserver>,
+    rerun: Option<&mut viewer::Recorder>,
     figure: Option<&mut sweep_cmd::FigureRecorder>,
 ) -> Result<Summary, Failure> {
     let mut sim = Simulation::<D>::new(scene)?;

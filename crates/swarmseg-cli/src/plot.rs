@@ -3,7 +3,7 @@
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
-use swarmseg_sim::sweep::CellSeries;
+use swarmseg_sim::sweep::{CellSeries, CellStats};
 
 static FONT: Once = Once::new();
 
@@ -20,8 +20,8 @@ fn fonts() {
 
 /// The colour of group or curve `k` (same palette as the Rerun observer).
 pub fn color(k: usize) -> RGBColor {
-    let c = swarmseg_rerun::group_color(k).to_array();
-    RGBColor(c[0], c[1], c[2])
+    let [r, g, b] = swarmseg_sim::observer::group_rgb(k);
+    RGBColor(r, g, b)
 }
 
 type PlotResult = Result<(), Box<dyn std::error::Error>>;
@@ -29,8 +29,12 @@ type PlotResult = Result<(), Box<dyn std::error::Error>>;
 /// Draws a chart's series legend in the house style.
 macro_rules! legend {
     ($chart:expr, $size:expr) => {
+        legend!($chart, $size, SeriesLabelPosition::UpperRight)
+    };
+    ($chart:expr, $size:expr, $position:expr) => {
         $chart
             .configure_series_labels()
+            .position($position)
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", $size))
@@ -217,6 +221,161 @@ pub fn run_figure(path: &Path, f: &RunFigure<'_>) -> PlotResult {
         .label("mixed pairs")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color(0).stroke_width(3)));
     legend!(chart, 13);
+    root.present()?;
+    Ok(())
+}
+
+/// Time against N on log-log axes, one line per method (`series`: name, `(N, seconds)`).
+pub fn loglog_figure(
+    path: &Path,
+    title: &str,
+    series: &[(String, Vec<(usize, f64)>)],
+) -> PlotResult {
+    fonts();
+    let root = BitMapBackend::new(path, (1000, 700)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let all = series.iter().flat_map(|s| s.1.iter());
+    let (mut n_lo, mut n_hi, mut t_lo, mut t_hi) = (usize::MAX, 1usize, f64::INFINITY, 0.0f64);
+    for &(n, t) in all {
+        n_lo = n_lo.min(n);
+        n_hi = n_hi.max(n);
+        t_lo = t_lo.min(t);
+        t_hi = t_hi.max(t);
+    }
+    if n_lo > n_hi {
+        return Err("no data to plot".into());
+    }
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 24))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d(
+            ((n_lo as f64 / 1.5)..(n_hi as f64 * 1.5)).log_scale(),
+            ((t_lo / 2.0)..(t_hi * 2.0)).log_scale(),
+        )?;
+    chart
+        .configure_mesh()
+        .x_desc("robots N (log scale)")
+        .y_desc("seconds per call (log scale)")
+        .x_label_formatter(&|x| format!("{x:.0e}"))
+        .y_label_formatter(&|y| format!("{y:.0e}"))
+        .label_style(("sans-serif", 15))
+        .draw()?;
+    for (k, (name, pts)) in series.iter().enumerate() {
+        let c = color(k);
+        let dashed = name.ends_with("-mt");
+        let line: Vec<(f64, f64)> = pts.iter().map(|&(n, t)| (n as f64, t)).collect();
+        let style = ShapeStyle {
+            color: c.to_rgba(),
+            filled: false,
+            stroke_width: if dashed { 1 } else { 2 },
+        };
+        chart
+            .draw_series(LineSeries::new(line.clone(), style))?
+            .label(name.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+        chart.draw_series(line.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
+    }
+    legend!(chart, 14, SeriesLabelPosition::UpperLeft);
+    Ok(())
+}
+
+/// The robustness figure of an `[axes]` sweep: one column per axis, the fraction of runs
+/// segregated (top) and the median steps to segregation of all runs (bottom, a run that never
+/// segregated counts as never; cells whose median is "never" are left out) against the axis
+/// value, one line per `vary` series (e.g. per backend).
+pub fn axes_figure(path: &Path, cells: &[CellStats], title: &str) -> PlotResult {
+    fonts();
+    let mut axes: Vec<&str> = Vec::new();
+    let mut series: Vec<&str> = Vec::new();
+    for c in cells {
+        if let Some((a, _)) = &c.axis {
+            if !axes.contains(&a.as_str()) {
+                axes.push(a);
+            }
+        }
+        if !series.contains(&c.series.as_str()) {
+            series.push(&c.series);
+        }
+    }
+    if axes.is_empty() {
+        return Err("not an [axes] sweep".into());
+    }
+    let root = BitMapBackend::new(path, (420 * axes.len() as u32 + 40, 760)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let root = root.titled(title, ("sans-serif", 24))?;
+    let panels = root.split_evenly((2, axes.len()));
+    for (k, axis) in axes.iter().enumerate() {
+        let points = |s: &str| -> Vec<(f64, &CellStats)> {
+            let mut v: Vec<(f64, &CellStats)> = cells
+                .iter()
+                .filter(|c| c.series == s && c.axis.as_ref().is_some_and(|a| a.0 == *axis))
+                .filter_map(|c| Some((c.axis.as_ref()?.1.parse::<f64>().ok()?, c)))
+                .collect();
+            v.sort_by(|a, b| a.0.total_cmp(&b.0));
+            v
+        };
+        let xs: Vec<f64> = series.iter().flat_map(|s| points(s)).map(|p| p.0).collect();
+        let (lo, hi) = xs
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+                (l.min(x), h.max(x))
+            });
+        let (lo, hi) = if lo < hi {
+            (lo, hi)
+        } else {
+            (lo - 1.0, lo + 1.0)
+        };
+        let pad = 0.05 * (hi - lo);
+        let short = axis.rsplit('.').next().unwrap_or(axis);
+        let mut top = ChartBuilder::on(&panels[k])
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(55)
+            .caption(format!("{axis}: fraction segregated"), ("sans-serif", 16))
+            .build_cartesian_2d((lo - pad)..(hi + pad), 0.0..1.05)?;
+        top.configure_mesh()
+            .x_desc(short)
+            .label_style(("sans-serif", 13))
+            .draw()?;
+        let max_steps = cells
+            .iter()
+            .filter_map(|c| c.quantile(0.5))
+            .max()
+            .unwrap_or(1)
+            .max(1) as f64;
+        let mut bottom = ChartBuilder::on(&panels[axes.len() + k])
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .caption(
+                format!("{axis}: median steps to segregation"),
+                ("sans-serif", 16),
+            )
+            .build_cartesian_2d((lo - pad)..(hi + pad), 0.0..max_steps * 1.05)?;
+        bottom
+            .configure_mesh()
+            .x_desc(short)
+            .label_style(("sans-serif", 13))
+            .draw()?;
+        for (j, s) in series.iter().enumerate() {
+            let c = color(j);
+            let pts = points(s);
+            let frac: Vec<(f64, f64)> = pts.iter().map(|(x, cs)| (*x, cs.fraction())).collect();
+            top.draw_series(LineSeries::new(frac.clone(), c.stroke_width(2)))?
+                .label(*s)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+            top.draw_series(frac.iter().map(|&p| Circle::new(p, 4, c.filled())))?;
+            let med: Vec<(f64, f64)> = pts
+                .iter()
+                .filter_map(|(x, cs)| Some((*x, cs.quantile(0.5)? as f64)))
+                .collect();
+            bottom.draw_series(LineSeries::new(med.clone(), c.stroke_width(2)))?;
+            bottom.draw_series(med.iter().map(|&p| Circle::new(p, 4, c.filled())))?;
+        }
+        legend!(top, 12);
+    }
     root.present()?;
     Ok(())
 }

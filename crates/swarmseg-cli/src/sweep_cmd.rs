@@ -1,6 +1,6 @@
 //! `swarmseg sweep`, `swarmseg sweep-merge` and the `run --plot` recorder.
 
-use crate::plot::{run_figure, sweep_figure, RunFigure};
+use crate::plot::{axes_figure, run_figure, sweep_figure, RunFigure};
 use crate::Failure;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -8,7 +8,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use swarmseg_core::Vector;
 use swarmseg_geometry::hull::hull2;
-use swarmseg_sim::sweep::{aggregate, execute, merge as merge_dirs, Shard, Sweep};
+use swarmseg_sim::sweep::{aggregate, cell_stats, execute, merge as merge_dirs, Shard, Sweep};
 use swarmseg_sim::{Frame, Observer, ObserverError, Scene, Summary};
 
 #[derive(Args, Debug)]
@@ -40,11 +40,17 @@ fn fail(code: i32, e: impl std::fmt::Display) -> Failure {
     }
 }
 
-/// Writes `steps.csv`, `summary.md` and `fig.png` from a folder's `runs.csv` and `series.csv`.
+/// Writes `steps.csv`, `summary.md` and `fig.png` from a folder's `runs.csv` and `series.csv`,
+/// and for an `[axes]` sweep `axes.png` (fraction segregated and median steps per axis).
 fn finish(dir: &Path, title: &str) -> Result<(), Failure> {
     let series = aggregate(dir).map_err(|e| fail(1, e))?;
     sweep_figure(&dir.join("fig.png"), &series, title)
         .map_err(|e| fail(1, format!("cannot draw fig.png: {e}")))?;
+    let cells = cell_stats(dir).map_err(|e| fail(1, e))?;
+    if cells.iter().any(|c| c.axis.is_some()) {
+        axes_figure(&dir.join("axes.png"), &cells, title)
+            .map_err(|e| fail(1, format!("cannot draw axes.png: {e}")))?;
+    }
     Ok(())
 }
 

@@ -16,6 +16,9 @@
 //! The observer only reads frames, so a run logged to Rerun has the same summary as one that is
 //! not.
 
+/// The Rerun SDK this observer logs with (re-exported so tests and users match its version).
+pub use rerun;
+
 use rerun::{
     AnnotationContext, LineStrips2D, LineStrips3D, Points2D, Points3D, RecordingStream,
     RecordingStreamBuilder, Rgba32, Scalars,
@@ -79,34 +82,10 @@ pub struct RerunObserver {
     curve_end: f64,
 }
 
-/// The colour of group `k`: a fixed palette, then golden-angle hues.
+/// The colour of group `k` ([`swarmseg_sim::observer::group_rgb`], shared with the plots).
 pub fn group_color(k: usize) -> Rgba32 {
-    const PALETTE: [(u8, u8, u8); 10] = [
-        (230, 25, 75),
-        (60, 180, 75),
-        (0, 130, 200),
-        (255, 190, 0),
-        (145, 30, 180),
-        (70, 240, 240),
-        (245, 130, 48),
-        (240, 50, 230),
-        (128, 128, 0),
-        (0, 128, 128),
-    ];
-    if let Some(&(r, g, b)) = PALETTE.get(k) {
-        return Rgba32::from_rgb(r, g, b);
-    }
-    let h = (k as f64 * 0.618_033_988_75).fract() * 6.0;
-    let x = (1.0 - (h % 2.0 - 1.0).abs()) * 200.0 + 40.0;
-    let (r, g, b) = match h as u32 {
-        0 => (240.0, x, 40.0),
-        1 => (x, 240.0, 40.0),
-        2 => (40.0, 240.0, x),
-        3 => (40.0, x, 240.0),
-        4 => (x, 40.0, 240.0),
-        _ => (240.0, 40.0, x),
-    };
-    Rgba32::from_rgb(r as u8, g as u8, b as u8)
+    let [r, g, b] = swarmseg_sim::observer::group_rgb(k);
+    Rgba32::from_rgb(r, g, b)
 }
 
 impl RerunObserver {

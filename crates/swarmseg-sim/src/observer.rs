@@ -98,3 +98,34 @@ impl<const D: usize> Observer<D> for Observers<'_, D> {
         self.0.iter_mut().try_for_each(|o| o.finish(summary))
     }
 }
+
+/// The colour every reporter (Rerun, the PNG plots) gives group `k`: a fixed palette of ten,
+/// then golden-angle hues.
+pub fn group_rgb(k: usize) -> [u8; 3] {
+    const PALETTE: [(u8, u8, u8); 10] = [
+        (230, 25, 75),
+        (60, 180, 75),
+        (0, 130, 200),
+        (255, 190, 0),
+        (145, 30, 180),
+        (70, 240, 240),
+        (245, 130, 48),
+        (240, 50, 230),
+        (128, 128, 0),
+        (0, 128, 128),
+    ];
+    if let Some(&(r, g, b)) = PALETTE.get(k) {
+        return [r, g, b];
+    }
+    let h = (k as f64 * 0.618_033_988_75).fract() * 6.0;
+    let x = (1.0 - (h % 2.0 - 1.0).abs()) * 200.0 + 40.0;
+    let (r, g, b) = match h as u32 {
+        0 => (240.0, x, 40.0),
+        1 => (x, 240.0, 40.0),
+        2 => (40.0, 240.0, x),
+        3 => (40.0, x, 240.0),
+        4 => (x, 40.0, 240.0),
+        _ => (240.0, 40.0, x),
+    };
+    [r as u8, g as u8, b as u8]
+}

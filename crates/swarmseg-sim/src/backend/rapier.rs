@@ -91,6 +91,21 @@ impl<const D: usize> RapierBackend<D> {
         backend
     }
 
+    /// Puts every body at `positions` with `velocities` (a teleport: contacts are found afresh
+    /// at the next step). The benches use it to step the bare physics along another run's
+    /// trajectory.
+    pub fn set_state(&mut self, positions: &[Vector<D>], velocities: &[Vector<D>]) {
+        let state = positions
+            .iter()
+            .zip(velocities)
+            .map(|(q, v)| (q.as_slice(), v.as_slice()));
+        match &mut self.world {
+            AnyWorld::D2(w) => w.write(state),
+            AnyWorld::D3(w) => w.write(state),
+        }
+        self.read_back();
+    }
+
     fn read_back(&mut self) {
         let slots = self
             .q

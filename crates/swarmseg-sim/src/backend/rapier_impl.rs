@@ -122,6 +122,15 @@ impl World {
         c
     }
 
+    /// Moves every body to a given position and velocity (teleport).
+    pub(crate) fn write<'a>(&mut self, state: impl Iterator<Item = (&'a [f64], &'a [f64])>) {
+        for (h, (q, v)) in self.bodies.iter().zip(state) {
+            let body = &mut self.world.bodies[*h];
+            body.set_translation(to_rapier(q), true);
+            body.set_linvel(to_rapier(v), true);
+        }
+    }
+
     /// Reads positions and velocities back.
     pub(crate) fn read<'a>(&self, mut out: impl Iterator<Item = (&'a mut [f64], &'a mut [f64])>) {
         for h in &self.bodies {

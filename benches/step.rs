@@ -1,0 +1,33 @@
+//! One full control step (neighbours + controller + integration + measures) against N on the
+//! ideal and rapier backends, the bare rapier step of the same bodies (zero control), and the
+//! neighbour pass alone, in 2D and 3D: the controller's share of a step is the difference.
+//! Every sample is one of the first `swarmseg_bench::steps::WINDOW` steps of a run from the
+//! same start (the simulation starts over, untimed, after that), so all four workloads time
+//! the same configurations.
+//!
+//! `cargo bench -p swarmseg --no-default-features --bench step`; sizes from
+//! `SWARMSEG_BENCH_SIZES` (default 10³, 10⁴, 10⁵).
+
+mod common;
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use std::time::Duration;
+use swarmseg::swarmseg_bench::{StepKind, Workload};
+
+fn steps<const D: usize>(c: &mut Criterion) {
+    for n in common::sizes(&[1_000, 10_000, 100_000]) {
+        let mut group = c.benchmark_group(format!("step-{D}d"));
+        common::configure(&mut group, n);
+        group.throughput(Throughput::Elements(n as u64));
+        for kind in StepKind::ALL {
+            let mut w = Workload::<D>::new(kind, n);
+            group.bench_function(BenchmarkId::new(kind.name(), n), |b| {
+                b.iter_custom(|iters| (0..iters).map(|_| w.sample()).sum::<Duration>())
+            });
+        }
+        group.finish();
+    }
+}
+
+criterion_group!(benches, steps::<2>, steps::<3>);
+criterion_main!(benches);

@@ -1,0 +1,334 @@
+//! The all-pairs query "every pair closer than `r`", by each method the benchmarks compare.
+
+use crate::grid::Grid;
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use rayon::prelude::*;
+use rstar::primitives::GeomWithData;
+use rstar::RTree;
+use swarmseg_core::{within, Vector};
+use swarmseg_geometry::{brute_force_pairs, BvhMode, NeighborSearch};
+
+mod rapier2 {
+    use rapier2d as rapier;
+    include!("rapier_query.rs");
+}
+
+mod rapier3 {
+    use rapier3d as rapier;
+    include!("rapier_query.rs");
+}
+
+/// A way of answering the all-pairs query.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// swarmseg's path, the parry BVH built from scratch.
+    BvhRebuild,
+    /// swarmseg's path, the parry BVH refitted after one step of motion (what a run does).
+    BvhRefit,
+    /// [`Method::BvhRebuild`] on all threads.
+    BvhRebuildMt,
+    /// [`Method::BvhRefit`] on all threads (parry's parallel refit and traversal).
+    BvhRefitMt,
+    /// rapier: move the colliders, update the broad-phase BVH, one `intersect_shape` per robot.
+    Rapier,
+    /// rapier's queries alone, against a broad phase already up to date for these positions
+    /// (what a rapier simulation, whose step maintains the broad phase, pays per query).
+    RapierQueries,
+    /// kiddo's immutable k-d tree, built every query, one radius query per robot.
+    Kiddo,
+    /// kiddo with parallel construction and its batch query on all threads.
+    KiddoMt,
+    /// rstar's R-tree, bulk-loaded every query, one radius query per robot.
+    Rstar,
+    /// rstar, bulk-load then the queries spread over rayon's threads.
+    RstarMt,
+    /// A uniform-grid cell list ([`Grid`]).
+    Grid,
+    /// The cell list with the cells spread over rayon's threads.
+    GridMt,
+    /// Every pair tested (only up to [`BRUTE_FORCE_MAX`] robots).
+    BruteForce,
+}
+
+/// The brute force is O(N²): the benches stop it here.
+pub const BRUTE_FORCE_MAX: usize = 10_000;
+
+impl Method {
+    /// Every method, swarmseg's first.
+    pub const ALL: [Method; 13] = [
+        Method::BvhRefit,
+        Method::BvhRebuild,
+        Method::BvhRefitMt,
+        Method::BvhRebuildMt,
+        Method::Rapier,
+        Method::RapierQueries,
+        Method::Kiddo,
+        Method::KiddoMt,
+        Method::Rstar,
+        Method::RstarMt,
+        Method::Grid,
+        Method::GridMt,
+        Method::BruteForce,
+    ];
+
+    /// Short name, as used on the command line and in bench ids.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::BvhRebuild => "bvh-rebuild",
+            Method::BvhRefit => "bvh-refit",
+            Method::BvhRebuildMt => "bvh-rebuild-mt",
+            Method::BvhRefitMt => "bvh-refit-mt",
+            Method::Rapier => "rapier",
+            Method::RapierQueries => "rapier-queries",
+            Method::Kiddo => "kiddo",
+            Method::KiddoMt => "kiddo-mt",
+            Method::Rstar => "rstar",
+            Method::RstarMt => "rstar-mt",
+            Method::Grid => "grid",
+            Method::GridMt => "grid-mt",
+            Method::BruteForce => "brute-force",
+        }
+    }
+
+    /// The method of a [`Method::name`].
+    pub fn from_name(name: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Uses all of rayon's threads.
+    pub fn multi_threaded(self) -> bool {
+        matches!(
+            self,
+            Method::BvhRebuildMt
+                | Method::BvhRefitMt
+                | Method::KiddoMt
+                | Method::RstarMt
+                | Method::GridMt
+        )
+    }
+
+    /// One of swarmseg's own (parry BVH) variants.
+    pub fn is_swarmseg(self) -> bool {
+        matches!(
+            self,
+            Method::BvhRebuild | Method::BvhRefit | Method::BvhRebuildMt | Method::BvhRefitMt
+        )
+    }
+
+    /// Keeps state from one query to the next, so the benches alternate two positions (before
+    /// and after one step of motion) to time the update too.
+    pub fn incremental(self) -> bool {
+        matches!(self, Method::BvhRefit | Method::BvhRefitMt | Method::Rapier)
+    }
+
+    /// Whether the method is run at `n` robots (the brute force stops at [`BRUTE_FORCE_MAX`]).
+    pub fn runs_at(self, n: usize) -> bool {
+        self != Method::BruteForce || n <= BRUTE_FORCE_MAX
+    }
+
+    /// A fresh query object for `D` dimensions.
+    pub fn build<const D: usize>(self) -> Box<dyn PairQuery<D>> {
+        match self {
+            Method::BvhRebuild => Box::new(Bvh(NeighborSearch::new(BvhMode::Rebuild))),
+            Method::BvhRefit => Box::new(Bvh(NeighborSearch::new(BvhMode::Refit))),
+            Method::BvhRebuildMt => {
+                Box::new(Bvh(NeighborSearch::new(BvhMode::Rebuild).parallel(true)))
+            }
+            Method::BvhRefitMt => Box::new(Bvh(NeighborSearch::new(BvhMode::Refit).parallel(true))),
+            Method::Rapier => Box::new(Rapier::default()),
+            Method::RapierQueries => Box::new(Rapier {
+                queries_only: true,
+                ..Default::default()
+            }),
+            Method::Kiddo => Box::new(Kiddo { parallel: false }),
+            Method::KiddoMt => Box::new(Kiddo { parallel: true }),
+            Method::Rstar => Box::new(Rstar { parallel: false }),
+            Method::RstarMt => Box::new(Rstar { parallel: true }),
+            Method::Grid => Box::new(GridQuery {
+                grid: Grid::default(),
+                parallel: false,
+            }),
+            Method::GridMt => Box::new(GridQuery {
+                grid: Grid::default(),
+                parallel: true,
+            }),
+            Method::BruteForce => Box::new(Brute),
+        }
+    }
+}
+
+/// The all-pairs query: every pair `(i, j)`, `i < j`, with `‖q_i − q_j‖ < r`
+/// ([`swarmseg_core::within`]), in any order.
+pub trait PairQuery<const D: usize> {
+    /// Answers the query at `points`. Incremental methods reuse what the previous call built.
+    fn pairs(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)>;
+}
+
+struct Bvh<const D: usize>(NeighborSearch<D>);
+
+impl<const D: usize> PairQuery<D> for Bvh<D> {
+    fn pairs(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+        self.0.pairs_unsorted(points, r)
+    }
+}
+
+#[derive(Default)]
+struct Rapier {
+    d2: rapier2::World,
+    d3: rapier3::World,
+    /// Only re-sync the world when the positions are not the ones it holds.
+    queries_only: bool,
+    synced: Vec<f64>,
+}
+
+impl<const D: usize> PairQuery<D> for Rapier {
+    fn pairs(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+        let slices: Vec<&[f64]> = points.iter().map(|p| p.as_slice()).collect();
+        let exact = |i: usize, j: usize| within(&points[i], &points[j], r);
+        let flat = || slices.iter().flat_map(|s| s.iter().copied());
+        let sync = !self.queries_only || !self.synced.iter().copied().eq(flat().chain([r]));
+        if sync && self.queries_only {
+            self.synced = flat().chain([r]).collect();
+        }
+        if D == 2 {
+            if sync {
+                self.d2.sync(&slices, r);
+            }
+            self.d2.pairs(&slices, r, exact)
+        } else {
+            if sync {
+                self.d3.sync(&slices, r);
+            }
+            self.d3.pairs(&slices, r, exact)
+        }
+    }
+}
+
+/// The query radius of the tree methods: a hair above `r` (their own distance arithmetic may
+/// round differently), the exact test then decides.
+fn padded_sq(r: f64) -> f64 {
+    (r * (1.0 + 1e-9)).powi(2)
+}
+
+fn arrays<const D: usize>(points: &[Vector<D>]) -> Vec<[f64; D]> {
+    points.iter().map(|p| p.data.0[0]).collect()
+}
+
+struct Kiddo {
+    parallel: bool,
+}
+
+impl<const D: usize> PairQuery<D> for Kiddo {
+    fn pairs(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+        if points.len() < 2 {
+            return Vec::new();
+        }
+        let entries = arrays(points);
+        let r2 = padded_sq(r);
+        let keep = |i: usize, j: usize| j > i && within(&points[i], &points[j], r);
+        if self.parallel {
+            let tree: ImmutableKdTree<f64, D> =
+                ImmutableKdTree::new_from_slice_parallel(&entries).expect("finite points");
+            let found = tree
+                .query_batch(&entries)
+                .within::<SquaredEuclidean<f64>>(r2)
+                .unsorted()
+                .execute();
+            (0..found.len())
+                .into_par_iter()
+                .flat_map_iter(|i| {
+                    found[i]
+                        .iter()
+                        .map(|h| h.item as usize)
+                        .filter(move |&j| keep(i, j))
+                        .map(move |j| (i as u32, j as u32))
+                })
+                .collect()
+        } else {
+            let tree: ImmutableKdTree<f64, D> =
+                ImmutableKdTree::new_from_slice(&entries).expect("finite points");
+            let mut out = Vec::new();
+            for (i, e) in entries.iter().enumerate() {
+                let hits = tree
+                    .query(e)
+                    .within::<SquaredEuclidean<f64>>(r2)
+                    .unsorted()
+                    .execute();
+                for h in hits {
+                    let j = h.item as usize;
+                    if keep(i, j) {
+                        out.push((i as u32, j as u32));
+                    }
+                }
+            }
+            out
+        }
+    }
+}
+
+struct Rstar {
+    parallel: bool,
+}
+
+impl<const D: usize> PairQuery<D> for Rstar {
+    fn pairs(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+        let entries = arrays(points);
+        let items: Vec<GeomWithData<[f64; D], u32>> = entries
+            .iter()
+            .enumerate()
+            .map(|(i, e)| GeomWithData::new(*e, i as u32))
+            .collect();
+        let tree = RTree::bulk_load(items);
+        let r2 = padded_sq(r);
+        let of = |i: usize| {
+            tree.locate_within_distance(entries[i], r2)
+                .map(|g| g.data as usize)
+                .filter(move |&j| j > i && within(&points[i], &points[j], r))
+                .map(move |j| (i as u32, j as u32))
+        };
+        if self.parallel {
+            (0..points.len())
+                .into_par_iter()
+                .flat_map_iter(of)
+                .collect()
+        } else {
+            (0..points.len()).flat_map(of).collect()
+        }
+    }
+}
+
+struct GridQuery<const D: usize> {
+    grid: Grid<D>,
+    parallel: bool,
+}
+
+impl<const D: usize> PairQuery<D> for GridQuery<D> {
+    fn pairs(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+        if self.parallel {
+            self.grid.pairs_parallel(points, r)
+        } else {
+            self.grid.pairs(points, r)
+        }
+    }
+}
+
+struct Brute;
+
+impl<const D: usize> PairQuery<D> for Brute {
+    fn pairs(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+        brute_force_pairs(points, r)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip() {
+        for m in Method::ALL {
+            assert_eq!(Method::from_name(m.name()), Some(m));
+        }
+        assert_eq!(Method::from_name("octree"), None);
+    }
+}

@@ -1,0 +1,124 @@
+//! The whole-step workloads: one control step of a swarm of N robots on each backend, the bare
+//! rapier step of the same bodies, and the neighbour pass alone, so the controller's share of
+//! the cost is visible.
+
+use crate::workload::step_scene;
+use std::time::{Duration, Instant};
+use swarmseg_core::Vector;
+use swarmseg_geometry::{BvhMode, NeighborSearch};
+use swarmseg_sim::backend::rapier::RapierBackend;
+use swarmseg_sim::backend::{Actuator, Backend};
+use swarmseg_sim::{BackendKind, Simulation};
+
+/// What one timed call does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum StepKind {
+    /// The neighbour pass alone (`C_i` and `K_i`, refitted BVH), as the run loop calls it, at
+    /// the positions of the ideal step's run.
+    Query,
+    /// One control step on the ideal backend: estimates, desired points, eq. 11, integration,
+    /// the neighbour pass and the measures (segregation error, mixed pairs, overlaps).
+    Ideal,
+    /// The same control step on the rapier backend.
+    Rapier,
+    /// One rapier step of the same bodies with zero control, put each step where the controlled
+    /// rapier run's bodies are: the physics alone, along the same trajectory.
+    RapierBare,
+}
+
+impl StepKind {
+    /// Every workload.
+    pub const ALL: [StepKind; 4] = [
+        StepKind::Query,
+        StepKind::Ideal,
+        StepKind::Rapier,
+        StepKind::RapierBare,
+    ];
+
+    /// Short name, as used on the command line and in bench ids.
+    pub fn name(self) -> &'static str {
+        match self {
+            StepKind::Query => "neighbour-pass",
+            StepKind::Ideal => "ideal-step",
+            StepKind::Rapier => "rapier-step",
+            StepKind::RapierBare => "rapier-bare-step",
+        }
+    }
+}
+
+/// Steps of a run timed before the simulation starts over from step 0: the steps timed are
+/// always the first ones of a run, so two workloads (and two runs of the bench) time the same
+/// configurations. Robots converge onto the curve over a run, and the neighbour sets grow
+/// with the density, so "a step at step 5000" would be a different workload.
+pub const WINDOW: u64 = 50;
+
+/// A workload of `n` robots in `D` dimensions: each [`Workload::sample`] call does one unit
+/// of its [`StepKind`] and returns how long that took (setup and untimed stepping excluded).
+pub struct Workload<const D: usize> {
+    kind: StepKind,
+    n: usize,
+    sim: Simulation<D>,
+    search: NeighborSearch<D>,
+    bare: Option<RapierBackend<D>>,
+}
+
+impl<const D: usize> Workload<D> {
+    /// Sets the workload up (placement and topology of `n` robots: not timed).
+    pub fn new(kind: StepKind, n: usize) -> Self {
+        let backend = match kind {
+            StepKind::Rapier | StepKind::RapierBare => BackendKind::Rapier,
+            _ => BackendKind::Ideal,
+        };
+        let scene = step_scene(n, D, backend);
+        let sim = Simulation::<D>::new(&scene).expect("the bench scene is valid");
+        let bare = (kind == StepKind::RapierBare).then(|| {
+            let actuator = Actuator {
+                mass: scene.robot.mass,
+                max_force: scene.robot.max_force,
+                max_speed: scene.robot.max_speed,
+            };
+            RapierBackend::new(sim.positions(), &scene, actuator)
+        });
+        Self {
+            kind,
+            n,
+            sim,
+            search: NeighborSearch::new(BvhMode::Refit),
+            bare,
+        }
+    }
+
+    /// One timed unit.
+    pub fn sample(&mut self) -> Duration {
+        if self.sim.steps_done() >= WINDOW {
+            *self = Self::new(self.kind, self.n);
+        }
+        match self.kind {
+            StepKind::Query => {
+                // The swarm moves as in the ideal step; the pass at its positions is timed.
+                self.sim.step().expect("a bench step stays finite");
+                let p = &self.sim.scene().controller;
+                let (c, c_out) = (p.c, p.c_out);
+                let start = Instant::now();
+                std::hint::black_box(self.search.pass(self.sim.positions(), c, c_out));
+                start.elapsed()
+            }
+            StepKind::Ideal | StepKind::Rapier => {
+                let start = Instant::now();
+                self.sim.step().expect("a bench step stays finite");
+                start.elapsed()
+            }
+            StepKind::RapierBare => {
+                // The controlled run moves on (untimed); the bare bodies are put where its
+                // bodies are, moving as they move, and stepped with zero force: rapier's own
+                // cost (broad phase, contacts, solver) along the same trajectory.
+                self.sim.step().expect("a bench step stays finite");
+                let body = self.bare.as_mut().expect("bare body");
+                body.set_state(self.sim.positions(), self.sim.velocities());
+                let start = Instant::now();
+                std::hint::black_box(body.step(&mut |_, _, u| u.fill(Vector::<D>::zeros())));
+                start.elapsed()
+            }
+        }
+    }
+}

@@ -1,0 +1,380 @@
+//! `swarmseg bench neighbors|step|report`: quick, criterion-free tables of medians and ratios,
+//! and the report (tables, fitted scaling exponents, log-log plot) of a criterion run.
+
+use crate::plot;
+use crate::Failure;
+use anyhow::Context;
+use clap::{Args, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+use swarmseg_bench::quick::{self, Row};
+use swarmseg_bench::{Method, StepKind};
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    #[command(subcommand)]
+    what: BenchCommand,
+}
+
+#[derive(Subcommand, Debug)]
+enum BenchCommand {
+    /// Time the all-pairs neighbour query ("every pair closer than r") by every method.
+    Neighbors(QuickArgs),
+    /// Time one control step on each backend, the bare rapier step and the neighbour pass.
+    Step(QuickArgs),
+    /// Tables, fitted exponents and a log-log plot from a criterion run's results.
+    Report(ReportArgs),
+}
+
+#[derive(Args, Debug)]
+struct QuickArgs {
+    /// Swarm sizes, comma-separated.
+    #[arg(long = "n", value_delimiter = ',', default_values_t = [1_000usize, 10_000, 100_000])]
+    sizes: Vec<usize>,
+    /// Dimension (2 or 3).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
+    dim: u8,
+    /// Only these methods (neighbors) or workloads (step), comma-separated names.
+    #[arg(long, value_delimiter = ',')]
+    only: Vec<String>,
+    /// Time budget per method and size, seconds (at least 5 calls are timed regardless).
+    #[arg(long, default_value_t = 1.0)]
+    budget: f64,
+}
+
+#[derive(Args, Debug)]
+struct ReportArgs {
+    /// Criterion's output folder.
+    #[arg(long, default_value = "target/criterion")]
+    criterion: PathBuf,
+    /// Where to write benchmarks-tables.md and the PNG plots.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+fn bad(message: String) -> Failure {
+    Failure {
+        code: 2,
+        error: anyhow::anyhow!(message),
+    }
+}
+
+pub fn bench(args: BenchArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    match args.what {
+        BenchCommand::Neighbors(q) => neighbors(q, out),
+        BenchCommand::Step(q) => step(q, out),
+        BenchCommand::Report(r) => report(&r, out),
+    }
+}
+
+fn check_quick(q: &QuickArgs) -> Result<Duration, Failure> {
+    if let Some(n) = q.sizes.iter().find(|&&n| n < 2) {
+        return Err(bad(format!(
+            "--n: a swarm needs at least 2 robots, got {n}"
+        )));
+    }
+    if !(q.budget.is_finite() && q.budget > 0.0 && q.budget <= 3600.0) {
+        return Err(bad(format!(
+            "--budget: expected seconds in (0, 3600], got {}",
+            q.budget
+        )));
+    }
+    Ok(Duration::from_secs_f64(q.budget))
+}
+
+/// A spinner naming what is being timed, on stderr only when it is a terminal.
+fn spinner() -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
+    bar.set_style(ProgressStyle::with_template("{spinner} {msg}").expect("valid template"));
+    bar.enable_steady_tick(Duration::from_millis(120));
+    bar
+}
+
+fn neighbors(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    let budget = check_quick(&q)?;
+    let methods: Vec<Method> = if q.only.is_empty() {
+        Method::ALL.to_vec()
+    } else {
+        q.only
+            .iter()
+            .map(|name| {
+                Method::from_name(name).ok_or_else(|| {
+                    let all: Vec<_> = Method::ALL.iter().map(|m| m.name()).collect();
+                    bad(format!(
+                        "--only: unknown method {name:?}; the methods are {}",
+                        all.join(", ")
+                    ))
+                })
+            })
+            .collect::<Result<_, _>>()?
+    };
+    let bar = spinner();
+    for &n in &q.sizes {
+        let mut tell = |m: &str| bar.set_message(format!("{}D, N = {n}: {m}", q.dim));
+        let rows = match q.dim {
+            2 => quick::neighbors::<2>(n, &methods, 5, budget, &mut tell),
+            _ => quick::neighbors::<3>(n, &methods, 5, budget, &mut tell),
+        }
+        .map_err(|e| Failure {
+            code: 1,
+            error: anyhow::anyhow!("pair sets differ: {e}"),
+        })?;
+        bar.suspend(|| table(out, &rows, "bvh-refit"))?;
+    }
+    bar.finish_and_clear();
+    Ok(())
+}
+
+fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    let budget = check_quick(&q)?;
+    let kinds: Vec<StepKind> = if q.only.is_empty() {
+        StepKind::ALL.to_vec()
+    } else {
+        q.only
+            .iter()
+            .map(|name| {
+                StepKind::ALL
+                    .into_iter()
+                    .find(|k| k.name() == name)
+                    .ok_or_else(|| {
+                        let all: Vec<_> = StepKind::ALL.iter().map(|k| k.name()).collect();
+                        bad(format!(
+                            "--only: unknown workload {name:?}; the workloads are {}",
+                            all.join(", ")
+                        ))
+                    })
+            })
+            .collect::<Result<_, _>>()?
+    };
+    let bar = spinner();
+    for &n in &q.sizes {
+        let mut tell = |k: &str| bar.set_message(format!("{}D, N = {n}: {k}", q.dim));
+        let rows = match q.dim {
+            2 => quick::steps::<2>(n, &kinds, 3, budget, &mut tell),
+            _ => quick::steps::<3>(n, &kinds, 3, budget, &mut tell),
+        };
+        bar.suspend(|| table(out, &rows, "neighbour-pass"))?;
+    }
+    bar.finish_and_clear();
+    Ok(())
+}
+
+fn human(d: Duration) -> String {
+    let s = d.as_secs_f64();
+    if s >= 1.0 {
+        format!("{s:.3} s")
+    } else if s >= 1e-3 {
+        format!("{:.3} ms", s * 1e3)
+    } else {
+        format!("{:.1} µs", s * 1e6)
+    }
+}
+
+/// Prints one size's rows with each median's ratio to the row named `base`.
+fn table(out: &mut dyn Write, rows: &[Row], base: &str) -> Result<(), Failure> {
+    let Some(first) = rows.first() else {
+        return Ok(());
+    };
+    let base_t = rows.iter().find(|r| r.name == base).map(|r| r.median);
+    let pairs = first
+        .pairs
+        .map(|p| format!(", {p} pairs"))
+        .unwrap_or_default();
+    writeln!(out, "\n{}D, N = {}{pairs}", first.dim, first.n).context("writing the table")?;
+    writeln!(
+        out,
+        "{:<18} {:>8} {:>12} {:>9} {:>8}",
+        "method",
+        "threads",
+        "median",
+        format!("× {base}"),
+        "samples"
+    )
+    .context("writing the table")?;
+    for r in rows {
+        let ratio = base_t.map_or("—".to_string(), |b| {
+            format!("{:.2}", r.median.as_secs_f64() / b.as_secs_f64())
+        });
+        writeln!(
+            out,
+            "{:<18} {:>8} {:>12} {:>9} {:>8}",
+            r.name,
+            if r.multi_threaded { "all" } else { "1" },
+            human(r.median),
+            ratio,
+            r.samples
+        )
+        .context("writing the table")?;
+    }
+    Ok(())
+}
+
+/// `group → method → n → median seconds`, read from criterion's `estimates.json` files.
+type Results = BTreeMap<String, BTreeMap<String, BTreeMap<usize, f64>>>;
+
+fn read_criterion(dir: &Path) -> Result<Results, Failure> {
+    let mut results = Results::new();
+    let groups = std::fs::read_dir(dir).map_err(|e| {
+        bad(format!(
+            "--criterion: cannot read {}: {e} (run `cargo bench` first)",
+            dir.display()
+        ))
+    })?;
+    for group in groups.flatten() {
+        let gname = group.file_name().to_string_lossy().to_string();
+        if !(gname.starts_with("neighbors-") || gname.starts_with("step-")) {
+            continue;
+        }
+        for method in std::fs::read_dir(group.path())
+            .into_iter()
+            .flatten()
+            .flatten()
+        {
+            let mname = method.file_name().to_string_lossy().to_string();
+            for size in std::fs::read_dir(method.path())
+                .into_iter()
+                .flatten()
+                .flatten()
+            {
+                let Ok(n) = size.file_name().to_string_lossy().parse::<usize>() else {
+                    continue;
+                };
+                let file = size.path().join("new").join("estimates.json");
+                let Ok(text) = std::fs::read_to_string(&file) else {
+                    continue;
+                };
+                let v: serde_json::Value = serde_json::from_str(&text)
+                    .map_err(|e| bad(format!("{}: {e}", file.display())))?;
+                let median_ns = v["median"]["point_estimate"]
+                    .as_f64()
+                    .ok_or_else(|| bad(format!("{}: no median.point_estimate", file.display())))?;
+                results
+                    .entry(gname.clone())
+                    .or_default()
+                    .entry(mname.clone())
+                    .or_default()
+                    .insert(n, median_ns * 1e-9);
+            }
+        }
+    }
+    if results.is_empty() {
+        return Err(bad(format!(
+            "--criterion: no neighbors-*/step-* results under {}",
+            dir.display()
+        )));
+    }
+    Ok(results)
+}
+
+/// Least-squares slope of `log t` against `log N`: time grows as `N^slope`.
+pub fn fitted_exponent(points: &BTreeMap<usize, f64>) -> Option<f64> {
+    if points.len() < 2 {
+        return None;
+    }
+    let xy: Vec<(f64, f64)> = points
+        .iter()
+        .map(|(&n, &t)| ((n as f64).ln(), t.ln()))
+        .collect();
+    let k = xy.len() as f64;
+    let (mx, my) = (
+        xy.iter().map(|p| p.0).sum::<f64>() / k,
+        xy.iter().map(|p| p.1).sum::<f64>() / k,
+    );
+    let sxx: f64 = xy.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = xy.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    Some(sxy / sxx)
+}
+
+fn seconds(t: f64) -> String {
+    human(Duration::from_secs_f64(t))
+}
+
+fn report(args: &ReportArgs, out: &mut dyn Write) -> Result<(), Failure> {
+    let results = read_criterion(&args.criterion)?;
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| bad(format!("--out: cannot create {}: {e}", args.out.display())))?;
+    let mut md = String::new();
+    for (group, methods) in &results {
+        let base = if group.starts_with("neighbors") {
+            "bvh-refit"
+        } else {
+            "neighbour-pass"
+        };
+        let sizes: Vec<usize> = {
+            let mut s: Vec<usize> = methods.values().flat_map(|m| m.keys().copied()).collect();
+            s.sort_unstable();
+            s.dedup();
+            s
+        };
+        md += &format!("### {group}\n\nMedian time per call (criterion), ratio to `{base}` in brackets.\n\n| method | ");
+        md += &sizes
+            .iter()
+            .map(|n| format!("N = {n}"))
+            .collect::<Vec<_>>()
+            .join(" | ");
+        md += " | exponent |\n|---|";
+        md += &"---:|".repeat(sizes.len() + 1);
+        md += "\n";
+        for (m, pts) in ordered(methods) {
+            md += &format!("| {m} |");
+            for n in &sizes {
+                md += &match (pts.get(n), methods.get(base).and_then(|b| b.get(n))) {
+                    (Some(t), Some(b)) => format!(" {} ({:.2}) |", seconds(*t), t / b),
+                    (Some(t), None) => format!(" {} |", seconds(*t)),
+                    _ => " — |".to_string(),
+                };
+            }
+            md += &match fitted_exponent(pts) {
+                Some(e) => format!(" {e:.2} |\n"),
+                None => " — |\n".to_string(),
+            };
+        }
+        md += "\n";
+        let png = args.out.join(format!("{group}.png"));
+        let series: Vec<(String, Vec<(usize, f64)>)> = ordered(methods)
+            .map(|(m, pts)| (m.clone(), pts.iter().map(|(&n, &t)| (n, t)).collect()))
+            .collect();
+        plot::loglog_figure(&png, &format!("{group}: median time per call"), &series)
+            .map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", png.display()))?;
+        writeln!(out, "wrote {}", png.display()).context("writing")?;
+    }
+    let table = args.out.join("benchmarks-tables.md");
+    std::fs::write(&table, md).with_context(|| format!("writing {}", table.display()))?;
+    writeln!(out, "wrote {}", table.display()).context("writing")?;
+    Ok(())
+}
+
+/// Methods in the order of [`Method::ALL`] / [`StepKind::ALL`], unknown names last.
+fn ordered(
+    methods: &BTreeMap<String, BTreeMap<usize, f64>>,
+) -> impl Iterator<Item = (&String, &BTreeMap<usize, f64>)> {
+    let rank = |name: &str| {
+        Method::ALL
+            .iter()
+            .position(|m| m.name() == name)
+            .or_else(|| StepKind::ALL.iter().position(|k| k.name() == name))
+            .unwrap_or(usize::MAX)
+    };
+    let mut v: Vec<_> = methods.iter().collect();
+    v.sort_by_key(|(name, _)| (rank(name), name.to_string()));
+    v.into_iter()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exponent_of_a_power_law() {
+        let pts: BTreeMap<usize, f64> = [1_000usize, 10_000, 100_000]
+            .iter()
+            .map(|&n| (n, 3e-9 * (n as f64).powf(1.2)))
+            .collect();
+        let e = fitted_exponent(&pts).unwrap();
+        assert!((e - 1.2).abs() < 1e-9, "{e}");
+        assert_eq!(fitted_exponent(&BTreeMap::from([(10, 1.0)])), None);
+    }
+}
