@@ -123,9 +123,22 @@ pub fn update_estimates<const D: usize>(
     comm: &NeighborLists,
     dt: f64,
 ) -> EstimateEvents {
+    update_estimates_heard(model, state, comm, model.topology.lists(), dt)
+}
+
+/// [`update_estimates`] when not every message arrives: `comm` is what each robot heard of
+/// `C_i` and `links` what it heard of its topology neighbours `a_ij` (row `i` of each lists the
+/// senders robot `i` heard this step; lost messages make the rows asymmetric).
+pub fn update_estimates_heard<const D: usize>(
+    model: &Model<D>,
+    state: &mut ControllerState<D>,
+    comm: &NeighborLists,
+    links: &NeighborLists,
+    dt: f64,
+) -> EstimateEvents {
     EstimateEvents {
         rank_changes: update_ranks(model, state, comm),
-        distance_increments: update_segregation_distance(model, state, comm, dt),
+        distance_increments: update_segregation_distance(model, state, comm, links, dt),
         offset_draws: update_offsets(model, state, comm),
     }
 }
@@ -165,13 +178,16 @@ pub fn update_ranks<const D: usize>(
 ///
 /// If some `j ∈ C_i` has `h_j ≠ h_i`, `b_i ← b_i + δ_b` (once per step, however many such
 /// neighbours). Then one explicit-Euler step of the consensus eq. 7 on the post-increment values:
-/// `b_i ← b_i + dt · k_b · Σ_j a_ij (b_j − b_i)`. The sum of `b` changes only by the increments.
+/// `b_i ← b_i + dt · k_b · Σ_j a_ij (b_j − b_i)` over the topology neighbours `links` heard
+/// from (`model.topology.lists()` when every message arrives). With symmetric links the sum of
+/// `b` changes only by the increments.
 ///
 /// Returns how many robots incremented.
 pub fn update_segregation_distance<const D: usize>(
     model: &Model<D>,
     state: &mut ControllerState<D>,
     comm: &NeighborLists,
+    links: &NeighborLists,
     dt: f64,
 ) -> usize {
     let p = &model.params;
@@ -188,7 +204,7 @@ pub fn update_segregation_distance<const D: usize>(
     let next = &mut state.scratch_distance;
     for i in 0..b.len() {
         let mut flow = 0.0;
-        for &j in model.topology.neighbors(i) {
+        for &j in links.of(i) {
             flow += b[j as usize] - b[i];
         }
         next[i] = b[i] + gain * flow;
@@ -260,6 +276,30 @@ pub fn collision_avoidance<const D: usize>(q_ij: &Vector<D>, p: &ControllerParam
     q_ij / (gap * gap + 1.0 / p.q_col)
 }
 
+/// How robot `i` perceives positions. [`Exact`] is the paper's controller; a scene's faults
+/// (position noise) supply another.
+pub trait Perception<const D: usize> {
+    /// Robot `i`'s estimate of its own position `q_i`; it also sends its error
+    /// `e_i = own(i) − desired_i` to its topology neighbours.
+    fn own(&self, i: usize, q_i: &Vector<D>) -> Vector<D>;
+    /// Robot `i`'s estimate of neighbour `j`'s position `q_j`.
+    fn other(&self, i: usize, j: usize, q_j: &Vector<D>) -> Vector<D>;
+}
+
+/// Perfect perception: every robot sees every position as it is.
+pub struct Exact;
+
+impl<const D: usize> Perception<D> for Exact {
+    #[inline(always)]
+    fn own(&self, _: usize, q_i: &Vector<D>) -> Vector<D> {
+        *q_i
+    }
+    #[inline(always)]
+    fn other(&self, _: usize, _: usize, q_j: &Vector<D>) -> Vector<D> {
+        *q_j
+    }
+}
+
 /// Step 5, the control law of eq. 11, for every robot:
 ///
 /// `u_i = −Σ_j a_ij (e_i − e_j) − γ v_i + Σ_{j ∈ K_i} q_ij / ((max(x, c_in) − c_in)² + 1/Q_col)`
@@ -274,18 +314,46 @@ pub fn control<const D: usize>(
     avoid: &NeighborLists,
     out: &mut [Vector<D>],
 ) {
+    control_perceived(
+        model,
+        desired,
+        q,
+        v,
+        model.topology.lists(),
+        avoid,
+        &Exact,
+        out,
+    );
+}
+
+/// [`control`] as robots with imperfect perception and lossy links compute it: `links` are
+/// the topology neighbours heard from (row `i`: whose error `e_j` robot `i` received), `avoid`
+/// the `K_i` heard from, and positions pass through `perception`.
+#[allow(clippy::too_many_arguments)]
+pub fn control_perceived<const D: usize, P: Perception<D>>(
+    model: &Model<D>,
+    desired: &[Vector<D>],
+    q: &[Vector<D>],
+    v: &[Vector<D>],
+    links: &NeighborLists,
+    avoid: &NeighborLists,
+    perception: &P,
+    out: &mut [Vector<D>],
+) {
     let p = &model.params;
     for i in 0..q.len() {
-        let e_i = q[i] - desired[i];
-        // Formation control, eq. 4.
+        let q_i = perception.own(i, &q[i]);
+        let e_i = q_i - desired[i];
+        // Formation control, eq. 4 (e_j as robot j computed and sent it).
         let mut u = -p.gamma * v[i];
-        for &j in model.topology.neighbors(i) {
+        for &j in links.of(i) {
             let j = j as usize;
-            u -= e_i - (q[j] - desired[j]);
+            u -= e_i - (perception.own(j, &q[j]) - desired[j]);
         }
         // Collision avoidance, eq. 10.
         for &j in avoid.of(i) {
-            u += collision_avoidance(&(q[i] - q[j as usize]), p);
+            let j = j as usize;
+            u += collision_avoidance(&(q_i - perception.other(i, j, &q[j])), p);
         }
         out[i] = match p.u_max {
             Some(max) => saturate(u, max),
@@ -368,14 +436,17 @@ mod tests {
         // Robot 0 sees three robots of another group: one increment, not three.
         let comm = NeighborLists::from_pairs(4, &[(0, 1), (0, 2), (0, 3)]);
         let dt = 0.01;
-        let n = update_segregation_distance(&m, &mut s, &comm, dt);
+        let n = update_segregation_distance(&m, &mut s, &comm, m.topology.lists(), dt);
         assert_eq!(n, 4);
         let sum: f64 = s.distance.iter().sum();
         assert!((sum - 4.0 * m.params.delta_b).abs() < 1e-15);
         // Same group only: no increment, sum preserved, spread shrinks.
         s.distance = vec![1.0, 0.0, 0.0, 0.0];
         let comm = NeighborLists::from_pairs(4, &[(1, 2)]);
-        assert_eq!(update_segregation_distance(&m, &mut s, &comm, dt), 0);
+        assert_eq!(
+            update_segregation_distance(&m, &mut s, &comm, m.topology.lists(), dt),
+            0
+        );
         let sum: f64 = s.distance.iter().sum();
         assert!((sum - 1.0).abs() < 1e-12);
         // Explicit Euler: b_0 = 1 + dt·(0 − 1)·3.

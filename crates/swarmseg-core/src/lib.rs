@@ -15,6 +15,7 @@
 //! | offset `w_i`, half-width `W_i`, `W_max` (lines 15–17) | [`controller::update_offsets`], [`ControllerParams::w_max`] |
 //! | distance travelled `d_i = r_i b_i` (eq. 5) and error `e_i` (eq. 3) | [`controller::desired_points`] |
 //! | control law (eq. 4, 8–11) | [`controller::control`], [`controller::collision_avoidance`] |
+//! | the same under noisy perception and lost messages | [`controller::control_perceived`], [`controller::update_estimates_heard`] |
 //! | curve `s(d)` | [`curve`] |
 //! | fixed topology `a_ij` | [`topology`] |
 //!
@@ -31,7 +32,7 @@ pub mod neighbors;
 pub mod params;
 pub mod topology;
 
-pub use controller::{ControllerState, EstimateEvents, Model};
+pub use controller::{ControllerState, EstimateEvents, Exact, Model, Perception};
 pub use curve::{Curve, NamedCurve};
 pub use neighbors::{within, NeighborLists};
 pub use params::ControllerParams;

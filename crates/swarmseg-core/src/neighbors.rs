@@ -55,6 +55,19 @@ impl NeighborLists {
         Self { offsets, indices }
     }
 
+    /// The lists with only the entries `j` of row `i` for which `keep(i, j)` holds (the rows
+    /// may then be asymmetric: what each robot heard, not who is near).
+    pub fn filtered(&self, mut keep: impl FnMut(usize, u32) -> bool) -> Self {
+        let mut offsets = Vec::with_capacity(self.offsets.len());
+        let mut indices = Vec::with_capacity(self.indices.len());
+        offsets.push(0);
+        for i in 0..self.len() {
+            indices.extend(self.of(i).iter().copied().filter(|&j| keep(i, j)));
+            offsets.push(indices.len() as u32);
+        }
+        Self { offsets, indices }
+    }
+
     /// Number of robots.
     pub fn len(&self) -> usize {
         self.offsets.len().saturating_sub(1)
@@ -107,6 +120,16 @@ mod tests {
         let back: Vec<_> = lists.pairs().collect();
         assert_eq!(back, vec![(0, 2), (0, 3), (1, 2)]);
         assert_eq!(lists.max_degree(), 2);
+    }
+
+    #[test]
+    fn filtered_drops_directed_entries() {
+        let lists = NeighborLists::from_pairs(3, &[(0, 1), (1, 2)]);
+        let heard = lists.filtered(|i, j| !(i == 1 && j == 0));
+        assert_eq!(heard.of(0), &[1]);
+        assert_eq!(heard.of(1), &[2]);
+        assert_eq!(heard.of(2), &[1]);
+        assert_eq!(lists.filtered(|_, _| true), lists);
     }
 
     #[test]

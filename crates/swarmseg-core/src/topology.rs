@@ -104,6 +104,11 @@ impl Topology {
         self.len() == 0
     }
 
+    /// Every robot's neighbours, as lists.
+    pub fn lists(&self) -> &crate::NeighborLists {
+        &self.lists
+    }
+
     /// The robots `j` with `a_ij = 1`, sorted.
     #[inline]
     pub fn neighbors(&self, i: usize) -> &[u32] {

@@ -5,6 +5,8 @@
 //!   [`backend::rapier`] (rigid bodies with real contacts).
 //! * [`run`]: [`Simulation`], one control step at a time (SPEC §2), the measures of SPEC §3,
 //!   and the [`Observer`] hook reporters plug into (progress bars, Rerun, sweeps).
+//! * [`faults`]: the `[faults]` table — perception noise, message loss, actuator noise, robot
+//!   failures — as the run loop applies them.
 //! * [`summary`]: the run summary of SPEC §6.
 
 // Index loops mirror the paper's sums over robots i and j.
@@ -12,6 +14,7 @@
 
 pub mod backend;
 pub mod expr_curve;
+pub mod faults;
 pub mod observer;
 pub mod run;
 pub mod scene;

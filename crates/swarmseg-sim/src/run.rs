@@ -3,21 +3,24 @@
 //!
 //! Order within a step `k` (positions `P_{k−1}` at its start):
 //! 1. `C_i`, `K_i` come from `P_{k−1}` (computed at the end of the previous step);
-//! 2. ranks, segregation distances and offsets are updated ([`update_estimates`]);
+//! 2. ranks, segregation distances and offsets are updated ([`update_estimates_heard`]: with
+//!    every message, unless the scene's faults lose some);
 //! 3. desired points `s(r_i b_i) + w_i` are fixed for the step;
-//! 4. the backend integrates, calling eq. 11 for the accelerations;
+//! 4. the backend integrates, calling eq. 11 for the accelerations (through the faults:
+//!    perception noise, actuator noise, failed robots braking);
 //! 5. `C_i`, `K_i` are recomputed at `P_k`, the measures of `P_k` taken, observers called.
 
 use crate::backend::ideal::IdealBackend;
 use crate::backend::rapier::RapierBackend;
 use crate::backend::{Actuator, Backend, StepReport};
+use crate::faults::Faults;
 use crate::observer::{Frame, NoObserver, Observer, ObserverError, StepMeasures};
 use crate::scene::{BackendKind, Scene, SceneError, SeedPurpose};
 use crate::summary::Summary;
 use std::fmt;
 use std::time::Instant;
-use swarmseg_core::controller::{control, desired_points, update_estimates};
-use swarmseg_core::{ControllerState, Model, Vector};
+use swarmseg_core::controller::{control_perceived, desired_points, update_estimates_heard};
+use swarmseg_core::{ControllerState, Exact, Model, NeighborLists, Vector};
 use swarmseg_geometry::neighbors::closest_pair_distance;
 use swarmseg_geometry::{mixed_pairs, segregation_error, BvhMode, NeighborSearch, ProximityPass};
 
@@ -92,6 +95,8 @@ pub struct Simulation<const D: usize> {
     measures: StepMeasures,
     report: StepReport,
     totals: Totals,
+    faults: Faults,
+    controller_calls: u64,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -142,6 +147,8 @@ impl<const D: usize> Simulation<D> {
             measures: StepMeasures::default(),
             report: StepReport::default(),
             totals: Totals::default(),
+            faults: Faults::new(&scene.faults, n, scene.seed_for(SeedPurpose::Faults)),
+            controller_calls: 0,
         };
         desired_points(&sim.model, &sim.state, &mut sim.desired);
         sim.observe(StepReport::default());
@@ -168,6 +175,11 @@ impl<const D: usize> Simulation<D> {
         self.backend.positions()
     }
 
+    /// Velocities now.
+    pub fn velocities(&self) -> &[Vector<D>] {
+        self.backend.velocities()
+    }
+
     /// The measures of the current positions.
     pub fn measures(&self) -> StepMeasures {
         self.measures
@@ -191,23 +203,68 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// One control step (SPEC §2).
+    /// One control step (SPEC §2), with the scene's faults (if any) applied.
     pub fn step(&mut self) -> Result<(), SimError> {
-        update_estimates(&self.model, &mut self.state, &self.pass.comm, self.scene.dt);
+        let step = self.step + 1;
+        let faults = &self.faults;
+        let lossy = self.scene.faults.message_loss > 0.0;
+        let noisy = self.scene.faults.position_noise > 0.0;
+        // What each robot heard this step (every message, unless messages get lost).
+        let heard = |lists: &NeighborLists| lists.filtered(|i, j| !faults.lost(step, i, j));
+        let lost_lists = lossy.then(|| {
+            (
+                heard(&self.pass.comm),
+                heard(self.model.topology.lists()),
+                heard(&self.pass.avoid),
+            )
+        });
+        let (comm, links, avoid) = match &lost_lists {
+            Some((c, l, a)) => (c, l, a),
+            None => (
+                &self.pass.comm,
+                self.model.topology.lists(),
+                &self.pass.avoid,
+            ),
+        };
+        update_estimates_heard(&self.model, &mut self.state, comm, links, self.scene.dt);
         desired_points(&self.model, &self.state, &mut self.desired);
-        let (model, desired, avoid) = (&self.model, &self.desired, &self.pass.avoid);
+        let (model, desired) = (&self.model, &self.desired);
         let (substep_search, c_out) = (&mut self.substep_search, model.params.c_out);
+        // How long one command is held: a failed robot brakes to a stop within it.
+        let hold = match self.scene.backend {
+            BackendKind::Ideal => self.scene.dt / self.scene.substeps as f64,
+            BackendKind::Rapier => self.scene.dt,
+        };
+        let calls = &mut self.controller_calls;
         let mut substep = 0;
         let mut bad_control = None;
         let report = self.backend.step(&mut |q, v, u| {
             // Sub-step 0 uses `K_i` of the step's start; later sub-steps refresh it, or a pair
             // closing in during the step would meet the stiff potential deep inside `c_out`.
-            if substep == 0 {
-                control(model, desired, q, v, avoid, u);
+            let fresh;
+            let avoid = if substep == 0 {
+                avoid
             } else {
-                let fresh = substep_search.lists_within(q, c_out);
-                control(model, desired, q, v, &fresh, u);
+                let near = substep_search.lists_within(q, c_out);
+                fresh = if lossy { heard(&near) } else { near };
+                &fresh
+            };
+            if noisy {
+                let eyes = faults.perception(*calls);
+                control_perceived(model, desired, q, v, links, avoid, &eyes, u);
+            } else {
+                control_perceived(model, desired, q, v, links, avoid, &Exact, u);
             }
+            if faults.active() {
+                for (i, ui) in u.iter_mut().enumerate() {
+                    if faults.failed(i, step) {
+                        *ui = -v[i] / hold;
+                    } else {
+                        faults.actuate(*calls, i, ui);
+                    }
+                }
+            }
+            *calls += 1;
             substep += 1;
             // A non-finite command never reaches the physics (rapier would choke on it): the
             // step is finished with zero force and the run stops below, naming the robot.
@@ -218,7 +275,7 @@ impl<const D: usize> Simulation<D> {
                 }
             }
         });
-        self.step += 1;
+        self.step = step;
         if let Some(robot) = bad_control {
             return Err(SimError::NonFinite {
                 step: self.step,

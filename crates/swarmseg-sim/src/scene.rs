@@ -7,6 +7,7 @@
 //! [`Scene::to_toml`].
 
 use crate::expr_curve::ExprCurve;
+use crate::faults::FaultSpec;
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
@@ -67,6 +68,7 @@ struct RawScene {
     init: Option<RawInit>,
     robot: Option<RawRobot>,
     physics: Option<RawPhysics>,
+    faults: Option<RawFaults>,
 }
 
 #[derive(Debug, Default, Deserialize, Serialize)]
@@ -145,6 +147,25 @@ struct RawPhysics {
     restitution: Option<f64>,
     friction: Option<f64>,
     solver_iterations: Option<u32>,
+}
+
+#[derive(Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawFaults {
+    position_noise: Option<f64>,
+    message_loss: Option<f64>,
+    actuator_noise: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    failures: Option<Vec<RawFailure>>,
+    random_failures: Option<i64>,
+    failure_step: Option<i64>,
+}
+
+#[derive(Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+struct RawFailure {
+    robot: i64,
+    step: i64,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -300,6 +321,8 @@ pub struct Scene {
     pub robot: RobotSpec,
     /// Contact material (rapier).
     pub physics: PhysicsSpec,
+    /// Noise, message loss and robot failures (all off by default; [`crate::faults`]).
+    pub faults: FaultSpec,
     /// Things that do not stop the run but void an assumption (printed by the CLI).
     pub warnings: Vec<String>,
 }
@@ -313,6 +336,8 @@ pub enum SeedPurpose {
     Init,
     /// The controller's per-robot streams.
     Controller,
+    /// The faults' draws (noise, loss, which robots fail).
+    Faults,
 }
 
 impl Scene {
@@ -429,6 +454,7 @@ impl Scene {
             },
         };
         let c = &self.controller;
+        let f = &self.faults;
         let raw = RawScene {
             name: Some(self.name.clone()),
             dim: Some(self.dim as i64),
@@ -469,6 +495,22 @@ impl Scene {
                 restitution: Some(self.physics.restitution),
                 friction: Some(self.physics.friction),
                 solver_iterations: Some(self.physics.solver_iterations),
+            }),
+            faults: Some(RawFaults {
+                position_noise: Some(f.position_noise),
+                message_loss: Some(f.message_loss),
+                actuator_noise: Some(f.actuator_noise),
+                failures: (!f.listed_failures.is_empty()).then(|| {
+                    f.listed_failures
+                        .iter()
+                        .map(|&(robot, step)| RawFailure {
+                            robot: robot as i64,
+                            step: step as i64,
+                        })
+                        .collect()
+                }),
+                random_failures: Some(f.random_failures as i64),
+                failure_step: Some(f.failure_step as i64),
             }),
         };
         toml::to_string(&raw).expect("a resolved scene serialises")
@@ -576,6 +618,11 @@ fn resolve(raw: RawScene) -> Result<Scene, SceneError> {
     let robot = resolve_robot(raw.robot.unwrap_or_default(), &controller)?;
     let physics = resolve_physics(raw.physics.unwrap_or_default())?;
     let n: usize = groups.iter().map(|g| g.size).sum();
+    let faults = resolve_faults(
+        raw.faults.unwrap_or_default(),
+        n,
+        derive_seed(seed, SeedPurpose::Faults as u64),
+    )?;
     let topology = resolve_topology(raw.topology.unwrap_or_default(), n)?;
     let init = resolve_init(raw.init.unwrap_or_default(), dim, n, &controller)?;
 
@@ -620,6 +667,7 @@ fn resolve(raw: RawScene) -> Result<Scene, SceneError> {
         init,
         robot,
         physics,
+        faults,
         warnings: Vec::new(),
     };
 
@@ -861,6 +909,73 @@ fn resolve_physics(raw: RawPhysics) -> Result<PhysicsSpec, SceneError> {
         restitution,
         friction: non_negative("physics.friction", raw.friction.unwrap_or(0.5))?,
         solver_iterations,
+    })
+}
+
+fn resolve_faults(raw: RawFaults, n: usize, seed: u64) -> Result<FaultSpec, SceneError> {
+    let message_loss = non_negative("faults.message_loss", raw.message_loss.unwrap_or(0.0))?;
+    if message_loss > 1.0 {
+        return Err(SceneError::at(
+            "faults.message_loss",
+            format!("is a probability, at most 1, got {message_loss}"),
+        ));
+    }
+    let step = |key: &str, s: i64| -> Result<u64, SceneError> {
+        u64::try_from(s).map_err(|_| SceneError::at(key, format!("must be 0 or more, got {s}")))
+    };
+    let mut listed = Vec::new();
+    for (k, f) in raw.failures.unwrap_or_default().iter().enumerate() {
+        let key = format!("faults.failures[{k}]");
+        let robot = usize::try_from(f.robot)
+            .ok()
+            .filter(|&r| r < n)
+            .ok_or_else(|| {
+                SceneError::at(
+                    format!("{key}.robot"),
+                    format!(
+                        "must be a robot index 0..{n} (hierarchy order), got {}",
+                        f.robot
+                    ),
+                )
+            })?;
+        if listed.iter().any(|&(r, _)| r == robot) {
+            return Err(SceneError::at(
+                format!("{key}.robot"),
+                format!("robot {robot} is listed twice"),
+            ));
+        }
+        listed.push((robot, step(&format!("{key}.step"), f.step)?));
+    }
+    let random = raw.random_failures.unwrap_or(0);
+    let free = n - listed.len();
+    let random = usize::try_from(random)
+        .ok()
+        .filter(|&k| k <= free)
+        .ok_or_else(|| {
+            SceneError::at(
+                "faults.random_failures",
+                format!("must be 0..={free} (robots not already in `failures`), got {random}"),
+            )
+        })?;
+    let failure_step = step("faults.failure_step", raw.failure_step.unwrap_or(0))?;
+    let mut failures = listed.clone();
+    if random > 0 {
+        let mut rng = SmallRng::seed_from_u64(seed);
+        let candidates: Vec<usize> = (0..n)
+            .filter(|i| !listed.iter().any(|&(r, _)| r == *i))
+            .collect();
+        let chosen = rand::seq::index::sample(&mut rng, candidates.len(), random);
+        failures.extend(chosen.iter().map(|k| (candidates[k], failure_step)));
+    }
+    failures.sort_unstable();
+    Ok(FaultSpec {
+        position_noise: non_negative("faults.position_noise", raw.position_noise.unwrap_or(0.0))?,
+        message_loss,
+        actuator_noise: non_negative("faults.actuator_noise", raw.actuator_noise.unwrap_or(0.0))?,
+        failures,
+        random_failures: random,
+        failure_step,
+        listed_failures: listed,
     })
 }
 

@@ -35,6 +35,10 @@ struct RawSweep {
     draw: Option<RawDraw>,
     #[serde(default)]
     vary: BTreeMap<String, Vec<toml::Value>>,
+    #[serde(default)]
+    axes: BTreeMap<String, Vec<toml::Value>>,
+    #[serde(default)]
+    set: BTreeMap<String, toml::Value>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -53,8 +57,11 @@ pub struct PlannedRun {
     pub cell: String,
     /// The run's seed.
     pub seed: u64,
-    /// The grid values, in the sweep's `vary` order.
+    /// The values of the sweep's parameters (`vary`, then `axes`), in [`Sweep::params`] order;
+    /// an axis not varied in this run shows the base scene's value.
     pub values: Vec<String>,
+    /// The axis this run varies (`[axes]` sweeps), with its value.
+    pub axis: Option<(String, String)>,
     /// The scene to run.
     pub scene: Scene,
 }
@@ -62,8 +69,10 @@ pub struct PlannedRun {
 /// A validated sweep: every run's scene, ready to execute.
 #[derive(Debug)]
 pub struct Sweep {
-    /// The grid's parameter paths (columns of `runs.csv`).
+    /// The parameter paths of `vary`, then of `axes` (columns of `runs.csv`).
     pub params: Vec<String>,
+    /// Whether the sweep has `[axes]` (then `runs.csv` has an `axis` column).
+    pub has_axes: bool,
     /// Every run, in index order.
     pub runs: Vec<PlannedRun>,
     /// Series granularity in steps.
@@ -177,19 +186,30 @@ impl Sweep {
             ),
             None => (None, None),
         };
-        for (p, values) in &raw.vary {
+        for (p, values) in raw.vary.iter().chain(&raw.axes) {
+            let table = if raw.vary.contains_key(p) {
+                "vary"
+            } else {
+                "axes"
+            };
             if values.is_empty() {
                 return Err(bad(
-                    format!("vary.\"{p}\""),
+                    format!("{table}.\"{p}\""),
                     "the grid for this parameter is empty",
                 ));
             }
         }
-        let params: Vec<String> = raw.vary.keys().cloned().collect();
+        if let Some(p) = raw.axes.keys().find(|p| raw.vary.contains_key(*p)) {
+            return Err(bad(
+                format!("axes.\"{p}\""),
+                "is also in [vary]: a parameter is either crossed (vary) or varied alone (axes)",
+            ));
+        }
+        let grid_params: Vec<String> = raw.vary.keys().cloned().collect();
         // Cartesian product of the grid, first parameter slowest.
-        let mut cells: Vec<Vec<toml::Value>> = vec![Vec::new()];
-        for p in &params {
-            cells = cells
+        let mut grid: Vec<Vec<toml::Value>> = vec![Vec::new()];
+        for p in &grid_params {
+            grid = grid
                 .into_iter()
                 .flat_map(|prefix| {
                     raw.vary[p].iter().map(move |v| {
@@ -200,30 +220,77 @@ impl Sweep {
                 })
                 .collect();
         }
-        let base_value: toml::Value =
+        // Each grid cell, times each value of each axis varied alone (the others at the base
+        // scene's value): `None` in a cell means "the base's value".
+        let axis_params: Vec<String> = raw.axes.keys().cloned().collect();
+        let mut cells: Vec<(Vec<Option<toml::Value>>, Option<usize>)> = Vec::new();
+        for g in &grid {
+            let fixed: Vec<Option<toml::Value>> = g.iter().cloned().map(Some).collect();
+            if axis_params.is_empty() {
+                cells.push((fixed, None));
+                continue;
+            }
+            for (a, p) in axis_params.iter().enumerate() {
+                for v in &raw.axes[p] {
+                    let mut c = fixed.clone();
+                    c.extend((0..axis_params.len()).map(|k| (k == a).then(|| v.clone())));
+                    cells.push((c, Some(grid_params.len() + a)));
+                }
+            }
+        }
+        let params: Vec<String> = grid_params.iter().chain(&axis_params).cloned().collect();
+        let mut base_value: toml::Value =
             toml::from_str(&base.to_toml()).expect("resolved scene is TOML");
+        // `[set]`: the same value in every run (an edit of the base scene).
+        for (p, value) in &raw.set {
+            if raw.vary.contains_key(p) || raw.axes.contains_key(p) {
+                return Err(bad(
+                    format!("set.\"{p}\""),
+                    "is also varied ([vary] or [axes])",
+                ));
+            }
+            set_path(&mut base_value, p, value.clone())
+                .map_err(|m| bad(format!("set.\"{p}\""), m))?;
+        }
         let steps = raw.steps.unwrap_or(base.steps);
         let mut runs = Vec::new();
         let mut fingerprint = String::new();
-        for (c, values) in cells.iter().enumerate() {
+        let base_label = |path: &str| -> String {
+            path.split('.')
+                .try_fold(&base_value, |v, key| v.get(key))
+                .map_or("none".to_string(), value_label)
+        };
+        for (c, (values, axis)) in cells.iter().enumerate() {
             let cell = if params.is_empty() {
                 "all".to_string()
             } else {
                 params
                     .iter()
                     .zip(values)
-                    .map(|(p, v)| format!("{p}={}", value_label(v)))
+                    .filter_map(|(p, v)| v.as_ref().map(|v| format!("{p}={}", value_label(v))))
                     .collect::<Vec<_>>()
                     .join(", ")
             };
+            let labels: Vec<String> = params
+                .iter()
+                .zip(values)
+                .map(|(p, v)| v.as_ref().map_or_else(|| base_label(p), value_label))
+                .collect();
             for r in 0..raw.runs as usize {
                 let index = c * raw.runs as usize + r;
                 // TOML integers are i64: keep seeds in that range so the scene and runs.csv agree.
                 let seed = derive_seed(master, index as u64) & i64::MAX as u64;
                 let mut v = base_value.clone();
                 for (p, value) in params.iter().zip(values) {
-                    set_path(&mut v, p, value.clone())
-                        .map_err(|m| bad(format!("vary.\"{p}\""), m))?;
+                    if let Some(value) = value {
+                        let table = if raw.vary.contains_key(p) {
+                            "vary"
+                        } else {
+                            "axes"
+                        };
+                        set_path(&mut v, p, value.clone())
+                            .map_err(|m| bad(format!("{table}.\"{p}\""), m))?;
+                    }
                 }
                 set_path(&mut v, "seed", toml::Value::Integer(seed as i64)).expect("top level");
                 set_path(&mut v, "steps", toml::Value::Integer(steps as i64)).expect("top level");
@@ -265,14 +332,22 @@ impl Sweep {
                         (None, true) => {
                             let p = params
                                 .iter()
+                                .chain(raw.set.keys())
                                 .find(|p| {
                                     e.message
                                         .contains(&format!("`{}`", p.rsplit('.').next().unwrap()))
                                 })
                                 .cloned()
                                 .unwrap_or_default();
+                            let table = if raw.axes.contains_key(&p) {
+                                "axes"
+                            } else if raw.set.contains_key(&p) {
+                                "set"
+                            } else {
+                                "vary"
+                            };
                             bad(
-                                format!("vary.\"{p}\""),
+                                format!("{table}.\"{p}\""),
                                 format!(
                                     "unknown parameter path: {}",
                                     e.message.lines().last().unwrap_or("")
@@ -291,7 +366,8 @@ impl Sweep {
                     index,
                     cell: cell.clone(),
                     seed,
-                    values: values.iter().map(value_label).collect(),
+                    values: labels.clone(),
+                    axis: axis.map(|a| (params[a].clone(), labels[a].clone())),
                     scene,
                 });
             }
@@ -299,6 +375,7 @@ impl Sweep {
         let record_every = raw.record_every.unwrap_or((steps / 400).max(1)).max(1);
         let fingerprint = format!("{:016x}", fnv1a(fingerprint.as_bytes()));
         Ok(Self {
+            has_axes: !axis_params.is_empty(),
             params,
             runs,
             record_every,
@@ -369,6 +446,9 @@ pub fn execute(
                 .collect();
             let opt = |x: Option<u64>| x.map_or(String::new(), |v| v.to_string());
             let mut row = format!("{},{},{}", run.index, csv(&run.cell), run.seed);
+            if sweep.has_axes {
+                row += &format!(",{}", run.axis.as_ref().map_or("", |a| a.0.as_str()));
+            }
             for v in &run.values {
                 row += &format!(",{}", csv(v));
             }
@@ -423,6 +503,9 @@ pub fn execute(
 
 fn runs_header(sweep: &Sweep) -> String {
     let mut h = String::from("run,cell,seed");
+    if sweep.has_axes {
+        h += ",axis";
+    }
     for p in &sweep.params {
         h += &format!(",{}", csv(p));
     }
@@ -549,14 +632,46 @@ pub struct CellSeries {
     pub points: Vec<(u64, usize, f64, f64, f64, f64)>,
 }
 
-/// Reads `runs.csv` and `series.csv` of a folder and writes `steps.csv` and `summary.md`;
-/// returns the per-cell series (for plots).
-pub fn aggregate(dir: &Path) -> Result<Vec<CellSeries>, String> {
-    let read = |name: &str| {
-        std::fs::read_to_string(dir.join(name))
-            .map_err(|e| format!("{}: {e}", dir.join(name).display()))
-    };
-    let runs = read("runs.csv")?;
+/// What the runs of one cell came to (from `runs.csv`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CellStats {
+    /// The cell label.
+    pub cell: String,
+    /// In an `[axes]` sweep: the axis this cell varies and its value.
+    pub axis: Option<(String, String)>,
+    /// The cell label without the axis (the `vary` part, e.g. `backend=rapier`).
+    pub series: String,
+    /// Runs.
+    pub runs: usize,
+    /// Runs segregated at the end.
+    pub segregated: usize,
+    /// `steps_to_segregation` of the segregated runs, sorted.
+    pub steps_to_segregation: Vec<u64>,
+    /// Collisions, summed over runs.
+    pub collisions: u64,
+    /// Contacts, summed over runs.
+    pub contacts: u64,
+}
+
+impl CellStats {
+    /// Fraction of runs segregated.
+    pub fn fraction(&self) -> f64 {
+        self.segregated as f64 / self.runs.max(1) as f64
+    }
+
+    /// The `q`-quantile of steps to segregation over *all* runs, a run that never segregated
+    /// ranking above every finite value (`None` = "never").
+    pub fn quantile(&self, q: f64) -> Option<u64> {
+        let k = ((q * self.runs as f64).ceil() as usize).clamp(1, self.runs.max(1));
+        self.steps_to_segregation.get(k - 1).copied()
+    }
+}
+
+/// Per-cell statistics of a sweep folder's `runs.csv`, in first-appearance order, and the run →
+/// cell map.
+fn read_cells(dir: &Path) -> Result<(Vec<CellStats>, BTreeMap<usize, String>), String> {
+    let path = dir.join("runs.csv");
+    let runs = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut lines = runs.lines();
     let header: Vec<String> = split_csv(lines.next().unwrap_or_default());
     let col = |name: &str| {
@@ -572,38 +687,74 @@ pub fn aggregate(dir: &Path) -> Result<Vec<CellSeries>, String> {
         col("collisions")?,
         col("contacts")?,
     );
+    let c_axis = col("axis").ok();
     let mut cell_of: BTreeMap<usize, String> = BTreeMap::new();
-    let mut order: Vec<String> = Vec::new();
-    #[derive(Default)]
-    struct Stats {
-        runs: usize,
-        segregated: usize,
-        sts: Vec<u64>,
-        collisions: u64,
-        contacts: u64,
-    }
-    let mut stats: BTreeMap<String, Stats> = BTreeMap::new();
+    let mut cells: Vec<CellStats> = Vec::new();
     for line in lines {
         let f = split_csv(line);
+        if f.len() != header.len() {
+            return Err(format!("runs.csv: row {line:?} does not match the header"));
+        }
         let i: usize = f[0]
             .parse()
             .map_err(|_| format!("bad run index in {line:?}"))?;
         let cell = f[c_cell].clone();
-        if !order.contains(&cell) {
-            order.push(cell.clone());
-        }
         cell_of.insert(i, cell.clone());
-        let s = stats.entry(cell).or_default();
+        let k = match cells.iter().position(|c| c.cell == cell) {
+            Some(k) => k,
+            None => {
+                let axis = c_axis
+                    .map(|c| f[c].clone())
+                    .filter(|a| !a.is_empty())
+                    .and_then(|a| Some((a.clone(), f[col(&a).ok()?].clone())));
+                let series = match &axis {
+                    Some((a, _)) => cell
+                        .split(", ")
+                        .filter(|part| !part.starts_with(&format!("{a}=")))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    None => cell.clone(),
+                };
+                cells.push(CellStats {
+                    cell: cell.clone(),
+                    axis,
+                    series,
+                    ..Default::default()
+                });
+                cells.len() - 1
+            }
+        };
+        let s = &mut cells[k];
         s.runs += 1;
         if f[c_seg] == "true" {
             s.segregated += 1;
         }
         if let Ok(v) = f[c_sts].parse::<u64>() {
-            s.sts.push(v);
+            s.steps_to_segregation.push(v);
         }
         s.collisions += f[c_col].parse::<u64>().unwrap_or(0);
         s.contacts += f[c_con].parse::<u64>().unwrap_or(0);
     }
+    for c in &mut cells {
+        c.steps_to_segregation.sort_unstable();
+    }
+    Ok((cells, cell_of))
+}
+
+/// Per-cell statistics of a sweep folder (its `runs.csv`), in first-appearance order.
+pub fn cell_stats(dir: &Path) -> Result<Vec<CellStats>, String> {
+    Ok(read_cells(dir)?.0)
+}
+
+/// Reads `runs.csv` and `series.csv` of a folder and writes `steps.csv` and `summary.md`;
+/// returns the per-cell series (for plots).
+pub fn aggregate(dir: &Path) -> Result<Vec<CellSeries>, String> {
+    let read = |name: &str| {
+        std::fs::read_to_string(dir.join(name))
+            .map_err(|e| format!("{}: {e}", dir.join(name).display()))
+    };
+    let (cells, cell_of) = read_cells(dir)?;
+    let order: Vec<String> = cells.iter().map(|c| c.cell.clone()).collect();
     // Per-step accumulation: cell -> step -> values.
     let mut acc: BTreeMap<String, BTreeMap<u64, Vec<(f64, f64)>>> = BTreeMap::new();
     for line in read("series.csv")?.lines().skip(1) {
@@ -651,21 +802,16 @@ pub fn aggregate(dir: &Path) -> Result<Vec<CellSeries>, String> {
     }
     write(dir, "steps.csv", &steps_csv)?;
     let mut md = String::from("| cell | runs | segregated | median steps to segregation | p95 steps to segregation | collisions | contacts |\n|---|---|---|---|---|---|---|\n");
-    for cell in &order {
-        let s = stats.get_mut(cell).expect("cell stats");
-        s.sts.sort_unstable();
-        // Runs that never segregated rank above every finite value ("never").
-        let pct = |q: f64| -> String {
-            let k = ((q * s.runs as f64).ceil() as usize).clamp(1, s.runs.max(1));
-            s.sts.get(k - 1).map_or("never".into(), |v| v.to_string())
-        };
+    let never = |v: Option<u64>| v.map_or("never".to_string(), |v| v.to_string());
+    for s in &cells {
         let _ = writeln!(
             md,
-            "| {cell} | {} | {:.3} | {} | {} | {} | {} |",
+            "| {} | {} | {:.3} | {} | {} | {} | {} |",
+            s.cell,
             s.runs,
-            s.segregated as f64 / s.runs as f64,
-            pct(0.5),
-            pct(0.95),
+            s.fraction(),
+            never(s.quantile(0.5)),
+            never(s.quantile(0.95)),
             s.collisions,
             s.contacts
         );
