@@ -123,3 +123,100 @@ fn divergence_stops_with_the_robot_and_step_named() {
         "{err}"
     );
 }
+
+#[test]
+fn bench_neighbors_prints_a_table_with_ratios() {
+    let (code, out, err) = common::cli(&[
+        "bench",
+        "neighbors",
+        "--n",
+        "500",
+        "--dim",
+        "3",
+        "--only",
+        "bvh-refit,grid,brute-force",
+        "--budget",
+        "0.05",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("3D, N = 500"), "{out}");
+    for m in ["bvh-refit", "grid", "brute-force", "× bvh-refit"] {
+        assert!(out.contains(m), "{m} missing from\n{out}");
+    }
+    let (code, out, err) = common::cli(&["bench", "step", "--n", "200", "--budget", "0.05"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("ideal-step") && out.contains("rapier-bare-step"),
+        "{out}"
+    );
+}
+
+#[test]
+fn bench_rejects_bad_arguments_with_exit_2() {
+    let cases: [&[&str]; 4] = [
+        &["bench", "neighbors", "--n", "1"],
+        &["bench", "neighbors", "--only", "octree"],
+        &["bench", "step", "--budget", "-1"],
+        &[
+            "bench",
+            "report",
+            "--criterion",
+            "/nonexistent/criterion",
+            "--out",
+            "/tmp/x",
+        ],
+    ];
+    for args in cases {
+        let (code, out, err) = common::cli(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(out.is_empty(), "{args:?}");
+    }
+    let (_, _, err) = common::cli(&["bench", "neighbors", "--only", "octree"]);
+    assert!(err.contains("octree") && err.contains("bvh-refit"), "{err}");
+}
+
+#[test]
+fn bench_report_fits_exponents_and_draws() {
+    let dir = std::env::temp_dir().join(format!("swarmseg-report-{}", std::process::id()));
+    let crit = dir.join("criterion");
+    for (method, n, ns) in [
+        ("grid", 1000, 1.0e5),
+        ("grid", 10000, 1.0e6),
+        ("bvh-refit", 1000, 2.0e5),
+        ("bvh-refit", 10000, 4.0e6),
+    ] {
+        let d = crit
+            .join("neighbors-2d")
+            .join(method)
+            .join(n.to_string())
+            .join("new");
+        std::fs::create_dir_all(&d).unwrap();
+        std::fs::write(
+            d.join("estimates.json"),
+            format!(r#"{{"median": {{"point_estimate": {ns}}}}}"#),
+        )
+        .unwrap();
+    }
+    let out_dir = dir.join("out");
+    let (code, _, err) = common::cli(&[
+        "bench",
+        "report",
+        "--criterion",
+        crit.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let md = std::fs::read_to_string(out_dir.join("benchmarks-tables.md")).unwrap();
+    // grid: ×10 time for ×10 robots (exponent 1.00), ratio 0.50 then 0.25 to bvh-refit (×20: 1.30).
+    assert!(
+        md.contains("| grid | 100.0 µs (0.50) | 1.000 ms (0.25) | 1.00 |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| bvh-refit | 200.0 µs (1.00) | 4.000 ms (1.00) | 1.30 |"),
+        "{md}"
+    );
+    assert!(out_dir.join("neighbors-2d.png").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -3,23 +3,9 @@
 //! rstar, the uniform grid and the brute force — on random clouds and on lattices whose
 //! neighbours sit exactly at the radius (ties: a pair at exactly `r` is not a neighbour).
 
-use swarmseg::swarmseg_bench::{canonical, cloud, moved, Method};
+use swarmseg::swarmseg_bench::{canonical, cloud, lattice, moved, Method};
 use swarmseg::swarmseg_core::Vector;
 use swarmseg::swarmseg_geometry::brute_force_pairs;
-
-/// Points on a lattice of spacing `r`: axis neighbours at distance `r` (exactly for `r = 1`,
-/// up to rounding otherwise, which every method sees the same way).
-fn lattice<const D: usize>(side: usize, r: f64) -> Vec<Vector<D>> {
-    (0..side.pow(D as u32))
-        .map(|mut k| {
-            Vector::<D>::from_fn(|_, _| {
-                let c = k % side;
-                k /= side;
-                c as f64 * r
-            })
-        })
-        .collect()
-}
 
 /// Every method on `points` (twice: a second call after motion for the incremental ones).
 fn all_agree<const D: usize>(points: &[Vector<D>], r: f64, what: &str) {

@@ -26,7 +26,7 @@ pub mod workload;
 
 pub use methods::{Method, PairQuery};
 pub use steps::{StepKind, Workload};
-pub use workload::{cloud, moved, step_scene, Cloud};
+pub use workload::{cloud, lattice, moved, step_scene, Cloud};
 
 /// Sorts a pair list so two methods' outputs can be compared.
 pub fn canonical(mut pairs: Vec<(u32, u32)>) -> Vec<(u32, u32)> {

@@ -56,6 +56,21 @@ pub fn moved<const D: usize>(points: &[Vector<D>], step: f64, seed: u64) -> Vec<
         .collect()
 }
 
+/// `side^D` points on a lattice of spacing `r` from the origin: every axis neighbour sits at
+/// distance `r` (exactly for `r = 1`; up to the rounding of `k·r` otherwise) — ties for the
+/// predicate `‖a − b‖ < r`.
+pub fn lattice<const D: usize>(side: usize, r: f64) -> Vec<Vector<D>> {
+    (0..side.pow(D as u32))
+        .map(|mut k| {
+            Vector::<D>::from_fn(|_, _| {
+                let c = k % side;
+                k /= side;
+                c as f64 * r
+            })
+        })
+        .collect()
+}
+
 /// A scene of `n` robots in `dim` dimensions (10 groups, curve A or a 3D line, random tree),
 /// started uniform at the density of [`cloud`], on `backend`: the input of the step benches.
 pub fn step_scene(n: usize, dim: usize, backend: BackendKind) -> Scene {

@@ -85,6 +85,33 @@ fn check_quick(q: &QuickArgs) -> Result<Duration, Failure> {
     Ok(Duration::from_secs_f64(q.budget))
 }
 
+/// The entries of `all` named in `only` (all of them when `only` is empty); an unknown name is
+/// an error listing the known ones.
+fn pick<T: Copy>(
+    only: &[String],
+    all: &[T],
+    name: fn(T) -> &'static str,
+    what: &str,
+) -> Result<Vec<T>, Failure> {
+    if only.is_empty() {
+        return Ok(all.to_vec());
+    }
+    only.iter()
+        .map(|wanted| {
+            all.iter()
+                .copied()
+                .find(|&x| name(x) == wanted)
+                .ok_or_else(|| {
+                    let known: Vec<_> = all.iter().map(|&x| name(x)).collect();
+                    bad(format!(
+                        "--only: unknown {what} {wanted:?}; the {what}s are {}",
+                        known.join(", ")
+                    ))
+                })
+        })
+        .collect()
+}
+
 /// A spinner naming what is being timed, on stderr only when it is a terminal.
 fn spinner() -> ProgressBar {
     let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
@@ -95,22 +122,7 @@ fn spinner() -> ProgressBar {
 
 fn neighbors(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let budget = check_quick(&q)?;
-    let methods: Vec<Method> = if q.only.is_empty() {
-        Method::ALL.to_vec()
-    } else {
-        q.only
-            .iter()
-            .map(|name| {
-                Method::from_name(name).ok_or_else(|| {
-                    let all: Vec<_> = Method::ALL.iter().map(|m| m.name()).collect();
-                    bad(format!(
-                        "--only: unknown method {name:?}; the methods are {}",
-                        all.join(", ")
-                    ))
-                })
-            })
-            .collect::<Result<_, _>>()?
-    };
+    let methods = pick(&q.only, &Method::ALL, Method::name, "method")?;
     let bar = spinner();
     for &n in &q.sizes {
         let mut tell = |m: &str| bar.set_message(format!("{}D, N = {n}: {m}", q.dim));
@@ -130,25 +142,7 @@ fn neighbors(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
 
 fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let budget = check_quick(&q)?;
-    let kinds: Vec<StepKind> = if q.only.is_empty() {
-        StepKind::ALL.to_vec()
-    } else {
-        q.only
-            .iter()
-            .map(|name| {
-                StepKind::ALL
-                    .into_iter()
-                    .find(|k| k.name() == name)
-                    .ok_or_else(|| {
-                        let all: Vec<_> = StepKind::ALL.iter().map(|k| k.name()).collect();
-                        bad(format!(
-                            "--only: unknown workload {name:?}; the workloads are {}",
-                            all.join(", ")
-                        ))
-                    })
-            })
-            .collect::<Result<_, _>>()?
-    };
+    let kinds = pick(&q.only, &StepKind::ALL, StepKind::name, "workload")?;
     let bar = spinner();
     for &n in &q.sizes {
         let mut tell = |k: &str| bar.set_message(format!("{}D, N = {n}: {k}", q.dim));

@@ -2,8 +2,9 @@
 //!
 //! `swarmseg run [SCENE]` runs a scene (the built-in default when none is given) and prints a
 //! human summary or, with `--json`, the SPEC §6 summary; `swarmseg check SCENE` validates a scene
-//! and prints it resolved. Bad input exits with code 2 and a message naming the key; a run that
-//! fails (divergence, an output that cannot be written) exits with 1.
+//! and prints it resolved; `swarmseg sweep` runs Monte-Carlo studies; `swarmseg bench` times the
+//! neighbour query and the control step. Bad input exits with code 2 and a message naming the
+//! key; a run that fails (divergence, an output that cannot be written) exits with 1.
 
 mod bench_cmd;
 mod plot;

@@ -336,6 +336,7 @@ pub fn axes_figure(path: &Path, cells: &[CellStats], title: &str) -> PlotResult 
             .caption(format!("{axis}: fraction segregated"), ("sans-serif", 16))
             .build_cartesian_2d((lo - pad)..(hi + pad), 0.0..1.05)?;
         top.configure_mesh()
+            .light_line_style(WHITE)
             .x_desc(short)
             .label_style(("sans-serif", 13))
             .draw()?;
@@ -356,6 +357,7 @@ pub fn axes_figure(path: &Path, cells: &[CellStats], title: &str) -> PlotResult 
             .build_cartesian_2d((lo - pad)..(hi + pad), 0.0..max_steps * 1.05)?;
         bottom
             .configure_mesh()
+            .light_line_style(WHITE)
             .x_desc(short)
             .label_style(("sans-serif", 13))
             .draw()?;
@@ -374,7 +376,7 @@ pub fn axes_figure(path: &Path, cells: &[CellStats], title: &str) -> PlotResult 
             bottom.draw_series(LineSeries::new(med.clone(), c.stroke_width(2)))?;
             bottom.draw_series(med.iter().map(|&p| Circle::new(p, 4, c.filled())))?;
         }
-        legend!(top, 12);
+        legend!(top, 12, SeriesLabelPosition::LowerLeft);
     }
     root.present()?;
     Ok(())

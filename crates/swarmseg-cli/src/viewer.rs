@@ -2,9 +2,6 @@
 //! builds without it (`--no-default-features`, as the benchmarks use) the option is refused
 //! with exit code 2 before anything runs.
 
-use crate::Failure;
-use swarmseg_sim::Scene;
-
 #[cfg(feature = "rerun")]
 mod imp {
     use crate::Failure;
@@ -101,27 +98,10 @@ mod imp {
     pub fn discard(_: Option<Recorder>, _: Option<&Target>) {}
 }
 
-pub use imp::{Recorder, Target};
-
-/// Parses the words after `--rerun` (exit 2 on bad words, or in a build without Rerun).
-pub fn parse(words: &[String]) -> Result<Target, Failure> {
-    imp::parse(words)
-}
-
-/// Opens the recording of `scene`.
-pub fn open(
-    target: &Target,
-    scene: &Scene,
-    log_every: Option<u64>,
-    links: bool,
-) -> Result<Recorder, Failure> {
-    imp::open(target, scene, log_every, links)
-}
-
-/// Closes the recording of a failed run, removing a saved file.
-pub fn discard(recorder: Option<Recorder>, target: Option<&Target>) {
-    imp::discard(recorder, target)
-}
+/// `parse` turns the words after `--rerun` into a target (exit 2 on bad words, or in a build
+/// without Rerun); `open` opens the recording of a scene; `discard` closes the recording of a
+/// failed run, removing a saved file.
+pub use imp::{discard, open, parse, Recorder};
 
 #[cfg(test)]
 mod tests {

@@ -35,9 +35,8 @@ impl Index {
         self.bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &aabbs);
     }
 
-    /// Moves the leaves to the new boxes and refits the tree, then lets parry re-optimise a
-    /// slice of it (as rapier's broad phase does every step): robots travel far over a run,
-    /// and a tree only ever refitted degrades until its traversal costs 50× a fresh one's.
+    /// Moves the leaves to the new boxes and refits the tree (topology kept; the caller
+    /// rebuilds once the robots have drifted, see `NeighborSearch`).
     pub(crate) fn refit<'a>(&mut self, points: impl ExactSizeIterator<Item = &'a [f64]>, half: f64) {
         if points.len() != self.leaves {
             return self.rebuild(points, half);
@@ -46,7 +45,6 @@ impl Index {
             self.bvh.insert_or_update_partially(leaf_aabb(p, half), i as u32, 0.0);
         }
         self.bvh.refit(&mut self.workspace);
-        self.bvh.optimize_incremental(&mut self.workspace);
     }
 
     /// [`Self::refit`] on all threads: the leaf boxes are computed and written in parallel
@@ -65,7 +63,6 @@ impl Index {
         self.bvh
             .insert_or_update_batch_partially_parallel(&self.updates, &mut self.statuses);
         self.bvh.refit_parallel(&mut self.workspace);
-        self.bvh.optimize_incremental(&mut self.workspace);
     }
 
     /// Calls `f(i, j)` for every pair of leaves whose boxes overlap.

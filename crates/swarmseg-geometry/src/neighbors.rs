@@ -115,8 +115,9 @@ impl<const D: usize> NeighborSearch<D> {
         moved < 0.5 * half * points.len() as f64
     }
 
-    fn candidates(&mut self, points: &[Vector<D>], r: f64) {
-        let half = 0.5 * r;
+    /// Brings the tree to `points`: refit when [`Self::may_refit`] allows, else rebuild (and,
+    /// in refit mode, remember the positions the drift is measured from).
+    fn update_tree(&mut self, points: &[Vector<D>], half: f64) {
         let refit = self.may_refit(points, half);
         if !refit && self.mode == BvhMode::Refit {
             self.anchor.clear();
@@ -139,13 +140,10 @@ impl<const D: usize> NeighborSearch<D> {
         }
         self.built = true;
         self.half = half;
-        if self.parallel {
-            self.candidates = match &self.tree {
-                Tree::D2(t) => t.overlapping_pairs_parallel(),
-                Tree::D3(t) => t.overlapping_pairs_parallel(),
-            };
-            return;
-        }
+    }
+
+    /// The candidate pairs of the current tree, on this thread, into `self.candidates`.
+    fn traverse_serial(&mut self) {
         let out = &mut self.candidates;
         out.clear();
         let mut push = |a: u32, b: u32| out.push((a, b));
@@ -153,6 +151,18 @@ impl<const D: usize> NeighborSearch<D> {
             Tree::D2(t) => t.overlapping_pairs(&mut push),
             Tree::D3(t) => t.overlapping_pairs(&mut push),
         }
+    }
+
+    fn candidates(&mut self, points: &[Vector<D>], r: f64) {
+        self.update_tree(points, 0.5 * r);
+        if self.parallel {
+            self.candidates = match &self.tree {
+                Tree::D2(t) => t.overlapping_pairs_parallel(),
+                Tree::D3(t) => t.overlapping_pairs_parallel(),
+            };
+            return;
+        }
+        self.traverse_serial();
     }
 
     /// Times the two tree phases of one query — updating the tree (refit, or rebuild on first
@@ -165,29 +175,10 @@ impl<const D: usize> NeighborSearch<D> {
     ) -> (std::time::Duration, std::time::Duration, usize) {
         let parallel = std::mem::replace(&mut self.parallel, false);
         let start = std::time::Instant::now();
-        let half = 0.5 * r;
-        let slices = points.iter().map(|p| p.as_slice());
-        let refit = self.may_refit(points, half);
-        if !refit && self.mode == BvhMode::Refit {
-            self.anchor.clear();
-            self.anchor.extend_from_slice(points);
-        }
-        match &mut self.tree {
-            Tree::D2(t) if refit => t.refit(slices, half),
-            Tree::D2(t) => t.rebuild(slices, half),
-            Tree::D3(t) if refit => t.refit(slices, half),
-            Tree::D3(t) => t.rebuild(slices, half),
-        }
-        (self.built, self.half) = (true, half);
+        self.update_tree(points, 0.5 * r);
         let update = start.elapsed();
         let start = std::time::Instant::now();
-        let out = &mut self.candidates;
-        out.clear();
-        let mut push = |a: u32, b: u32| out.push((a, b));
-        match &mut self.tree {
-            Tree::D2(t) => t.overlapping_pairs(&mut push),
-            Tree::D3(t) => t.overlapping_pairs(&mut push),
-        }
+        self.traverse_serial();
         self.parallel = parallel;
         (update, start.elapsed(), self.candidates.len())
     }

@@ -743,6 +743,10 @@ fn resolve_curve(raw: RawCurve, dim: usize) -> Result<CurveSpec, SceneError> {
     ))
 }
 
+/// The largest swarm a scene may hold (ten times the largest the benchmarks time; beyond it the
+/// per-robot state alone outgrows a workstation's memory, found by the fuzzer with 10¹² robots).
+pub const MAX_ROBOTS: usize = 10_000_000;
+
 fn resolve_groups(raw: RawGroups) -> Result<Vec<Group>, SceneError> {
     let sizes = raw.sizes.ok_or_else(|| missing("groups.sizes"))?;
     if sizes.is_empty() {
@@ -758,6 +762,13 @@ fn resolve_groups(raw: RawGroups) -> Result<Vec<Group>, SceneError> {
                 format!("a group needs at least one robot, got {s}"),
             ));
         }
+    }
+    let total = sizes.iter().fold(0i64, |acc, &s| acc.saturating_add(s));
+    if total > MAX_ROBOTS as i64 {
+        return Err(SceneError::at(
+            "groups.sizes",
+            format!("the swarm has {total} robots; at most {MAX_ROBOTS} are supported"),
+        ));
     }
     let names = match raw.names {
         Some(names) if names.len() != sizes.len() => {
@@ -853,7 +864,8 @@ fn resolve_topology(raw: RawTopology, n: usize) -> Result<TopologyKind, SceneErr
     match kind {
         "random-tree" => {
             // The default is the authors' one extra edge, when the swarm has a non-edge left.
-            let non_edges = (n * n.saturating_sub(1) / 2).saturating_sub(n.saturating_sub(1));
+            let non_edges =
+                (n.saturating_mul(n.saturating_sub(1)) / 2).saturating_sub(n.saturating_sub(1));
             let extra_edges = extra.map_or(1.min(non_edges), |e| e as usize);
             Ok(TopologyKind::RandomTree { extra_edges })
         }
@@ -1147,13 +1159,14 @@ fn place_uniform(
 fn assumption_v_warnings(scene: &Scene) -> Vec<String> {
     let p = &scene.controller;
     let side = 2.0 * p.w_max();
-    let per_axis = (side / p.c_out).floor() as usize + 1;
-    let capacity = per_axis.pow(scene.dim as u32);
+    // In f64: with a huge `c` the count overflows any integer (found by the fuzzer).
+    let per_axis = (side / p.c_out).floor() + 1.0;
+    let capacity = per_axis.powi(scene.dim as i32);
     scene
         .groups
         .iter()
         .enumerate()
-        .filter(|(_, g)| g.size > capacity)
+        .filter(|(_, g)| g.size as f64 > capacity)
         .map(|(k, g)| {
             format!(
                 "group {k} ({:?}) has {} robots but the offset box (side 2·W_max = {side:.3}) holds {capacity} at \
