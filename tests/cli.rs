@@ -153,8 +153,9 @@ fn bench_neighbors_prints_a_table_with_ratios() {
 
 #[test]
 fn bench_rejects_bad_arguments_with_exit_2() {
-    let cases: [&[&str]; 4] = [
+    let cases: [&[&str]; 5] = [
         &["bench", "neighbors", "--n", "1"],
+        &["bench", "step", "--n", "1000,100000000000"],
         &["bench", "neighbors", "--only", "octree"],
         &["bench", "step", "--budget", "-1"],
         &[

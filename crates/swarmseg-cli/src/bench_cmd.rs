@@ -76,6 +76,10 @@ fn check_quick(q: &QuickArgs) -> Result<Duration, Failure> {
             "--n: a swarm needs at least 2 robots, got {n}"
         )));
     }
+    let max = swarmseg_sim::scene::MAX_ROBOTS;
+    if let Some(n) = q.sizes.iter().find(|&&n| n > max) {
+        return Err(bad(format!("--n: at most {max} robots, got {n}")));
+    }
     if !(q.budget.is_finite() && q.budget > 0.0 && q.budget <= 3600.0) {
         return Err(bad(format!(
             "--budget: expected seconds in (0, 3600], got {}",
