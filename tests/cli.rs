@@ -221,3 +221,14 @@ fn bench_report_fits_exponents_and_draws() {
     assert!(out_dir.join("neighbors-2d.png").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// In a build without the `rerun` feature (`--no-default-features`, as the benches build),
+/// `--rerun` is refused with exit code 2 before anything runs. `.ci/run` runs this test so.
+#[cfg(not(feature = "rerun"))]
+#[test]
+fn a_build_without_rerun_refuses_the_option() {
+    let (code, out, err) = common::cli(&["run", "--steps", "10", "--rerun", "spawn"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty());
+    assert!(err.contains("without Rerun support"), "{err}");
+}
