@@ -36,7 +36,7 @@ impl<const D: usize> Default for Grid<D> {
 impl<const D: usize> Grid<D> {
     /// Bins `points` in cells of side at least `r` (coarser when the bounding box would need
     /// more than 4 cells per point, so memory stays O(N) for any input).
-    fn build(&mut self, points: &[Vector<D>], r: f64) -> (Vector<D>, f64) {
+    fn build(&mut self, points: &[Vector<D>], r: f64) {
         let n = points.len();
         let mut lo = Vector::<D>::repeat(f64::INFINITY);
         let mut hi = Vector::<D>::repeat(f64::NEG_INFINITY);
@@ -102,7 +102,6 @@ impl<const D: usize> Grid<D> {
                 }
             }
         }
-        (lo, cell)
     }
 
     /// The pairs of cell `c` with itself and its forward neighbours, into `out`.
