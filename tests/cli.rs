@@ -5,7 +5,7 @@ mod common;
 
 use swarmseg::swarmseg_sim::Scene;
 
-const SPEC_FIELDS: [&str; 19] = [
+const SPEC_FIELDS: [&str; 20] = [
     "scene",
     "backend",
     "dim",
@@ -14,6 +14,7 @@ const SPEC_FIELDS: [&str; 19] = [
     "steps",
     "dt",
     "segregated",
+    "cohesive",
     "steps_to_segregation",
     "segregation_error",
     "mixed_pairs",

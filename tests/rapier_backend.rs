@@ -41,7 +41,7 @@ impl<const D: usize> Observer<D> for SaturationWatch {
     fn step(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
         let applied = f.report.max_applied;
         assert!(
-            applied <= self.max_force * (1.0 + 1e-6),
+            applied <= self.max_force,
             "step {}: applied {applied} N > {} N",
             f.step,
             self.max_force
@@ -73,23 +73,24 @@ fn watched(scene: &Scene) -> (swarmseg::swarmseg_sim::Summary, SaturationWatch) 
 }
 
 #[test]
-fn saturation_holds_every_step_and_the_summary_says_if_it_segregated() {
+fn saturation_holds_every_step_and_the_swarm_still_segregates() {
     let mut scene = on_rapier("robotarium");
     scene.robot.max_force = Some(0.05); // the controller asks for up to ~180 N here
-    scene.steps = 3000;
     let (s, watch) = watched(&scene);
-    assert!(s.max_applied <= 0.05 * (1.0 + 1e-6), "{s:?}");
+    assert_eq!(
+        s.max_applied, 0.05,
+        "reported in f64, never above the limit"
+    );
     assert!(
         watch.steps_at_limit > 100,
         "the limit was actually reached: {}",
         watch.steps_at_limit
     );
-    // Either outcome is legitimate; the summary must tell which, consistently.
-    assert_eq!(
-        s.segregated,
-        s.segregation_error <= 1e-9 && s.mixed_pairs == 0
-    );
-    assert_eq!(s.steps_to_segregation.is_some(), s.segregated);
+    // Clamped 3,600-fold, the swarm is slower but still ends segregated, as one cluster per
+    // group; bodies touch (saturated avoidance cannot always stop them) but never overlap.
+    assert!(s.segregated && s.cohesive && s.ranks_correct, "{s:?}");
+    assert!(s.contacts > 0, "{s:?}");
+    assert_eq!(s.collisions, 0, "{s:?}");
 }
 
 #[test]
@@ -120,36 +121,49 @@ fn weak_avoidance_and_tight_saturation_make_real_contacts() {
     );
 }
 
-/// Tolerance of the rapier-vs-ideal comparison over 500 contact-free steps (`curve-a`, one
-/// sub-step, rapier with one solver iteration so that both integrate with one semi-implicit
-/// Euler step of the same force). What is left is rounding: rapier works in `f32` (≈1.2e-7
+/// Tolerance of the rapier-vs-ideal comparison over 500 contact-free steps (`curve-a`, rapier
+/// with one solver iteration so that both integrate each sub-step with one semi-implicit Euler
+/// step of the same held force). What is left is rounding: rapier works in `f32` (≈1.2e-7
 /// relative, 2.4e-7 m at 2 m) and the ideal backend in `f64`, and the damped dynamics carry it
-/// along. Measured: 2.7e-6 m. 1e-4 m leaves a factor ≈40 for other platforms and is 1/500 of
-/// the 5 cm avoidance band. (With rapier's default 4 solver iterations rapier integrates each
-/// step in 4 sub-steps, an O(h²·u) difference per step that the random offsets amplify:
-/// 0.17 m after 500 steps. That is a different integrator, not a disagreement.)
+/// along. Measured: 2.7e-6 m with one sub-step. 1e-4 m leaves a factor ≈40 for other platforms
+/// and is 1/500 of the 5 cm avoidance band. (With rapier's default 4 solver iterations rapier
+/// integrates each step in 4 sub-steps of its own, an O(h²·u) difference per step that the
+/// random offsets amplify: 0.17 m after 500 steps. That is a different integrator, not a
+/// disagreement.)
 const AGREEMENT_TOLERANCE: f64 = 1e-4;
 
+/// Both backends mean the same by `dt` and `substeps` (SPEC §1): the controller runs once per
+/// control step and its command is held for `dt`, integrated in `substeps` sub-steps; so with
+/// no contact the trajectories agree to rounding whatever the number of sub-steps.
 #[test]
-fn rapier_and_ideal_agree_without_contact() {
-    let mut ideal = common::shipped("curve-a");
-    ideal.steps = 500;
-    let mut rapier = ideal.clone();
-    rapier.backend = BackendKind::Rapier;
-    // One solver iteration: rapier's step is then one semi-implicit Euler step, like ideal's.
-    rapier.physics.solver_iterations = 1;
-    let mut a = Simulation::<2>::new(&ideal).unwrap();
-    let mut b = Simulation::<2>::new(&rapier).unwrap();
-    let mut worst = 0.0f64;
-    for _ in 0..500 {
-        a.step().unwrap();
-        b.step().unwrap();
-        for (p, q) in a.positions().iter().zip(b.positions()) {
-            worst = worst.max((p - q).norm());
+fn rapier_and_ideal_agree_without_contact_for_any_substeps() {
+    for substeps in [1, 4] {
+        let mut ideal = common::shipped("curve-a");
+        ideal.steps = 500;
+        ideal.substeps = substeps;
+        let mut rapier = ideal.clone();
+        rapier.backend = BackendKind::Rapier;
+        // One solver iteration: rapier's step is then one semi-implicit Euler step, like
+        // ideal's sub-step.
+        rapier.physics.solver_iterations = 1;
+        let mut a = Simulation::<2>::new(&ideal).unwrap();
+        let mut b = Simulation::<2>::new(&rapier).unwrap();
+        let mut worst = 0.0f64;
+        for _ in 0..500 {
+            a.step().unwrap();
+            b.step().unwrap();
+            for (p, q) in a.positions().iter().zip(b.positions()) {
+                worst = worst.max((p - q).norm());
+            }
+            assert_eq!(b.frame().report.contacts_started, 0);
         }
-        assert_eq!(b.frame().report.contacts_started, 0);
+        assert!(
+            worst < AGREEMENT_TOLERANCE,
+            "{substeps} sub-steps: largest deviation {worst} m"
+        );
+        assert!(worst > 0.0, "the backends are different code paths");
+        eprintln!(
+            "rapier vs ideal, {substeps} sub-steps, 500 steps: largest deviation {worst:.3e} m"
+        );
     }
-    assert!(worst < AGREEMENT_TOLERANCE, "largest deviation {worst} m");
-    assert!(worst > 0.0, "the backends are different code paths");
-    eprintln!("rapier vs ideal, 500 steps: largest deviation {worst:.3e} m");
 }

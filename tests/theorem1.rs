@@ -7,7 +7,7 @@ mod common;
 
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
-use swarmseg::swarmseg_sim::observer::{Frame, Observer, ObserverError};
+use swarmseg::swarmseg_sim::observer::{Frame, Observer, ObserverError, Observers};
 use swarmseg::swarmseg_sim::{Scene, Simulation};
 
 /// Checks the per-step invariants and remembers the previous ranks.
@@ -108,6 +108,42 @@ fn theorem_1_in_3d() {
     }
 }
 
+/// Records, at every frame, whether the one group is a cluster by brute force: every robot
+/// reachable from robot 0 through pairs closer than `c` (2D: `ℓ = c`).
+#[derive(Default)]
+struct OneCluster {
+    clustered: Vec<bool>,
+}
+
+impl OneCluster {
+    fn record(&mut self, f: &Frame<'_, 2>) {
+        let (q, c) = (f.positions, f.model.params.c);
+        let mut seen = vec![false; q.len()];
+        let mut stack = vec![0];
+        seen[0] = true;
+        while let Some(i) = stack.pop() {
+            for j in 0..q.len() {
+                if !seen[j] && (q[i] - q[j]).norm() < c {
+                    seen[j] = true;
+                    stack.push(j);
+                }
+            }
+        }
+        self.clustered.push(seen.iter().all(|&s| s));
+    }
+}
+
+impl Observer<2> for OneCluster {
+    fn start(&mut self, f: &Frame<'_, 2>) -> Result<(), ObserverError> {
+        self.record(f);
+        Ok(())
+    }
+    fn step(&mut self, f: &Frame<'_, 2>) -> Result<(), ObserverError> {
+        self.record(f);
+        Ok(())
+    }
+}
+
 #[test]
 fn one_group_never_moves_its_ranks_or_b() {
     let scene = Scene::from_toml_str(
@@ -115,11 +151,19 @@ fn one_group_never_moves_its_ranks_or_b() {
     )
     .unwrap();
     let mut sim = Simulation::<2>::new(&scene).unwrap();
-    let s = sim.run(&mut Invariants::default()).unwrap();
-    assert!(s.segregated && s.ranks_correct);
+    let mut invariants = Invariants::default();
+    let mut cluster = OneCluster::default();
+    let s = sim
+        .run(&mut Observers(vec![&mut invariants, &mut cluster]))
+        .unwrap();
+    assert!(s.segregated && s.ranks_correct && s.cohesive);
     assert_eq!(
         s.b_mean, 0.0,
         "no other group is ever seen, so b never increments"
     );
-    assert_eq!(s.steps_to_segregation, Some(0));
+    // One group has no hull intersections and no mixed pairs: it is segregated exactly from
+    // the step it gathers into one cluster. Scattered over a 4 m box, it starts apart.
+    assert!(!cluster.clustered[0], "the start is scattered");
+    let gathered = cluster.clustered.iter().rposition(|&c| !c).unwrap() + 1;
+    assert_eq!(s.steps_to_segregation, Some(gathered as u64));
 }

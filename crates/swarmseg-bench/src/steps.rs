@@ -60,6 +60,7 @@ pub struct Workload<const D: usize> {
     sim: Simulation<D>,
     search: NeighborSearch<D>,
     bare: Option<RapierBackend<D>>,
+    zeros: Vec<Vector<D>>,
 }
 
 impl<const D: usize> Workload<D> {
@@ -85,6 +86,7 @@ impl<const D: usize> Workload<D> {
             sim,
             search: NeighborSearch::new(BvhMode::Refit),
             bare,
+            zeros: vec![Vector::<D>::zeros(); n],
         }
     }
 
@@ -116,7 +118,7 @@ impl<const D: usize> Workload<D> {
                 let body = self.bare.as_mut().expect("bare body");
                 body.set_state(self.sim.positions(), self.sim.velocities());
                 let start = Instant::now();
-                std::hint::black_box(body.step(&mut |_, _, u| u.fill(Vector::<D>::zeros())));
+                std::hint::black_box(body.step(&self.zeros, &mut |_, _| {}));
                 start.elapsed()
             }
         }

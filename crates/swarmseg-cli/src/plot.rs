@@ -26,6 +26,37 @@ pub fn color(k: usize) -> RGBColor {
 
 type PlotResult = Result<(), Box<dyn std::error::Error>>;
 
+/// A tick label for an axis whose values reach `top`: enough decimals to tell ticks apart,
+/// scientific notation for tiny ranges, no `-0.0`, and nothing for the margin below 0 that
+/// keeps a line at 0 inside the plot.
+fn tick_label(v: f64, top: f64) -> String {
+    if v < 0.0 && v.abs() > 1e-12 * top.max(1e-300) {
+        return String::new();
+    }
+    let v = if v.abs() <= 1e-12 * top.max(1e-300) {
+        0.0
+    } else {
+        v
+    };
+    if top < 1e-2 {
+        return if v == 0.0 {
+            "0".into()
+        } else {
+            format!("{v:.1e}")
+        };
+    }
+    // Ticks are about top/10 apart: one significant digit of that step.
+    let decimals = (-(top / 10.0).log10().floor()).max(0.0) as usize;
+    format!("{v:.decimals$}")
+}
+
+/// The top of a value axis for data reaching `max` (at least `floor`) and the small margin
+/// below 0 it starts at, so that a series at 0 is drawn inside the plot, not on its edge.
+fn value_range(max: f64, floor: f64) -> std::ops::Range<f64> {
+    let top = max.max(floor) * 1.05;
+    -0.03 * top..top
+}
+
 /// Draws a chart's series legend in the house style.
 macro_rules! legend {
     ($chart:expr, $size:expr) => {
@@ -145,10 +176,14 @@ pub fn run_figure(path: &Path, f: &RunFigure<'_>) -> PlotResult {
         .x_label_area_size(35)
         .y_label_area_size(50)
         .build_cartesian_2d(cx - span..cx + span, cy - span..cy + span)?;
+    // Rounded before printing, and `+ 0.0` turns a rounded −0 into 0: no "-0.0" tick.
+    let metres = |v: &f64| format!("{:.1}", (v * 10.0).round() / 10.0 + 0.0);
     chart
         .configure_mesh()
         .x_desc("x (m)")
         .y_desc("y (m)")
+        .x_label_formatter(&metres)
+        .y_label_formatter(&metres)
         .label_style(("sans-serif", 13))
         .draw()?;
     chart.draw_series(LineSeries::new(
@@ -177,30 +212,31 @@ pub fn run_figure(path: &Path, f: &RunFigure<'_>) -> PlotResult {
     legend!(chart, 13);
 
     let max_step = f.series.last().map_or(10, |s| s.0).max(10);
-    let max_err = f
-        .series
-        .iter()
-        .map(|s| s.1)
-        .fold(0.0f64, f64::max)
-        .max(1e-6);
-    let max_mixed = f.series.iter().map(|s| s.2).max().unwrap_or(1).max(1) as f64;
+    let max_err = f.series.iter().map(|s| s.1).fold(0.0f64, f64::max);
+    let max_mixed = f.series.iter().map(|s| s.2).max().unwrap_or(0) as f64;
+    // An error that is 0 throughout gets the axis 0..1 (readable ticks, the line at 0 visible).
+    let err_range = value_range(max_err, if max_err > 0.0 { 0.0 } else { 1.0 });
+    let mixed_range = value_range(max_mixed, 1.0);
+    let (err_top, mixed_top) = (err_range.end, mixed_range.end);
     let mut chart = ChartBuilder::on(&right)
         .caption("segregation error and mixed pairs", ("sans-serif", 20))
         .margin(15)
         .x_label_area_size(35)
-        .y_label_area_size(60)
+        .y_label_area_size(70)
         .right_y_label_area_size(50)
-        .build_cartesian_2d((1u64..max_step).log_scale(), 0.0..max_err * 1.05)?
-        .set_secondary_coord((1u64..max_step).log_scale(), 0.0..max_mixed * 1.05);
+        .build_cartesian_2d((1u64..max_step).log_scale(), err_range)?
+        .set_secondary_coord((1u64..max_step).log_scale(), mixed_range);
     chart
         .configure_mesh()
         .x_desc("step (log scale)")
         .y_desc("segregation error")
+        .y_label_formatter(&|y| tick_label(*y, err_top))
         .label_style(("sans-serif", 13))
         .draw()?;
     chart
         .configure_secondary_axes()
         .y_desc("mixed pairs")
+        .y_label_formatter(&|y| tick_label(*y, mixed_top))
         .label_style(("sans-serif", 13))
         .draw()?;
     chart
@@ -380,4 +416,27 @@ pub fn axes_figure(path: &Path, cells: &[CellStats], title: &str) -> PlotResult 
     }
     root.present()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_stay_readable_for_tiny_and_zero_ranges() {
+        // A range up to 2e-4: scientific, every tick distinct.
+        let labels: Vec<String> = (0..=4).map(|k| tick_label(k as f64 * 5e-5, 2e-4)).collect();
+        assert_eq!(labels, ["0", "5.0e-5", "1.0e-4", "1.5e-4", "2.0e-4"]);
+        // Ordinary ranges: enough decimals for steps of a tenth of the range.
+        assert_eq!(tick_label(0.2, 1.8), "0.2");
+        assert_eq!(tick_label(40.0, 52.0), "40");
+        // The margin below 0 has no label, and a rounding-error −0 prints as 0.
+        assert_eq!(tick_label(-0.02, 1.0), "");
+        assert_eq!(tick_label(-1e-17, 1.0), "0.0");
+        let r = value_range(0.0, 1.0);
+        assert!(
+            r.start < 0.0 && r.end > 1.0,
+            "a series at 0 sits inside the plot"
+        );
+    }
 }

@@ -263,17 +263,49 @@ pub fn desired_points<const D: usize>(
     );
 }
 
-/// The collision-avoidance term of one pair, `−∇_{q_i} ψ_col(‖q_ij‖)` (eq. 8–10), for
-/// `q_ij = q_i − q_j` with `j ∈ K_i`:
+/// `φ(x)`, the magnitude of the collision-avoidance force at centre distance `x` (SPEC §2.5):
 ///
-/// `q_ij / ((max(x, c_in) − c_in)² + 1/Q_col)`, `x = ‖q_ij‖`.
-///
-/// Below `c_in` the force is held at its value at `c_in` (SPEC §2 step 5).
+/// * `x / ((x − c_in)² + 1/Q_col)` for `c_in ≤ x` (this is `−∇ψ_col` of eq. 8–10 as a function
+///   of `x`; the caller applies it only for `x < c_out`);
+/// * `φ(c_in) = c_in · Q_col` for `x < c_in`: the *magnitude* is held at its value at `c_in`.
+///   The paper's "0 otherwise" would switch avoidance off exactly when it matters, and holding
+///   only the denominator would let the force fade to 0 as `x → 0`.
 #[inline]
-pub fn collision_avoidance<const D: usize>(q_ij: &Vector<D>, p: &ControllerParams) -> Vector<D> {
+pub fn collision_magnitude(x: f64, p: &ControllerParams) -> f64 {
+    if x < p.c_in {
+        p.c_in * p.q_col
+    } else {
+        let gap = x - p.c_in;
+        x / (gap * gap + 1.0 / p.q_col)
+    }
+}
+
+/// The collision-avoidance term of one pair, `q̂_ij · φ(x)` with `q_ij = q_i − q_j`,
+/// `x = ‖q_ij‖`, `q̂_ij = q_ij / x` (eq. 10, [`collision_magnitude`] for `φ`), for `j ∈ K_i`.
+///
+/// Coincident robots (`x = 0`) have no direction between them: they are pushed apart along the
+/// first axis, the lower index towards − (`i_lower` says whether `i < j`), so the pair still
+/// separates, deterministically.
+#[inline]
+pub fn collision_avoidance<const D: usize>(
+    q_ij: &Vector<D>,
+    i_lower: bool,
+    p: &ControllerParams,
+) -> Vector<D> {
     let x = q_ij.norm();
-    let gap = x.max(p.c_in) - p.c_in;
-    q_ij / (gap * gap + 1.0 / p.q_col)
+    if x >= p.c_in {
+        // φ(x)/x · q_ij, written without the division by x (same value, one rounding less).
+        let gap = x - p.c_in;
+        return q_ij / (gap * gap + 1.0 / p.q_col);
+    }
+    let held = p.c_in * p.q_col;
+    if x > 0.0 {
+        q_ij * (held / x)
+    } else {
+        let mut axis = Vector::<D>::zeros();
+        axis[0] = if i_lower { -held } else { held };
+        axis
+    }
 }
 
 /// How robot `i` perceives positions. [`Exact`] is the paper's controller; a scene's faults
@@ -302,7 +334,7 @@ impl<const D: usize> Perception<D> for Exact {
 
 /// Step 5, the control law of eq. 11, for every robot:
 ///
-/// `u_i = −Σ_j a_ij (e_i − e_j) − γ v_i + Σ_{j ∈ K_i} q_ij / ((max(x, c_in) − c_in)² + 1/Q_col)`
+/// `u_i = −Σ_j a_ij (e_i − e_j) − γ v_i + Σ_{j ∈ K_i} q̂_ij · φ(‖q_ij‖)`
 ///
 /// with `e_i = q_i − desired_i` (eq. 3) and `K_i = avoid` (radius `c_out`, from the start of the
 /// step). If `u_max` is set, `u_i` is scaled to `‖u_i‖ ≤ u_max`.
@@ -353,7 +385,7 @@ pub fn control_perceived<const D: usize, P: Perception<D>>(
         // Collision avoidance, eq. 10.
         for &j in avoid.of(i) {
             let j = j as usize;
-            u += collision_avoidance(&(q_i - perception.other(i, j, &q[j])), p);
+            u += collision_avoidance(&(q_i - perception.other(i, j, &q[j])), i < j, p);
         }
         out[i] = match p.u_max {
             Some(max) => saturate(u, max),
@@ -480,15 +512,33 @@ mod tests {
     #[test]
     fn collision_force_is_held_below_c_in() {
         let p = ControllerParams::default();
-        let at = collision_avoidance(&Vector::<2>::new(p.c_in, 0.0), &p);
-        assert!((at.x - p.c_in * p.q_col).abs() < 1e-6);
-        // Below c_in: same magnitude denominator, numerator is the (shorter) vector itself.
-        let below = collision_avoidance(&Vector::<2>::new(0.5 * p.c_in, 0.0), &p);
-        assert!((below.x - 0.5 * p.c_in * p.q_col).abs() < 1e-6);
+        let held = p.c_in * p.q_col;
+        let at = collision_avoidance(&Vector::<2>::new(p.c_in, 0.0), true, &p);
+        assert!((at.x - held).abs() < 1e-6 * held, "{at:?}");
+        assert_eq!(collision_magnitude(p.c_in, &p), held);
+        // Below c_in the magnitude is the one at c_in, whatever the distance, along q̂_ij.
+        let dir = Vector::<2>::new(0.6, -0.8);
+        for x in [0.5 * p.c_in, 0.1 * p.c_in, 1e-9] {
+            let f = collision_avoidance(&(dir * x), true, &p);
+            assert!(
+                (f.norm() - held).abs() < 1e-9 * held,
+                "x = {x}: {}",
+                f.norm()
+            );
+            assert!((f.normalize() - dir).norm() < 1e-12, "x = {x}: along q_ij");
+            assert_eq!(collision_magnitude(x, &p), held);
+        }
+        // Coincident: pushed apart along the first axis, the lower index towards −.
+        let zero = Vector::<2>::zeros();
+        let lower = collision_avoidance(&zero, true, &p);
+        let upper = collision_avoidance(&zero, false, &p);
+        assert_eq!(lower, Vector::<2>::new(-held, 0.0));
+        assert_eq!(upper, -lower);
         // At c_out: q / (0.05² + 1/Q).
-        let out = collision_avoidance(&Vector::<2>::new(p.c_out, 0.0), &p);
+        let out = collision_avoidance(&Vector::<2>::new(p.c_out, 0.0), true, &p);
         let expect = p.c_out / (0.05f64.powi(2) + 1.0 / p.q_col);
         assert!((out.x - expect).abs() < 1e-9);
+        assert!((collision_magnitude(p.c_out, &p) - expect).abs() < 1e-9);
         assert!(out.x > 0.0, "pushes i away from j");
     }
 
@@ -504,7 +554,7 @@ mod tests {
         control(&m, &desired, &q, &v, &avoid, &mut u);
         let e0 = q[0] - desired[0];
         let e1 = q[1] - desired[1];
-        let col = collision_avoidance(&(q[0] - q[1]), &m.params);
+        let col = collision_avoidance(&(q[0] - q[1]), true, &m.params);
         let expect0 = -(e0 - e1) - 3.0 * v[0] + col;
         assert!((u[0] - expect0).norm() < 1e-9);
         // Saturation keeps the direction and caps the norm.
@@ -515,9 +565,8 @@ mod tests {
     }
 
     #[test]
-    fn streams_differ_per_robot_and_repeat_per_seed() {
+    fn streams_differ_per_robot_and_per_seed() {
         assert_ne!(stream_seed(1, 0), stream_seed(1, 1));
         assert_ne!(stream_seed(1, 0), stream_seed(2, 0));
-        assert_eq!(stream_seed(5, 7), stream_seed(5, 7));
     }
 }

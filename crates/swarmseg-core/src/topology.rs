@@ -227,10 +227,12 @@ mod tests {
                     Topology::build(TopologyKind::RandomTree { extra_edges: extra }, n, &mut rng)
                         .unwrap();
                 assert!(t.is_connected());
-                assert_eq!(t.edge_count(), n.saturating_sub(1) + extra);
-                for (i, j) in t.edges() {
-                    assert!(t.linked(j as usize, i as usize), "symmetric");
-                }
+                // Exactly the tree's n − 1 edges plus the extra ones, none repeated, no loop:
+                // a repeated draw would leave fewer distinct edges than asked for.
+                let mut edges: Vec<(u32, u32)> = t.edges().collect();
+                assert!(edges.iter().all(|&(i, j)| i < j), "no self-loop");
+                edges.dedup();
+                assert_eq!(edges.len(), n.saturating_sub(1) + extra);
             }
         }
     }

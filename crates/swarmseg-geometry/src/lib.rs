@@ -4,7 +4,7 @@
 //!   pass, through parry's BVH ([`NeighborSearch`]), plus the brute-force reference it must
 //!   equal.
 //! * [`measures`]: the segregation error of Santos et al. (ordered-pair sum of convex-hull
-//!   intersection areas in 2D, volumes in 3D) and `mixed_pairs`.
+//!   intersection areas in 2D, volumes in 3D), `mixed_pairs` and cohesion.
 //!
 //! Everything is generic over the dimension `D ∈ {2, 3}`; parry2d or parry3d is picked inside.
 //! parry works in `f32`: the BVH only proposes candidate pairs (its boxes are rounded outwards),
@@ -18,5 +18,5 @@ pub mod hull;
 pub mod measures;
 pub mod neighbors;
 
-pub use measures::{mixed_pairs, segregation_error};
+pub use measures::{cohesion_length, cohesive_groups, mixed_pairs, segregation_error};
 pub use neighbors::{brute_force_pairs, BvhMode, NeighborSearch, ProximityPass};

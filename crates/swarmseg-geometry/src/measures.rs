@@ -1,4 +1,5 @@
-//! The measures of SPEC §3 that need geometry: `segregation_error` and `mixed_pairs`.
+//! The measures of SPEC §3 that need geometry: `segregation_error`, `mixed_pairs` and
+//! cohesion (`cohesive`: every group is one cluster).
 
 use crate::hull::{hull2, hull3, intersection_area, intersection_volume};
 use swarmseg_core::{NeighborLists, Vector};
@@ -63,6 +64,64 @@ pub fn mixed_pairs(comm: &NeighborLists, group: &[u32]) -> usize {
     comm.pairs()
         .filter(|&(i, j)| group[i as usize] != group[j as usize])
         .count()
+}
+
+/// `ℓ`, the link length of SPEC §3's cohesion: `max(c, 2√D · W_max)`, the larger of the
+/// communication radius and the diagonal of the offset box (side `2 W_max`). With
+/// `W_max = c / (2√2)` this is `c · max(1, √(D/2))`: exactly `c` in 2D, `c·√1.5` in 3D.
+pub fn cohesion_length(c: f64, dim: usize) -> f64 {
+    c * (dim as f64 / 2.0).sqrt().max(1.0)
+}
+
+/// How many of the `groups` groups are one cluster: the robots of the group are connected by
+/// the `links` (pairs closer than [`cohesion_length`]) between two of its members. A group of
+/// one robot is a cluster. `cohesive` (SPEC §3) is "all of them".
+///
+/// One union-find pass over the links (union by size, path halving): O(N + links).
+pub fn cohesive_groups(
+    group: &[u32],
+    groups: usize,
+    links: impl IntoIterator<Item = (u32, u32)>,
+) -> usize {
+    let n = group.len();
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    let mut size = vec![1u32; n];
+    fn find(parent: &mut [u32], mut x: u32) -> u32 {
+        while parent[x as usize] != x {
+            let up = parent[parent[x as usize] as usize];
+            parent[x as usize] = up;
+            x = up;
+        }
+        x
+    }
+    for (i, j) in links {
+        if group[i as usize] != group[j as usize] {
+            continue;
+        }
+        let (a, b) = (find(&mut parent, i), find(&mut parent, j));
+        if a != b {
+            let (big, small) = if size[a as usize] >= size[b as usize] {
+                (a, b)
+            } else {
+                (b, a)
+            };
+            parent[small as usize] = big;
+            size[big as usize] += size[small as usize];
+        }
+    }
+    // A group is one cluster when all its members share one root.
+    let mut root = vec![u32::MAX; groups];
+    let mut split = vec![false; groups];
+    for i in 0..n as u32 {
+        let g = group[i as usize] as usize;
+        let r = find(&mut parent, i);
+        if root[g] == u32::MAX {
+            root[g] = r;
+        } else if root[g] != r {
+            split[g] = true;
+        }
+    }
+    split.iter().filter(|&&s| !s).count()
 }
 
 #[cfg(test)]
@@ -147,6 +206,31 @@ mod tests {
             Vector::<3>::new(1.0, 1.0, 0.5),
         ];
         assert_eq!(segregation_error(&pts3, &[0, 0, 1, 1, 1, 1], 2), 0.0);
+    }
+
+    #[test]
+    fn cohesion_counts_connected_groups() {
+        // Group 0: 0–1–2 chained; group 1: 3 and 4 not linked to each other (linked through a
+        // robot of group 0, which does not count); group 2: a lone robot.
+        let group = [0, 0, 0, 1, 1, 2];
+        let links = [(0, 1), (1, 2), (3, 0), (0, 4)];
+        assert_eq!(cohesive_groups(&group, 3, links), 2);
+        assert_eq!(cohesive_groups(&group, 3, [(0, 1), (1, 2), (3, 4)]), 3);
+        // Two clusters of one group.
+        assert_eq!(cohesive_groups(&[0, 0, 0, 0], 1, [(0, 1), (2, 3)]), 0);
+        assert_eq!(
+            cohesive_groups(&[0, 0, 0, 0], 1, [(0, 1), (2, 3), (1, 3)]),
+            1
+        );
+        assert_eq!(cohesive_groups(&[], 0, []), 0);
+    }
+
+    #[test]
+    fn cohesion_length_is_the_offset_box_diagonal_in_3d() {
+        let c = 1.0;
+        let w_max = c / (2.0 * 2f64.sqrt());
+        assert_eq!(cohesion_length(c, 2), c);
+        assert!((cohesion_length(c, 3) - 2.0 * 3f64.sqrt() * w_max).abs() < 1e-15);
     }
 
     #[test]

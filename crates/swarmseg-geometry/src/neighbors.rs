@@ -58,6 +58,10 @@ pub struct ProximityPass {
     pub comm: NeighborLists,
     /// `K_i`: neighbours closer than `c_out` (collision avoidance).
     pub avoid: NeighborLists,
+    /// Pairs `(i, j)`, `i < j`, with `c ≤ ‖q_i − q_j‖ < link`, for a pass with a link radius
+    /// beyond `c` ([`NeighborSearch::pass_linked`]; empty otherwise): with `comm` they are the
+    /// links of SPEC §3's cohesion in 3D, where `ℓ > c`.
+    pub links: Vec<(u32, u32)>,
     /// The smallest centre distance among the pairs within `c` (`None` if there are none).
     pub min_distance: Option<f64>,
 }
@@ -212,12 +216,25 @@ impl<const D: usize> NeighborSearch<D> {
 
     /// `C_i` (radius `c`) and `K_i` (radius `c_out ≤ c`) of every robot, in one pass.
     pub fn pass(&mut self, points: &[Vector<D>], c: f64, c_out: f64) -> ProximityPass {
-        debug_assert!(c_out <= c);
-        self.candidates(points, c);
+        self.pass_linked(points, c, c_out, c)
+    }
+
+    /// [`Self::pass`], plus the pairs with `c ≤ distance < link` in [`ProximityPass::links`]
+    /// (`link ≥ c`; the cohesion links of SPEC §3 where `ℓ > c`).
+    pub fn pass_linked(
+        &mut self,
+        points: &[Vector<D>],
+        c: f64,
+        c_out: f64,
+        link: f64,
+    ) -> ProximityPass {
+        debug_assert!(c_out <= c && c <= link);
+        self.candidates(points, link);
         let mut comm = Vec::with_capacity(self.candidates.len());
         let mut avoid = Vec::new();
+        let mut links = Vec::new();
         let mut min_sq = f64::INFINITY;
-        let (c2, c_out2) = (c * c, c_out * c_out);
+        let (c2, c_out2, link2) = (c * c, c_out * c_out, link * link);
         for &(a, b) in &self.candidates {
             let (i, j) = (a.min(b), a.max(b));
             let d2 = (points[i as usize] - points[j as usize]).norm_squared();
@@ -227,12 +244,15 @@ impl<const D: usize> NeighborSearch<D> {
                 if d2 < c_out2 {
                     avoid.push((i, j));
                 }
+            } else if d2 < link2 {
+                links.push((i, j));
             }
         }
         let n = points.len();
         ProximityPass {
             comm: NeighborLists::from_pairs(n, &comm),
             avoid: NeighborLists::from_pairs(n, &avoid),
+            links,
             min_distance: min_sq.is_finite().then(|| min_sq.sqrt()),
         }
     }

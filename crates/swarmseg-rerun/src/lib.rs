@@ -168,6 +168,10 @@ impl RerunObserver {
             "metrics/mixed_pairs",
             &Scalars::single(m.mixed_pairs as f64),
         )?;
+        rec.log(
+            "metrics/cohesive_groups",
+            &Scalars::single(m.cohesive_groups as f64),
+        )?;
         rec.log("metrics/b_mean", &Scalars::single(m.b_mean))?;
         rec.log("metrics/b_spread", &Scalars::single(m.b_spread))?;
         if f.scene.backend == swarmseg_sim::BackendKind::Rapier {

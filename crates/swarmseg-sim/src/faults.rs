@@ -4,7 +4,7 @@
 //! * `position_noise` (m): Gaussian noise, independent per axis, on every position a robot
 //!   perceives — its own (`q_i`, which also enters the error `e_i` it sends its topology
 //!   neighbours) and each neighbour's in collision avoidance. Drawn afresh every time the
-//!   controller runs (each control step; each sub-step on `ideal` with `substeps > 1`).
+//!   controller runs (once per control step).
 //! * `message_loss` (probability): each directed message `j → i` of a step is lost
 //!   independently; robot `i` then uses nothing from `j` in that step — not for `C_i` (ranks,
 //!   segregation distance, offsets), not for `K_i` (collision avoidance), not for the topology
@@ -12,7 +12,7 @@
 //! * `actuator_noise` (relative): the force a robot commands is multiplied per axis by
 //!   `1 + ε`, `ε ~ N(0, actuator_noise²)`, before the actuator's `max_force` clamp.
 //! * `failures`: robots whose actuators fail from a given step: they brake (commanded
-//!   acceleration `−v/h` over the hold time `h`, within `max_force`) and then stay as passive
+//!   acceleration `−v/dt` held for the control period, within `max_force`) and then stay as passive
 //!   bodies that others can hit and push (on `rapier`). Their computers and radios keep working:
 //!   they still estimate and send. Given as `failures = [{ robot = 3, step = 5000 }, ...]`
 //!   (robot index in hierarchy order) and/or `random_failures = K` robots chosen by the seed,
@@ -131,7 +131,7 @@ impl Faults {
         self.failed_from.iter().filter(|&&s| step >= s).count()
     }
 
-    /// The perception of one controller call (`call` counts the calls of the run).
+    /// The perception of one controller call (`call`: the control step).
     pub fn perception(&self, call: u64) -> NoisyPerception {
         NoisyPerception {
             std: self.spec.position_noise,
@@ -140,7 +140,8 @@ impl Faults {
         }
     }
 
-    /// Applies the actuator noise of robot `i` in controller call `call` to its command `u`.
+    /// Applies the actuator noise of robot `i` in controller call `call` (the control step) to
+    /// its command `u`.
     pub fn actuate<const D: usize>(&self, call: u64, i: usize, u: &mut Vector<D>) {
         let s = self.spec.actuator_noise;
         if s > 0.0 {

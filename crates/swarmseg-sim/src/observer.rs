@@ -17,7 +17,10 @@ pub struct StepMeasures {
     pub segregation_error: f64,
     /// Pairs of robots of different groups within `c`.
     pub mixed_pairs: usize,
-    /// `M ≤ 1e-9` and `mixed_pairs = 0`.
+    /// Groups that are one cluster (links shorter than `ℓ`, SPEC §3); `cohesive` when this is
+    /// every group.
+    pub cohesive_groups: usize,
+    /// `M ≤ 1e-9`, `mixed_pairs = 0` and every group one cluster.
     pub segregated: bool,
     /// Every robot's rank equals its group's hierarchy position.
     pub ranks_correct: bool,
@@ -25,7 +28,8 @@ pub struct StepMeasures {
     pub b_mean: f64,
     /// `max b − min b`.
     pub b_spread: f64,
-    /// Pairs closer than `2 R_b` that were not at the previous step.
+    /// Pairs closer than `2 R_b` that were not at the previous check (checks after every
+    /// sub-step of the step).
     pub collisions_started: usize,
     /// Pairs closer than `2 R_b` now.
     pub overlapping_pairs: usize,

@@ -6,9 +6,11 @@
 //! 2. ranks, segregation distances and offsets are updated ([`update_estimates_heard`]: with
 //!    every message, unless the scene's faults lose some);
 //! 3. desired points `s(r_i b_i) + w_i` are fixed for the step;
-//! 4. the backend integrates, calling eq. 11 for the accelerations (through the faults:
-//!    perception noise, actuator noise, failed robots braking);
-//! 5. `C_i`, `K_i` are recomputed at `P_k`, the measures of `P_k` taken, observers called.
+//! 4. the controller runs once: eq. 11 at `P_{k−1}` (through the faults: perception noise,
+//!    actuator noise, failed robots braking);
+//! 5. the backend holds that command for the control period `dt` (SPEC §1), integrating in
+//!    `substeps` sub-steps; after each sub-step the bodies are checked for overlaps;
+//! 6. `C_i`, `K_i` are recomputed at `P_k`, the measures of `P_k` taken, observers called.
 
 use crate::backend::ideal::IdealBackend;
 use crate::backend::rapier::RapierBackend;
@@ -22,7 +24,10 @@ use std::time::Instant;
 use swarmseg_core::controller::{control_perceived, desired_points, update_estimates_heard};
 use swarmseg_core::{ControllerState, Exact, Model, NeighborLists, Vector};
 use swarmseg_geometry::neighbors::closest_pair_distance;
-use swarmseg_geometry::{mixed_pairs, segregation_error, BvhMode, NeighborSearch, ProximityPass};
+use swarmseg_geometry::{
+    cohesion_length, cohesive_groups, mixed_pairs, segregation_error, BvhMode, NeighborSearch,
+    ProximityPass,
+};
 
 /// Why a run stopped.
 #[derive(Debug)]
@@ -64,7 +69,7 @@ impl From<SceneError> for SimError {
     }
 }
 
-/// Segregated means `M ≤` this and no mixed pairs (SPEC §3).
+/// Segregated means `M ≤` this, no mixed pairs and every group one cluster (SPEC §3).
 pub const SEGREGATION_TOLERANCE: f64 = 1e-9;
 
 /// Running totals for the summary.
@@ -86,17 +91,85 @@ pub struct Simulation<const D: usize> {
     state: ControllerState<D>,
     backend: Box<dyn Backend<D>>,
     search: NeighborSearch<D>,
-    substep_search: NeighborSearch<D>,
     pass: ProximityPass,
+    /// `ℓ` of SPEC §3's cohesion.
+    link: f64,
     desired: Vec<Vector<D>>,
+    /// The command `u_i` of the current step.
+    command: Vec<Vector<D>>,
     group: Vec<u32>,
-    overlapping: Vec<(u32, u32)>,
+    overlaps: OverlapWatch<D>,
     step: u64,
     measures: StepMeasures,
     report: StepReport,
     totals: Totals,
     faults: Faults,
-    controller_calls: u64,
+}
+
+/// Onsets of overlapping bodies (centres closer than `2 R_b`), checked after every sub-step
+/// (SPEC §3 `collisions`).
+///
+/// After the last sub-step of a step the new pass's `K_i` (pairs closer than `c_out > 2 R_b`)
+/// holds every overlapping pair. Between sub-steps, a pair can come closer than `2 R_b` only if
+/// it was within `c_out` at the step's start or its robots moved more than `(c_out − 2 R_b)/2`
+/// since: the start-of-step `K_i` are checked while no robot has moved that far, a fresh query
+/// otherwise. Either way the set is exact.
+struct OverlapWatch<const D: usize> {
+    two_r: f64,
+    slack: f64,
+    /// Pairs overlapping at the last check, sorted.
+    current: Vec<(u32, u32)>,
+    scratch: Vec<(u32, u32)>,
+    /// Positions at the start of the step (kept only with `substeps > 1`).
+    start: Vec<Vector<D>>,
+    search: NeighborSearch<D>,
+}
+
+impl<const D: usize> OverlapWatch<D> {
+    fn new(two_r: f64, c_out: f64) -> Self {
+        Self {
+            two_r,
+            slack: c_out - two_r,
+            current: Vec::new(),
+            scratch: Vec::new(),
+            start: Vec::new(),
+            search: NeighborSearch::new(BvhMode::Rebuild),
+        }
+    }
+
+    /// Replaces the overlapping set by the pairs of `candidates` closer than `2 R_b` at `q`
+    /// (`candidates` must hold every such pair); returns how many of them are new.
+    fn check(&mut self, q: &[Vector<D>], candidates: impl Iterator<Item = (u32, u32)>) -> usize {
+        let two_r = self.two_r;
+        self.scratch.clear();
+        self.scratch.extend(
+            candidates
+                .filter(|&(i, j)| swarmseg_core::within(&q[i as usize], &q[j as usize], two_r)),
+        );
+        self.scratch.sort_unstable();
+        let started = self
+            .scratch
+            .iter()
+            .filter(|p| self.current.binary_search(p).is_err())
+            .count();
+        std::mem::swap(&mut self.current, &mut self.scratch);
+        started
+    }
+
+    /// The check after an intermediate sub-step, with `avoid` the start-of-step `K_i`.
+    fn check_substep(&mut self, q: &[Vector<D>], avoid: &NeighborLists) -> usize {
+        let moved = q
+            .iter()
+            .zip(&self.start)
+            .map(|(a, b)| (a - b).norm())
+            .fold(0.0, f64::max);
+        if 2.0 * moved < self.slack {
+            self.check(q, avoid.pairs())
+        } else {
+            let pairs = self.search.pairs_unsorted(q, self.two_r);
+            self.check(q, pairs.into_iter())
+        }
+    }
 }
 
 impl<const D: usize> Simulation<D> {
@@ -135,23 +208,23 @@ impl<const D: usize> Simulation<D> {
         let mut sim = Self {
             state: ControllerState::new(n, scene.seed_for(SeedPurpose::Controller)),
             scene: scene.clone(),
-            model,
             backend,
             search: NeighborSearch::new(BvhMode::Refit),
-            substep_search: NeighborSearch::new(BvhMode::Refit),
             pass: ProximityPass::default(),
+            link: cohesion_length(model.params.c, D),
             desired: Vec::with_capacity(n),
+            command: vec![Vector::<D>::zeros(); n],
             group: scene.robot_groups(),
-            overlapping: Vec::new(),
+            overlaps: OverlapWatch::new(2.0 * scene.robot.radius, model.params.c_out),
+            model,
             step: 0,
             measures: StepMeasures::default(),
             report: StepReport::default(),
             totals: Totals::default(),
             faults: Faults::new(&scene.faults, n, scene.seed_for(SeedPurpose::Faults)),
-            controller_calls: 0,
         };
         desired_points(&sim.model, &sim.state, &mut sim.desired);
-        sim.observe(StepReport::default());
+        sim.observe(StepReport::default(), 0);
         Ok(sim)
     }
 
@@ -228,63 +301,51 @@ impl<const D: usize> Simulation<D> {
         };
         update_estimates_heard(&self.model, &mut self.state, comm, links, self.scene.dt);
         desired_points(&self.model, &self.state, &mut self.desired);
-        let (model, desired) = (&self.model, &self.desired);
-        let (substep_search, c_out) = (&mut self.substep_search, model.params.c_out);
-        // How long one command is held: a failed robot brakes to a stop within it.
-        let hold = match self.scene.backend {
-            BackendKind::Ideal => self.scene.dt / self.scene.substeps as f64,
-            BackendKind::Rapier => self.scene.dt,
-        };
-        let calls = &mut self.controller_calls;
-        let mut substep = 0;
-        let mut bad_control = None;
-        let report = self.backend.step(&mut |q, v, u| {
-            // Sub-step 0 uses `K_i` of the step's start; later sub-steps refresh it, or a pair
-            // closing in during the step would meet the stiff potential deep inside `c_out`.
-            let fresh;
-            let avoid = if substep == 0 {
-                avoid
-            } else {
-                let near = substep_search.lists_within(q, c_out);
-                fresh = if lossy { heard(&near) } else { near };
-                &fresh
-            };
-            if noisy {
-                let eyes = faults.perception(*calls);
-                control_perceived(model, desired, q, v, links, avoid, &eyes, u);
-            } else {
-                control_perceived(model, desired, q, v, links, avoid, &Exact, u);
-            }
-            if faults.active() {
-                for (i, ui) in u.iter_mut().enumerate() {
-                    if faults.failed(i, step) {
-                        *ui = -v[i] / hold;
-                    } else {
-                        faults.actuate(*calls, i, ui);
-                    }
-                }
-            }
-            *calls += 1;
-            substep += 1;
-            // A non-finite command never reaches the physics (rapier would choke on it): the
-            // step is finished with zero force and the run stops below, naming the robot.
+        // The controller runs once per control step (SPEC §1), at the step's start.
+        let (model, desired, u) = (&self.model, &self.desired, &mut self.command);
+        let (q, v) = (self.backend.positions(), self.backend.velocities());
+        if noisy {
+            let eyes = faults.perception(step);
+            control_perceived(model, desired, q, v, links, avoid, &eyes, u);
+        } else {
+            control_perceived(model, desired, q, v, links, avoid, &Exact, u);
+        }
+        if faults.active() {
+            // A failed robot brakes: `−v/dt` held for the control period stops it.
+            let dt = self.scene.dt;
             for (i, ui) in u.iter_mut().enumerate() {
-                if !ui.iter().all(|c| c.is_finite()) {
-                    bad_control.get_or_insert(i);
-                    *ui = Vector::<D>::zeros();
+                if faults.failed(i, step) {
+                    *ui = -v[i] / dt;
+                } else {
+                    faults.actuate(step, i, ui);
                 }
             }
-        });
-        self.step = step;
-        if let Some(robot) = bad_control {
+        }
+        // A non-finite command never reaches the physics (rapier would choke on it).
+        if let Some(robot) = u.iter().position(|ui| !ui.iter().all(|c| c.is_finite())) {
             return Err(SimError::NonFinite {
-                step: self.step,
+                step,
                 robot,
                 what: "control input",
             });
         }
+        let substeps = self.scene.substeps;
+        let overlaps = &mut self.overlaps;
+        if substeps > 1 {
+            overlaps.start.clear();
+            overlaps.start.extend_from_slice(q);
+        }
+        let start_avoid = &self.pass.avoid;
+        let mut collisions = 0;
+        let report = self.backend.step(&self.command, &mut |k, q| {
+            // After the last sub-step, the new pass checks (in `observe`).
+            if k < substeps {
+                collisions += overlaps.check_substep(q, start_avoid);
+            }
+        });
+        self.step = step;
         self.check_finite()?;
-        self.observe(report);
+        self.observe(report, collisions);
         Ok(())
     }
 
@@ -307,34 +368,32 @@ impl<const D: usize> Simulation<D> {
         Ok(())
     }
 
-    /// Neighbour pass and measures at the current positions.
-    fn observe(&mut self, report: StepReport) {
+    /// Neighbour pass and measures at the current positions; `collisions` counts the overlap
+    /// onsets of the step's intermediate sub-steps.
+    fn observe(&mut self, report: StepReport, collisions: usize) {
         let p = &self.scene.controller;
         let q = self.backend.positions();
-        self.pass = self.search.pass(q, p.c, p.c_out);
-        let err = segregation_error(q, &self.group, self.scene.groups.len());
+        self.pass = self.search.pass_linked(q, p.c, p.c_out, self.link);
+        let groups = self.scene.groups.len();
+        let err = segregation_error(q, &self.group, groups);
         let mixed = mixed_pairs(&self.pass.comm, &self.group);
-        let segregated = err <= SEGREGATION_TOLERANCE && mixed == 0;
+        let links = self
+            .pass
+            .comm
+            .pairs()
+            .chain(self.pass.links.iter().copied());
+        let cohesive = cohesive_groups(&self.group, groups, links);
+        let segregated = err <= SEGREGATION_TOLERANCE && mixed == 0 && cohesive == groups;
         let b = &self.state.distance;
         let (lo, hi, sum) = b.iter().fold(
             (f64::INFINITY, f64::NEG_INFINITY, 0.0),
             |(lo, hi, s), &x| (lo.min(x), hi.max(x), s + x),
         );
-        let two_r = 2.0 * self.scene.robot.radius;
-        let overlapping: Vec<(u32, u32)> = self
-            .pass
-            .avoid
-            .pairs()
-            .filter(|&(i, j)| swarmseg_core::within(&q[i as usize], &q[j as usize], two_r))
-            .collect();
-        let started = overlapping
-            .iter()
-            .filter(|p| self.overlapping.binary_search(p).is_err())
-            .count();
-        self.overlapping = overlapping;
+        let started = collisions + self.overlaps.check(q, self.pass.avoid.pairs());
         self.measures = StepMeasures {
             segregation_error: err,
             mixed_pairs: mixed,
+            cohesive_groups: cohesive,
             segregated,
             ranks_correct: self
                 .state
@@ -345,7 +404,7 @@ impl<const D: usize> Simulation<D> {
             b_mean: sum / b.len().max(1) as f64,
             b_spread: if b.is_empty() { 0.0 } else { hi - lo },
             collisions_started: started,
-            overlapping_pairs: self.overlapping.len(),
+            overlapping_pairs: self.overlaps.current.len(),
         };
         self.report = report;
         let t = &mut self.totals;
@@ -381,6 +440,7 @@ impl<const D: usize> Simulation<D> {
             steps: self.step,
             dt: self.scene.dt,
             segregated: m.segregated,
+            cohesive: m.cohesive_groups == self.scene.groups.len(),
             steps_to_segregation: t.segregated_since,
             segregation_error: m.segregation_error,
             mixed_pairs: m.mixed_pairs,

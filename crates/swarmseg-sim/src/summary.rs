@@ -19,8 +19,10 @@ pub struct Summary {
     pub steps: u64,
     /// Control period.
     pub dt: f64,
-    /// Segregated at the last step.
+    /// Segregated at the last step: segregation error ≤ 1e-9, no mixed pair and cohesive.
     pub segregated: bool,
+    /// Every group one cluster at the last step (links shorter than `ℓ`, SPEC §3).
+    pub cohesive: bool,
     /// First step from which the swarm stayed segregated to the end (`None` if never).
     pub steps_to_segregation: Option<u64>,
     /// Segregation error at the last step.
@@ -35,7 +37,7 @@ pub struct Summary {
     pub b_spread: f64,
     /// Smallest centre distance seen in the run.
     pub min_distance: Option<f64>,
-    /// Onsets of a pair closer than `2 R_b`.
+    /// Onsets of a pair closer than `2 R_b` (checked after every sub-step).
     pub collisions: u64,
     /// Onsets of a rapier contact pair (0 on `ideal`).
     pub contacts: u64,
@@ -64,7 +66,7 @@ impl Summary {
         let mut s = format!(
             "{scene} [{backend}, {dim}D, {robots} robots in {groups} groups, {steps} steps of {dt} s]\n\
              segregated: {seg} ({sts})\n\
-             segregation error: {err:.3e}   mixed pairs: {mixed}   ranks correct: {ranks}\n\
+             segregation error: {err:.3e}   mixed pairs: {mixed}   cohesive: {coh}   ranks correct: {ranks}\n\
              b mean: {bm:.4}   b spread: {bs:.2e}\n\
              min distance: {min_d}   collisions: {col}   contacts: {con}   max applied: {ma:.3} N\n",
             scene = self.scene,
@@ -77,6 +79,7 @@ impl Summary {
             seg = if self.segregated { "yes" } else { "NO" },
             err = self.segregation_error,
             mixed = self.mixed_pairs,
+            coh = if self.cohesive { "yes" } else { "NO" },
             ranks = if self.ranks_correct { "yes" } else { "NO" },
             bm = self.b_mean,
             bs = self.b_spread,

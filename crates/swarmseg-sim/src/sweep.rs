@@ -413,7 +413,7 @@ impl<const D: usize> Observer<D> for SeriesRecorder {
 }
 
 /// The CSV header of `runs.csv` (after the grid columns).
-const RUN_FIELDS: &str = "groups,sizes,segregated,steps_to_segregation,segregation_error,mixed_pairs,ranks_correct,b_mean,b_spread,min_distance,collisions,contacts,max_applied,max_contact_force,contact_impulse,max_penetration";
+const RUN_FIELDS: &str = "groups,sizes,segregated,cohesive,steps_to_segregation,segregation_error,mixed_pairs,ranks_correct,b_mean,b_spread,min_distance,collisions,contacts,max_applied,max_contact_force,contact_impulse,max_penetration";
 
 /// Runs the shard's part of the sweep in parallel and writes `runs.csv`, `series.csv` and
 /// `manifest.json` into `out`; `progress` is called after each finished run.
@@ -453,10 +453,11 @@ pub fn execute(
                 row += &format!(",{}", csv(v));
             }
             row += &format!(
-                ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                 s.groups,
                 sizes.join(";"),
                 s.segregated,
+                s.cohesive,
                 opt(s.steps_to_segregation),
                 s.segregation_error,
                 s.mixed_pairs,
@@ -645,6 +646,8 @@ pub struct CellStats {
     pub runs: usize,
     /// Runs segregated at the end.
     pub segregated: usize,
+    /// Runs whose groups were all one cluster at the end.
+    pub cohesive: usize,
     /// `steps_to_segregation` of the segregated runs, sorted.
     pub steps_to_segregation: Vec<u64>,
     /// Collisions, summed over runs.
@@ -680,9 +683,10 @@ fn read_cells(dir: &Path) -> Result<(Vec<CellStats>, BTreeMap<usize, String>), S
             .position(|h| h == name)
             .ok_or_else(|| format!("runs.csv has no column {name}"))
     };
-    let (c_cell, c_seg, c_sts, c_col, c_con) = (
+    let (c_cell, c_seg, c_coh, c_sts, c_col, c_con) = (
         col("cell")?,
         col("segregated")?,
+        col("cohesive")?,
         col("steps_to_segregation")?,
         col("collisions")?,
         col("contacts")?,
@@ -728,6 +732,9 @@ fn read_cells(dir: &Path) -> Result<(Vec<CellStats>, BTreeMap<usize, String>), S
         s.runs += 1;
         if f[c_seg] == "true" {
             s.segregated += 1;
+        }
+        if f[c_coh] == "true" {
+            s.cohesive += 1;
         }
         if let Ok(v) = f[c_sts].parse::<u64>() {
             s.steps_to_segregation.push(v);
@@ -801,15 +808,16 @@ pub fn aggregate(dir: &Path) -> Result<Vec<CellSeries>, String> {
         });
     }
     write(dir, "steps.csv", &steps_csv)?;
-    let mut md = String::from("| cell | runs | segregated | median steps to segregation | p95 steps to segregation | collisions | contacts |\n|---|---|---|---|---|---|---|\n");
+    let mut md = String::from("| cell | runs | segregated | cohesive | median steps to segregation | p95 steps to segregation | collisions | contacts |\n|---|---|---|---|---|---|---|---|\n");
     let never = |v: Option<u64>| v.map_or("never".to_string(), |v| v.to_string());
     for s in &cells {
         let _ = writeln!(
             md,
-            "| {} | {} | {:.3} | {} | {} | {} | {} |",
+            "| {} | {} | {:.3} | {:.3} | {} | {} | {} | {} |",
             s.cell,
             s.runs,
             s.fraction(),
+            s.cohesive as f64 / s.runs.max(1) as f64,
             never(s.quantile(0.5)),
             never(s.quantile(0.95)),
             s.collisions,

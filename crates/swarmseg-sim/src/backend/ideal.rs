@@ -1,16 +1,18 @@
-//! The `ideal` backend: the paper's double integrator (eq. 1), `q̇ = v, v̇ = u`, integrated with
-//! semi-implicit Euler, `v ← v + h·u; q ← q + h·v`, `h = dt / substeps`, the controller
-//! re-evaluated at every sub-step (SPEC §2 step 6). Robots are points: nothing stops two of
-//! them overlapping except the controller.
+//! The `ideal` backend: the paper's double integrator (eq. 1), `q̇ = v, v̇ = u`, with the command
+//! held for the control period and integrated with semi-implicit Euler in `substeps` sub-steps,
+//! `v ← v + h·u; q ← q + h·v`, `h = dt / substeps` (SPEC §2 step 6). With `substeps = 1` this is
+//! the paper's discrete model. Robots are points: nothing stops two of them overlapping except
+//! the controller.
 
-use super::{Actuator, Backend, ControlFn, StepReport};
+use super::{Actuator, Backend, StepReport, SubstepFn};
 use swarmseg_core::Vector;
 
 /// Point robots under the exact double integrator.
 pub struct IdealBackend<const D: usize> {
     q: Vec<Vector<D>>,
     v: Vec<Vector<D>>,
-    u: Vec<Vector<D>>,
+    /// The held force `m·u_i` (clamped) of the current step.
+    force: Vec<Vector<D>>,
     dt: f64,
     substeps: u32,
     actuator: Actuator,
@@ -23,7 +25,7 @@ impl<const D: usize> IdealBackend<D> {
         Self {
             q: positions,
             v: vec![Vector::<D>::zeros(); n],
-            u: vec![Vector::<D>::zeros(); n],
+            force: vec![Vector::<D>::zeros(); n],
             dt,
             substeps,
             actuator,
@@ -40,18 +42,21 @@ impl<const D: usize> Backend<D> for IdealBackend<D> {
         &self.v
     }
 
-    fn step(&mut self, control: &mut ControlFn<'_, D>) -> StepReport {
+    fn step(&mut self, u: &[Vector<D>], after_substep: &mut SubstepFn<'_, D>) -> StepReport {
         let h = self.dt / self.substeps as f64;
         let a = self.actuator;
         let mut max_applied = 0.0f64;
-        for _ in 0..self.substeps {
-            control(&self.q, &self.v, &mut self.u);
+        for (f, u) in self.force.iter_mut().zip(u) {
+            let (force, norm) = a.force(u);
+            *f = force;
+            max_applied = max_applied.max(norm);
+        }
+        for k in 1..=self.substeps {
             for i in 0..self.q.len() {
-                let force = a.force(&self.u[i]);
-                max_applied = max_applied.max(force.norm());
-                self.v[i] = a.cap_speed(self.v[i] + force * (h / a.mass));
+                self.v[i] = a.cap_speed(self.v[i] + self.force[i] * (h / a.mass));
                 self.q[i] += self.v[i] * h;
             }
+            after_substep(k, &self.q);
         }
         StepReport {
             max_applied,
@@ -76,10 +81,17 @@ mod tests {
             max_speed: None,
         };
         let mut b = IdealBackend::<2>::new(vec![Vector::<2>::zeros()], 0.1, 2, act);
-        let r = b.step(&mut |_, _, u| u[0] = Vector::<2>::new(1.0, 0.0));
-        // h = 0.05: v = 0.05, q = 0.0025; v = 0.1, q = 0.0025 + 0.005.
+        let mut seen = Vec::new();
+        let r = b.step(&[Vector::<2>::new(1.0, 0.0)], &mut |k, q| {
+            seen.push((k, q[0].x))
+        });
+        // The command is held over both sub-steps of h = 0.05: v = 0.05, q = 0.0025; then
+        // v = 0.1, q = 0.0025 + 0.005. The caller sees the position after each sub-step.
         assert!((b.velocities()[0].x - 0.1).abs() < 1e-15);
         assert!((b.positions()[0].x - 0.0075).abs() < 1e-15);
+        assert_eq!(seen.len(), 2);
+        assert_eq!(seen[0].0, 1);
+        assert!((seen[0].1 - 0.0025).abs() < 1e-15);
         assert!((r.max_applied - 2.0).abs() < 1e-15);
     }
 
@@ -90,10 +102,10 @@ mod tests {
             max_force: Some(0.5),
             max_speed: Some(0.02),
         };
-        let mut b = IdealBackend::<3>::new(vec![Vector::<3>::zeros()], 0.01, 1, act);
+        let mut b = IdealBackend::<3>::new(vec![Vector::<3>::zeros()], 0.01, 3, act);
         for _ in 0..100 {
-            let r = b.step(&mut |_, _, u| u[0] = Vector::<3>::new(30.0, 40.0, 0.0));
-            assert!(r.max_applied <= 0.5 + 1e-12);
+            let r = b.step(&[Vector::<3>::new(30.0, 40.0, 0.0)], &mut |_, _| {});
+            assert!(r.max_applied <= 0.5, "{}", r.max_applied);
             assert!(b.velocities()[0].norm() <= 0.02 + 1e-12);
         }
     }

@@ -1,20 +1,26 @@
 //! The dynamics of SPEC §2 step 6: a backend owns the robots' positions and velocities and
-//! applies the controller's accelerations for one control step.
+//! holds the controller's command for one control period.
+//!
+//! Time means the same on every backend (SPEC §1): `dt` is the control period, the controller
+//! runs once per control step (in the run loop, not here), and its command `u_i` is held
+//! (zero-order hold) for `dt`. `substeps` only refines how the backend integrates the plant
+//! over `dt`: `h = dt / substeps`, the speed cap applied and the caller told after every
+//! sub-step. A difference between backends is physics, never control rate.
 
 pub mod ideal;
 pub mod rapier;
 
 use swarmseg_core::Vector;
 
-/// The control callback a backend calls: given positions and velocities, write the
-/// accelerations `u_i` the controller asks for.
-pub type ControlFn<'a, const D: usize> =
-    dyn FnMut(&[Vector<D>], &[Vector<D>], &mut [Vector<D>]) + 'a;
+/// What a backend calls after every sub-step `k` (1-based, `k = substeps` last) with the
+/// positions at that moment: the run loop checks for overlapping bodies there.
+pub type SubstepFn<'a, const D: usize> = dyn FnMut(u32, &[Vector<D>]) + 'a;
 
 /// What a backend saw during one control step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepReport {
-    /// Largest `‖m·u‖` actually applied in the step (after `max_force`).
+    /// Largest `‖m·u‖` actually applied in the step (after `max_force`, computed in `f64`: never
+    /// above `max_force`).
     pub max_applied: f64,
     /// Contact pairs that started touching in the step (rapier; 0 on `ideal`).
     pub contacts_started: usize,
@@ -32,9 +38,10 @@ pub trait Backend<const D: usize>: Send {
     fn positions(&self) -> &[Vector<D>];
     /// Velocities at the current time.
     fn velocities(&self) -> &[Vector<D>];
-    /// Advances one control step of length `dt`, calling `control` for the accelerations
-    /// (once per sub-step on `ideal`, once per step on `rapier`).
-    fn step(&mut self, control: &mut ControlFn<'_, D>) -> StepReport;
+    /// Advances one control step of length `dt` holding the command `u` (one acceleration per
+    /// robot; the backend applies the force `m·u_i` clamped at `max_force`), in `substeps`
+    /// sub-steps with the speed cap after each, calling `after_substep` after each.
+    fn step(&mut self, u: &[Vector<D>], after_substep: &mut SubstepFn<'_, D>) -> StepReport;
     /// The backend's name in summaries.
     fn name(&self) -> &'static str;
 }
@@ -51,13 +58,16 @@ pub struct Actuator {
 }
 
 impl Actuator {
-    /// The force `m·u`, clamped by norm to `max_force`.
+    /// The force `m·u`, clamped by norm to `max_force`, and its norm as reported in
+    /// [`StepReport::max_applied`] (in `f64`; a clamped force reports exactly `max_force`, not
+    /// the clamp's rounding above it).
     #[inline]
-    pub fn force<const D: usize>(&self, u: &Vector<D>) -> Vector<D> {
+    pub fn force<const D: usize>(&self, u: &Vector<D>) -> (Vector<D>, f64) {
         let f = u * self.mass;
+        let norm = f.norm();
         match self.max_force {
-            Some(max) => swarmseg_core::controller::saturate(f, max),
-            None => f,
+            Some(max) if norm > max => (f * (max / norm), max),
+            _ => (f, norm),
         }
     }
 

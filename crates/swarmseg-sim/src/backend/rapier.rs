@@ -3,13 +3,13 @@
 //! sleeping off, `restitution` and `friction` from `[physics]`. Contacts are real: bodies touch,
 //! push and are pushed.
 //!
-//! Each control step: the controller's `u_i` is computed once from the positions and velocities
-//! rapier reports; the force `m·u_i` (clamped to `max_force`) *replaces* the body's persistent
-//! user force; rapier then takes `substeps` steps of `dt / substeps`, capping speed at
-//! `max_speed` after each. rapier works in `f32` (positions resolve to about `1e-7` of their
+//! Each control step: the controller's `u_i` is computed once (by the run loop) from the
+//! positions and velocities rapier reports; the force `m·u_i` (clamped to `max_force`)
+//! *replaces* the body's persistent user force and is held for the control period while rapier
+//! takes `substeps` steps of `dt / substeps`, capping speed at `max_speed` after each. rapier works in `f32` (positions resolve to about `1e-7` of their
 //! magnitude); values cross to the `f64` controller here and only here.
 
-use super::{Actuator, Backend, ControlFn, StepReport};
+use super::{Actuator, Backend, StepReport, SubstepFn};
 use crate::scene::Scene;
 use swarmseg_core::Vector;
 
@@ -54,7 +54,6 @@ pub struct RapierBackend<const D: usize> {
     world: AnyWorld,
     q: Vec<Vector<D>>,
     v: Vec<Vector<D>>,
-    u: Vec<Vector<D>>,
     forces: Vec<Vector<D>>,
     substeps: u32,
     actuator: Actuator,
@@ -82,7 +81,6 @@ impl<const D: usize> RapierBackend<D> {
             world,
             q: positions.to_vec(),
             v: vec![Vector::<D>::zeros(); n],
-            u: vec![Vector::<D>::zeros(); n],
             forces: vec![Vector::<D>::zeros(); n],
             substeps: scene.substeps,
             actuator,
@@ -128,21 +126,19 @@ impl<const D: usize> Backend<D> for RapierBackend<D> {
         &self.v
     }
 
-    fn step(&mut self, control: &mut ControlFn<'_, D>) -> StepReport {
-        control(&self.q, &self.v, &mut self.u);
-        for (f, u) in self.forces.iter_mut().zip(&self.u) {
-            *f = self.actuator.force(u);
+    fn step(&mut self, u: &[Vector<D>], after_substep: &mut SubstepFn<'_, D>) -> StepReport {
+        let mut report = StepReport::default();
+        for (f, u) in self.forces.iter_mut().zip(u) {
+            let (force, norm) = self.actuator.force(u);
+            *f = force;
+            report.max_applied = report.max_applied.max(norm);
         }
         let forces = self.forces.iter().map(|f| f.as_slice());
-        let max_applied = match &mut self.world {
+        match &mut self.world {
             AnyWorld::D2(w) => w.set_forces(forces),
             AnyWorld::D3(w) => w.set_forces(forces),
-        };
-        let mut report = StepReport {
-            max_applied,
-            ..Default::default()
-        };
-        for _ in 0..self.substeps {
+        }
+        for k in 1..=self.substeps {
             let c = match &mut self.world {
                 AnyWorld::D2(w) => w.step(),
                 AnyWorld::D3(w) => w.step(),
@@ -157,8 +153,9 @@ impl<const D: usize> Backend<D> for RapierBackend<D> {
             report.contacts_active = c.active;
             report.max_contact_force = report.max_contact_force.max(c.max_force);
             report.contact_impulse += c.impulse;
+            self.read_back();
+            after_substep(k, &self.q);
         }
-        self.read_back();
         report
     }
 
@@ -196,9 +193,8 @@ mod tests {
         let mut b = RapierBackend::<D>::new(&[Vector::<D>::zeros()], &scene, act);
         let mut last = 0.0;
         for k in 1..=3 {
-            let r = b.step(&mut |_, _, u| {
-                u[0] = Vector::<D>::from_fn(|i, _| if i == 0 { 1.0 } else { 0.0 })
-            });
+            let u = Vector::<D>::from_fn(|i, _| if i == 0 { 1.0 } else { 0.0 });
+            let r = b.step(&[u], &mut |_, _| {});
             let v = b.velocities()[0][0];
             assert!(
                 (v - last - 0.01).abs() < 1e-6,
@@ -206,8 +202,8 @@ mod tests {
                 v - last
             );
             assert!(
-                (r.max_applied - 2.5).abs() < 1e-6,
-                "m·u read back: {}",
+                (r.max_applied - 2.5).abs() < 1e-12,
+                "m·u: {}",
                 r.max_applied
             );
             last = v;
@@ -240,8 +236,9 @@ mod tests {
         };
         let mut b = RapierBackend::<2>::new(&[Vector::<2>::zeros()], &scene, act);
         for _ in 0..20 {
-            let r = b.step(&mut |_, _, u| u[0] = Vector::<2>::new(30.0, 40.0));
-            assert!(r.max_applied <= 0.3 + 1e-6, "{}", r.max_applied);
+            let r = b.step(&[Vector::<2>::new(30.0, 40.0)], &mut |_, _| {});
+            // Reported in f64: exactly the limit, never its f32 rounding (0.30000001192…).
+            assert_eq!(r.max_applied, 0.3);
             assert!(b.velocities()[0].norm() <= 0.002 + 1e-6);
         }
     }

@@ -69,17 +69,13 @@ impl World {
         }
     }
 
-    /// Replaces (does not add to) each body's persistent user force; returns the largest
-    /// force norm rapier now holds.
-    pub(crate) fn set_forces<'a>(&mut self, forces: impl Iterator<Item = &'a [f64]>) -> f64 {
-        let mut max_applied = 0.0f64;
+    /// Replaces (does not add to) each body's persistent user force.
+    pub(crate) fn set_forces<'a>(&mut self, forces: impl Iterator<Item = &'a [f64]>) {
         for (h, f) in self.bodies.iter().zip(forces) {
             let body = &mut self.world.bodies[*h];
             body.reset_forces(false);
             body.add_force(to_rapier(f), true);
-            max_applied = max_applied.max(body.user_force().length() as f64);
         }
-        max_applied
     }
 
     /// Caps every body's speed at `max`.
