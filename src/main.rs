@@ -1,4 +1,5 @@
-//! The `swarmseg` command-line tool; everything lives in the library so tests can drive it.
+//! The `swarmseg` command-line tool; everything lives in the library `swarmseg-cli` so tests
+//! can drive it in-process.
 
 fn main() {
     let code = swarmseg_cli::main_with(

@@ -95,10 +95,21 @@ fn memory_recording_3d_logs_points3d() {
     assert_eq!(rows, 3, "steps 0, 25, 50");
 }
 
-fn rerun_cli() -> Command {
-    let mut cmd = Command::new("rerun");
-    cmd.env("RERUN_ANALYTICS", "0");
-    cmd
+/// The Rerun CLI (`rerun` on PATH, or `$SWARMSEG_RERUN`), or `None` after saying the test
+/// part that needs it is skipped (a failure under CI).
+fn rerun_cli(test: &str) -> Option<impl Fn() -> Command> {
+    let path = common::outside_tool(
+        test,
+        "rerun",
+        "SWARMSEG_RERUN",
+        &["--version"],
+        common::PYTHON_TOOLS,
+    )?;
+    Some(move || {
+        let mut cmd = Command::new(&path);
+        cmd.env("RERUN_ANALYTICS", "0");
+        cmd
+    })
 }
 
 #[test]
@@ -130,13 +141,16 @@ fn saved_rrd_passes_the_rerun_cli_and_the_summary_is_unchanged() {
         "logging must not change the run"
     );
 
+    assert!(rrd.metadata().unwrap().len() > 0, "a recording was written");
+    let Some(rerun_cli) = rerun_cli("saved_rrd_passes_the_rerun_cli (rrd verify, rrd print)")
+    else {
+        return;
+    };
     let verify = rerun_cli()
         .args(["rrd", "verify"])
         .arg(&rrd)
         .output()
-        .expect(
-            "the Rerun CLI is needed for this test: pip install rerun-sdk==0.36.3 (.ci/run does)",
-        );
+        .unwrap();
     assert!(
         verify.status.success(),
         "rrd verify: {}",

@@ -43,3 +43,62 @@ kind = "line"
 [groups]
 sizes = [2, 3]
 "#;
+
+/// True under CI: the environment variable `CI` is set to anything but empty, `0` or `false`
+/// (`.ci/run` sets `CI=true`). There a test that needs an outside tool fails when the tool is
+/// missing, so nothing silently stops being tested.
+pub fn under_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !matches!(v.trim(), "" | "0" | "false"))
+}
+
+/// An outside program a test needs (the Rerun CLI, a Python with the analysis packages), found
+/// the way a user's shell finds it: the path in the environment variable `override_var` if
+/// set, else the first `name` on `PATH`. It must answer `probe` (e.g. `--version`) with
+/// success. When it is missing or broken: under CI ([`under_ci`]) the test fails; elsewhere
+/// the test says so on the terminal (past the test harness's output capture) and is skipped,
+/// by returning `None`.
+pub fn outside_tool(
+    test: &str,
+    name: &str,
+    override_var: &str,
+    probe: &[&str],
+    install: &str,
+) -> Option<PathBuf> {
+    let found = std::env::var_os(override_var)
+        .map(PathBuf::from)
+        .or_else(|| {
+            std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default())
+                .map(|dir| dir.join(name))
+                .find(|p| p.is_file())
+        });
+    let problem = match &found {
+        None => format!("`{name}` is not on PATH (nor given in {override_var})"),
+        Some(path) => match std::process::Command::new(path)
+            .args(probe)
+            .env("RERUN_ANALYTICS", "0")
+            .output()
+        {
+            Ok(out) if out.status.success() => return found,
+            Ok(out) => format!(
+                "`{} {}` failed: {}",
+                path.display(),
+                probe.join(" "),
+                String::from_utf8_lossy(&out.stderr).trim()
+            ),
+            Err(e) => format!("cannot run {}: {e}", path.display()),
+        },
+    };
+    if under_ci() {
+        panic!("{test}: {problem}; CI must install it ({install})");
+    }
+    use std::io::Write;
+    // Straight to the terminal: the harness captures only print!/eprint!.
+    let _ = writeln!(
+        std::io::stderr(),
+        "\n*** SKIPPED {test}: {problem}.\n*** Install it to run this test: {install}\n*** (under CI=true this is a failure)"
+    );
+    None
+}
+
+/// How to install every Python tool the tests use (pinned).
+pub const PYTHON_TOOLS: &str = "python3 -m pip install -r tools/requirements.txt";
