@@ -8,11 +8,17 @@
 
 mod common;
 
+use swarmseg::swarmseg_core::Dim;
+use swarmseg::swarmseg_sim::SimDim;
+
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::hint::black_box;
 use swarmseg::swarmseg_bench::{canonical, cloud, moved, Method};
 
-fn neighbors<const D: usize>(c: &mut Criterion) {
+fn neighbors<const D: usize>(c: &mut Criterion)
+where
+    Dim<D>: SimDim<D>,
+{
     for n in common::sizes(&[1_000, 10_000, 100_000, 1_000_000]) {
         let cl = cloud::<D>(n, 1);
         let next = moved(&cl.points, 0.01, 2);

@@ -10,11 +10,17 @@
 
 mod common;
 
+use swarmseg::swarmseg_core::Dim;
+use swarmseg::swarmseg_sim::SimDim;
+
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::time::Duration;
 use swarmseg::swarmseg_bench::{StepKind, Workload};
 
-fn steps<const D: usize>(c: &mut Criterion) {
+fn steps<const D: usize>(c: &mut Criterion)
+where
+    Dim<D>: SimDim<D>,
+{
     for n in common::sizes(&[1_000, 10_000, 100_000]) {
         let mut group = c.benchmark_group(format!("step-{D}d"));
         common::configure(&mut group, n);

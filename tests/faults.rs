@@ -20,9 +20,7 @@ fn same(a: &Summary, b: &Summary) -> bool {
 
 #[test]
 fn zero_faults_are_the_paper_controller() {
-    let plain = common::shipped("curve-a");
-    let mut plain = plain.clone();
-    plain.steps = 3000;
+    let plain = common::shipped("curve-a").with_steps(3000).unwrap();
     let zero = curve_a(
         3000,
         "position_noise = 0.0\nmessage_loss = 0.0\nactuator_noise = 0.0",
@@ -100,16 +98,18 @@ fn a_failed_robot_brakes_and_stays_put_on_ideal() {
 
 #[test]
 fn actuator_noise_stays_inside_the_force_limit() {
-    let mut scene = curve_a(1500, "actuator_noise = 0.5");
-    scene.robot.max_force = Some(2.0);
+    let scene = curve_a(1500, "actuator_noise = 0.5")
+        .edit(|r| r.robot.max_force = Some(2.0))
+        .unwrap();
     let s = run_scene(&scene).unwrap();
     assert!(s.max_applied <= 2.0 + 1e-12, "{}", s.max_applied);
 }
 
 #[test]
 fn position_noise_on_the_rapier_backend_runs_and_repeats() {
-    let mut scene = curve_a(600, "position_noise = 0.02\nmessage_loss = 0.1");
-    scene.backend = swarmseg::swarmseg_sim::BackendKind::Rapier;
+    let scene = curve_a(600, "position_noise = 0.02\nmessage_loss = 0.1")
+        .with_backend(swarmseg::swarmseg_sim::BackendKind::Rapier)
+        .unwrap();
     let a = run_scene(&scene).unwrap();
     let b = run_scene(&scene).unwrap();
     assert!(same(&a, &b));

@@ -27,7 +27,7 @@ fn out_of_order_listing_equals_sorted_scene() {
          [init]\nhalf_extent = [1.5, 1.5]\n",
     )
     .unwrap();
-    let names: Vec<_> = shuffled.groups.iter().map(|g| g.name.as_str()).collect();
+    let names: Vec<_> = shuffled.groups().iter().map(|g| g.name.as_str()).collect();
     assert_eq!(names, ["low", "mid", "high"], "resolved in hierarchy order");
     let a = summary_without_wall(&sorted);
     let b = summary_without_wall(&shuffled);

@@ -4,11 +4,15 @@
 //! neighbours sit exactly at the radius (ties: a pair at exactly `r` is not a neighbour).
 
 use swarmseg::swarmseg_bench::{canonical, cloud, lattice, moved, Method};
-use swarmseg::swarmseg_core::Vector;
+use swarmseg::swarmseg_core::{Dim, Vector};
 use swarmseg::swarmseg_geometry::brute_force_pairs;
+use swarmseg::swarmseg_sim::SimDim;
 
 /// Every method on `points` (twice: a second call after motion for the incremental ones).
-fn all_agree<const D: usize>(points: &[Vector<D>], r: f64, what: &str) {
+fn all_agree<const D: usize>(points: &[Vector<D>], r: f64, what: &str)
+where
+    Dim<D>: SimDim<D>,
+{
     let want = brute_force_pairs(points, r);
     let after = moved(points, 0.01 * r, 9);
     let want_after = brute_force_pairs(&after, r);

@@ -6,9 +6,9 @@ use swarmseg::swarmseg_sim::observer::{Frame, Observer, ObserverError};
 use swarmseg::swarmseg_sim::{run_scene, BackendKind, Scene, Simulation};
 
 fn on_rapier(name: &str) -> Scene {
-    let mut scene = common::shipped(name);
-    scene.backend = BackendKind::Rapier;
-    scene
+    common::shipped(name)
+        .with_backend(BackendKind::Rapier)
+        .unwrap()
 }
 
 #[test]
@@ -60,8 +60,8 @@ impl<const D: usize> Observer<D> for SaturationWatch {
 /// Runs a 2D scene under a [`SaturationWatch`] at its `max_force`.
 fn watched(scene: &Scene) -> (swarmseg::swarmseg_sim::Summary, SaturationWatch) {
     let mut watch = SaturationWatch {
-        max_force: scene.robot.max_force.expect("a saturated scene"),
-        radius: scene.robot.radius,
+        max_force: scene.robot().max_force.expect("a saturated scene"),
+        radius: scene.robot().radius,
         steps_at_limit: 0,
         deepest: 0.0,
     };
@@ -74,8 +74,10 @@ fn watched(scene: &Scene) -> (swarmseg::swarmseg_sim::Summary, SaturationWatch) 
 
 #[test]
 fn saturation_holds_every_step_and_the_swarm_still_segregates() {
-    let mut scene = on_rapier("robotarium");
-    scene.robot.max_force = Some(0.05); // the controller asks for up to ~180 N here
+    // The controller asks for up to ~180 N here.
+    let scene = on_rapier("robotarium")
+        .edit(|r| r.robot.max_force = Some(0.05))
+        .unwrap();
     let (s, watch) = watched(&scene);
     assert_eq!(
         s.max_applied, 0.05,
@@ -96,7 +98,7 @@ fn saturation_holds_every_step_and_the_swarm_still_segregates() {
 #[test]
 fn weak_avoidance_and_tight_saturation_make_real_contacts() {
     let scene = common::shipped("saturated-contact");
-    assert_eq!(scene.backend, BackendKind::Rapier);
+    assert_eq!(scene.backend(), BackendKind::Rapier);
     let (s, watch) = watched(&scene);
     assert!(s.contacts > 0, "bodies should touch: {s:?}");
     assert!(
@@ -110,10 +112,9 @@ fn weak_avoidance_and_tight_saturation_make_real_contacts() {
         watch.deepest,
         s.max_penetration
     );
-    assert!(s.max_penetration < 0.1 * scene.robot.radius, "{s:?}");
+    assert!(s.max_penetration < 0.1 * scene.robot().radius, "{s:?}");
     // The same scene on point masses overlaps: that is what rigid bodies add.
-    let mut ideal = scene.clone();
-    ideal.backend = BackendKind::Ideal;
+    let ideal = scene.with_backend(BackendKind::Ideal).unwrap();
     let si = run_scene(&ideal).unwrap();
     assert!(
         si.collisions > 0 && si.max_penetration > s.max_penetration,
@@ -138,14 +139,20 @@ const AGREEMENT_TOLERANCE: f64 = 1e-4;
 #[test]
 fn rapier_and_ideal_agree_without_contact_for_any_substeps() {
     for substeps in [1, 4] {
-        let mut ideal = common::shipped("curve-a");
-        ideal.steps = 500;
-        ideal.substeps = substeps;
-        let mut rapier = ideal.clone();
-        rapier.backend = BackendKind::Rapier;
+        let ideal = common::shipped("curve-a")
+            .edit(|r| {
+                r.steps = Some(500);
+                r.substeps = Some(substeps);
+            })
+            .unwrap();
         // One solver iteration: rapier's step is then one semi-implicit Euler step, like
         // ideal's sub-step.
-        rapier.physics.solver_iterations = 1;
+        let rapier = ideal
+            .edit(|r| {
+                r.backend = Some("rapier".into());
+                r.physics.solver_iterations = Some(1);
+            })
+            .unwrap();
         let mut a = Simulation::<2>::new(&ideal).unwrap();
         let mut b = Simulation::<2>::new(&rapier).unwrap();
         let mut worst = 0.0f64;

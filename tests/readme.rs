@@ -66,3 +66,45 @@ fn the_example_summary_is_what_the_default_run_prints() {
         "README's example summary drifted from the code"
     );
 }
+
+/// The README's field lists are the schema the code writes: the JSON summary's fields (SPEC §6
+/// order) and the columns of `series.csv`.
+#[test]
+fn the_field_lists_are_the_code_s() {
+    let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
+    let json = readme
+        .split("`--json` prints one object (SPEC §6): ")
+        .nth(1)
+        .and_then(|rest| rest.split(". The same scene").next())
+        .expect("the README lists the JSON fields");
+    // The names are the code spans (odd pieces between backticks), comma-separated.
+    let listed: Vec<&str> = json
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .flat_map(|span| span.split(','))
+        .map(str::trim)
+        .collect();
+    let (code, out, err) = common::cli(&["run", "--steps", "5", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let printed: Vec<String> = out
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix('"'))
+        .filter_map(|l| l.split('"').next())
+        .map(str::to_string)
+        .collect();
+    assert_eq!(listed, printed, "README's JSON field list");
+    let series = readme
+        .split("`series.csv` (per run, per recorded step:\n`")
+        .nth(1)
+        .and_then(|rest| rest.split('`').next())
+        .expect("the README lists series.csv's columns");
+    let written = swarmseg::swarmseg_study::table::rows_text(&[
+        swarmseg::swarmseg_study::table::SeriesRow::default(),
+    ]);
+    assert_eq!(
+        series.replace(' ', ""),
+        written.lines().next().unwrap(),
+        "README's series.csv columns"
+    );
+}

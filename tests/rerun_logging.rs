@@ -4,6 +4,9 @@
 
 mod common;
 
+use swarmseg::swarmseg_core::Dim;
+use swarmseg::swarmseg_sim::SimDim;
+
 use rerun::log::{Chunk, LogMsg};
 use std::collections::BTreeSet;
 use std::process::Command;
@@ -22,7 +25,10 @@ fn chunks(storage: &rerun::sink::MemorySinkStorage) -> Vec<Chunk> {
         .collect()
 }
 
-fn logged_robots<const D: usize>(scene: &Scene, every: u64) -> (Vec<Chunk>, BTreeSet<String>) {
+fn logged_robots<const D: usize>(scene: &Scene, every: u64) -> (Vec<Chunk>, BTreeSet<String>)
+where
+    Dim<D>: SimDim<D>,
+{
     let (mut obs, storage) = RerunObserver::memory(RerunOptions {
         log_every: every,
         links: true,
@@ -36,8 +42,7 @@ fn logged_robots<const D: usize>(scene: &Scene, every: u64) -> (Vec<Chunk>, BTre
 
 #[test]
 fn memory_recording_2d_has_entities_points_and_class_ids() {
-    let mut scene = common::shipped("robotarium");
-    scene.steps = 200;
+    let scene = common::shipped("robotarium").with_steps(200).unwrap();
     let (all, paths) = logged_robots::<2>(&scene, 10);
     for expect in [
         "/swarm",
@@ -78,8 +83,7 @@ fn memory_recording_2d_has_entities_points_and_class_ids() {
 
 #[test]
 fn memory_recording_3d_logs_points3d() {
-    let mut scene = common::shipped("line-3d");
-    scene.steps = 50;
+    let scene = common::shipped("line-3d").with_steps(50).unwrap();
     let (all, paths) = logged_robots::<3>(&scene, 25);
     assert!(paths.contains("/swarm/hulls/cyan"), "{paths:?}");
     let pos = rerun::Points3D::descriptor_positions().component;
@@ -202,8 +206,7 @@ fn bad_rerun_arguments_are_rejected_before_anything_is_written() {
     assert_eq!(code, 2);
     assert!(!rrd.exists());
     // Same summary with and without: also true of the library path.
-    let mut scene = common::shipped("curve-a");
-    scene.steps = 300;
+    let scene = common::shipped("curve-a").with_steps(300).unwrap();
     let (mut obs, _storage) = RerunObserver::memory(RerunOptions::default_for(300)).unwrap();
     let mut a = Simulation::<2>::new(&scene).unwrap().run(&mut obs).unwrap();
     let mut b = run_scene(&scene).unwrap();

@@ -374,8 +374,8 @@ fn assumption_v_is_a_warning_not_an_error() {
         ..DEFAULT
     });
     let scene = Scene::from_toml_str(&body).unwrap();
-    assert_eq!(scene.warnings.len(), 1, "{:?}", scene.warnings);
-    assert!(scene.warnings[0].contains("assumption (v)"));
+    assert_eq!(scene.warnings().len(), 1, "{:?}", scene.warnings());
+    assert!(scene.warnings()[0].contains("assumption (v)"));
     let path = write_temp("assumption-v", &body);
     let (code, out, err) = common::cli(&["run", path.to_str().unwrap(), "--json"]);
     assert_eq!(code, 0, "{err}");
@@ -385,5 +385,5 @@ fn assumption_v_is_a_warning_not_an_error() {
     );
     assert!(out.contains("\"segregated\""));
     // The default scene fits.
-    assert!(common::shipped("curve-a").warnings.is_empty());
+    assert!(common::shipped("curve-a").warnings().is_empty());
 }

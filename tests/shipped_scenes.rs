@@ -18,7 +18,7 @@ fn check(name: &str) {
         s.b_spread,
         s.b_mean
     );
-    assert_eq!(s.steps, scene.steps);
+    assert_eq!(s.steps, scene.steps());
     assert_eq!(s.robots, scene.robot_count());
 }
 

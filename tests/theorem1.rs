@@ -5,6 +5,9 @@
 
 mod common;
 
+use swarmseg::swarmseg_core::Dim;
+use swarmseg::swarmseg_sim::SimDim;
+
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 use swarmseg::swarmseg_sim::observer::{Frame, Observer, ObserverError, Observers};
@@ -72,13 +75,16 @@ fn random_scene(seed: u64, dim: usize) -> Scene {
     Scene::from_toml_str(&text).expect("generated scene is valid")
 }
 
-fn check<const D: usize>(seed: u64) {
+fn check<const D: usize>(seed: u64)
+where
+    Dim<D>: SimDim<D>,
+{
     let scene = random_scene(seed, D);
     let mut invariants = Invariants::default();
     let mut sim = Simulation::<D>::new(&scene).unwrap();
     let s = sim.run(&mut invariants).unwrap();
-    assert_eq!(invariants.steps_checked, scene.steps);
-    let sizes: Vec<usize> = scene.groups.iter().map(|g| g.size).collect();
+    assert_eq!(invariants.steps_checked, scene.steps());
+    let sizes: Vec<usize> = scene.groups().iter().map(|g| g.size).collect();
     assert!(
         s.segregated,
         "seed {seed} {D}D groups {sizes:?}: not segregated: {s:?}"
@@ -89,7 +95,7 @@ fn check<const D: usize>(seed: u64) {
     );
     assert_eq!(s.collisions, 0, "seed {seed} {D}D: collisions");
     assert!(
-        s.b_spread <= 0.01 * s.b_mean.max(1e-12) || scene.groups.len() == 1,
+        s.b_spread <= 0.01 * s.b_mean.max(1e-12) || scene.groups().len() == 1,
         "b disagrees: {s:?}"
     );
 }

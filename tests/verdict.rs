@@ -53,9 +53,9 @@ fn robotarium_without_its_speed_cap_flies_apart_and_is_not_segregated() {
         .replace("substeps = 8", "substeps = 4");
     for backend in [BackendKind::Rapier, BackendKind::Ideal] {
         for seed in [1, 2, 9] {
-            let mut scene = Scene::from_toml_str(&text).unwrap();
-            scene.backend = backend;
-            scene.seed = seed;
+            let scene = Scene::from_toml_str(&text)
+                .and_then(|s| s.with_backend(backend)?.with_seed(seed))
+                .unwrap();
             let s = run_scene(&scene).unwrap();
             assert!(s.max_applied > 1e4, "{backend:?} seed {seed}: {s:?}");
             assert!(

@@ -5,7 +5,10 @@ use std::time::{Duration, Instant};
 use swarmseg_bench::{cloud, moved};
 use swarmseg_geometry::{BvhMode, NeighborSearch};
 
-fn run<const D: usize>(n: usize) {
+fn run<const D: usize>(n: usize)
+where
+    swarmseg_core::Dim<D>: swarmseg_geometry::Space<D>,
+{
     let c = cloud::<D>(n, 1);
     let next = moved(&c.points, 0.01, 2);
     let mut s = NeighborSearch::<D>::new(BvhMode::Refit);

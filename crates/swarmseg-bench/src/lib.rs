@@ -21,6 +21,7 @@
 pub mod grid;
 pub mod methods;
 pub mod quick;
+pub mod rapier_query;
 pub mod steps;
 pub mod workload;
 

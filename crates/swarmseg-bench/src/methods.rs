@@ -8,15 +8,9 @@ use rstar::RTree;
 use swarmseg_core::{within, Vector};
 use swarmseg_geometry::{brute_force_pairs, BvhMode, NeighborSearch};
 
-mod rapier2 {
-    use rapier2d as rapier;
-    include!("rapier_query.rs");
-}
-
-mod rapier3 {
-    use rapier3d as rapier;
-    include!("rapier_query.rs");
-}
+use crate::rapier_query::QueryWorld;
+use swarmseg_core::Dim;
+use swarmseg_sim::SimDim;
 
 /// A way of answering the all-pairs query.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -127,7 +121,10 @@ impl Method {
     }
 
     /// A fresh query object for `D` dimensions.
-    pub fn build<const D: usize>(self) -> Box<dyn PairQuery<D>> {
+    pub fn build<const D: usize>(self) -> Box<dyn PairQuery<D>>
+    where
+        Dim<D>: SimDim<D>,
+    {
         match self {
             Method::BvhRebuild => Box::new(Bvh(NeighborSearch::new(BvhMode::Rebuild))),
             Method::BvhRefit => Box::new(Bvh(NeighborSearch::new(BvhMode::Refit))),
@@ -135,11 +132,8 @@ impl Method {
                 Box::new(Bvh(NeighborSearch::new(BvhMode::Rebuild).parallel(true)))
             }
             Method::BvhRefitMt => Box::new(Bvh(NeighborSearch::new(BvhMode::Refit).parallel(true))),
-            Method::Rapier => Box::new(Rapier::default()),
-            Method::RapierQueries => Box::new(Rapier {
-                queries_only: true,
-                ..Default::default()
-            }),
+            Method::Rapier => Box::new(Rapier::<D>::new(false)),
+            Method::RapierQueries => Box::new(Rapier::<D>::new(true)),
             Method::Kiddo => Box::new(Kiddo { parallel: false }),
             Method::KiddoMt => Box::new(Kiddo { parallel: true }),
             Method::Rstar => Box::new(Rstar { parallel: false }),
@@ -164,43 +158,57 @@ pub trait PairQuery<const D: usize> {
     fn pairs(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)>;
 }
 
-struct Bvh<const D: usize>(NeighborSearch<D>);
+struct Bvh<const D: usize>(NeighborSearch<D>)
+where
+    Dim<D>: SimDim<D>;
 
-impl<const D: usize> PairQuery<D> for Bvh<D> {
+impl<const D: usize> PairQuery<D> for Bvh<D>
+where
+    Dim<D>: SimDim<D>,
+{
     fn pairs(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
         self.0.pairs_unsorted(points, r)
     }
 }
 
-#[derive(Default)]
-struct Rapier {
-    d2: rapier2::World,
-    d3: rapier3::World,
+struct Rapier<const D: usize>
+where
+    Dim<D>: SimDim<D>,
+{
+    world: QueryWorld<D>,
     /// Only re-sync the world when the positions are not the ones it holds.
     queries_only: bool,
     synced: Vec<f64>,
 }
 
-impl<const D: usize> PairQuery<D> for Rapier {
+impl<const D: usize> Rapier<D>
+where
+    Dim<D>: SimDim<D>,
+{
+    fn new(queries_only: bool) -> Self {
+        Self {
+            world: QueryWorld::default(),
+            queries_only,
+            synced: Vec::new(),
+        }
+    }
+}
+
+impl<const D: usize> PairQuery<D> for Rapier<D>
+where
+    Dim<D>: SimDim<D>,
+{
     fn pairs(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
-        let slices: Vec<&[f64]> = points.iter().map(|p| p.as_slice()).collect();
         let exact = |i: usize, j: usize| within(&points[i], &points[j], r);
-        let flat = || slices.iter().flat_map(|s| s.iter().copied());
+        let flat = || points.iter().flat_map(|p| p.iter().copied());
         let sync = !self.queries_only || !self.synced.iter().copied().eq(flat().chain([r]));
         if sync && self.queries_only {
             self.synced = flat().chain([r]).collect();
         }
-        if D == 2 {
-            if sync {
-                self.d2.sync(&slices, r);
-            }
-            self.d2.pairs(&slices, r, exact)
-        } else {
-            if sync {
-                self.d3.sync(&slices, r);
-            }
-            self.d3.pairs(&slices, r, exact)
+        if sync {
+            self.world.sync(points, r);
         }
+        self.world.pairs(points, r, exact)
     }
 }
 

@@ -6,6 +6,8 @@ use crate::methods::Method;
 use crate::steps::{StepKind, Workload};
 use crate::workload::{cloud, moved};
 use std::time::{Duration, Instant};
+use swarmseg_core::Dim;
+use swarmseg_sim::SimDim;
 
 /// The median of the times `sample` returns, after one untimed warm-up call: at least
 /// `min_samples` calls, more while the budget lasts (at most 1000).
@@ -65,7 +67,10 @@ pub fn neighbors<const D: usize>(
     min_samples: usize,
     budget: Duration,
     progress: &mut dyn FnMut(&str),
-) -> Result<Vec<Row>, String> {
+) -> Result<Vec<Row>, String>
+where
+    Dim<D>: SimDim<D>,
+{
     let c = cloud::<D>(n, 1);
     let next = moved(&c.points, 0.01, 2);
     let r = c.r;
@@ -122,7 +127,10 @@ pub fn steps<const D: usize>(
     min_samples: usize,
     budget: Duration,
     progress: &mut dyn FnMut(&str),
-) -> Vec<Row> {
+) -> Vec<Row>
+where
+    Dim<D>: SimDim<D>,
+{
     kinds
         .iter()
         .map(|&k| {

@@ -1,77 +1,73 @@
-// Shared by the 2D and 3D rapier query methods in `methods.rs`: `rapier` is rapier2d or
-// rapier3d.
-use rapier::math::{Pose, Vector};
-use rapier::parry::shape::Ball;
-use rapier::prelude::*;
+//! rapier's query pipeline as a neighbour search (the `rapier` and `rapier-queries` methods):
+//! one standalone ball collider of radius `r/2` per robot in a rapier world, its broad-phase
+//! BVH updated as a physics step would, one `intersect_shape` per robot. Written once over the
+//! backend's per-dimension rapier facade, [`Physics`].
 
-fn vector(p: &[f64]) -> Vector {
-    let mut c = [0f32; rapier::math::DIM];
-    for (k, x) in c.iter_mut().enumerate() {
-        *x = p[k] as f32;
-    }
-    Vector::from_slice(&c)
-}
+use swarmseg_core::{Dim, Vector};
+use swarmseg_sim::{Physics, SimDim};
 
 /// A rapier collision world with one standalone ball collider of radius `r/2` per robot: two
 /// balls intersect when their centres are within `r` (up to `f32` rounding).
-#[derive(Default)]
-pub(crate) struct World {
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    handles: Vec<ColliderHandle>,
+pub struct QueryWorld<const D: usize>
+where
+    Dim<D>: SimDim<D>,
+{
+    world: <Dim<D> as Physics<D>>::World,
+    colliders: Vec<<Dim<D> as Physics<D>>::Collider>,
     radius: f64,
-    events: Vec<BroadPhasePairEvent>,
 }
 
-impl World {
+impl<const D: usize> Default for QueryWorld<D>
+where
+    Dim<D>: SimDim<D>,
+{
+    fn default() -> Self {
+        Self {
+            world: <Dim<D>>::world(0.01, 4),
+            colliders: Vec::new(),
+            radius: 0.0,
+        }
+    }
+}
+
+impl<const D: usize> QueryWorld<D>
+where
+    Dim<D>: SimDim<D>,
+{
     /// Moves the colliders to `points` (creating them on first use or when `r` changed) and
     /// updates rapier's broad-phase BVH, as a physics step would.
-    pub(crate) fn sync(&mut self, points: &[&[f64]], r: f64) {
-        let params = IntegrationParameters::default();
-        if self.handles.len() != points.len() || self.radius != 0.5 * r {
-            *self = World::default();
+    pub fn sync(&mut self, points: &[Vector<D>], r: f64) {
+        if self.colliders.len() != points.len() || self.radius != 0.5 * r {
+            *self = Self::default();
             self.radius = 0.5 * r;
             for p in points {
-                let co = ColliderBuilder::ball(self.radius as f32).translation(vector(p));
-                self.handles.push(self.colliders.insert(co));
+                let c = <Dim<D>>::add_collider(&mut self.world, p, self.radius);
+                self.colliders.push(c);
             }
         } else {
-            for (h, p) in self.handles.iter().zip(points) {
-                self.colliders[*h].set_translation(vector(p));
+            for (c, p) in self.colliders.iter().zip(points) {
+                <Dim<D>>::move_collider(&mut self.world, *c, p);
             }
         }
-        self.events.clear();
-        self.broad_phase.update(
-            &params,
-            &self.colliders,
-            &self.bodies,
-            &self.handles,
-            &[],
-            &mut self.events,
-        );
+        <Dim<D>>::update_broad_phase(&mut self.world, &self.colliders);
     }
 
     /// One `intersect_shape` per robot (a ball a hair larger than `r/2`, so `f32` rounding
     /// cannot lose a pair), then the exact test on the `f64` positions.
-    pub(crate) fn pairs(&self, points: &[&[f64]], r: f64, within: impl Fn(usize, usize) -> bool) -> Vec<(u32, u32)> {
-        let query = self.broad_phase.as_query_pipeline(
-            self.narrow_phase.query_dispatcher(),
-            &self.bodies,
-            &self.colliders,
-            QueryFilter::default(),
-        );
-        let ball = Ball::new((0.5 * r * (1.0 + 1e-4)) as f32);
+    pub fn pairs(
+        &self,
+        points: &[Vector<D>],
+        r: f64,
+        within: impl Fn(usize, usize) -> bool,
+    ) -> Vec<(u32, u32)> {
+        let radius = 0.5 * r * (1.0 + 1e-4);
         let mut out = Vec::new();
         for (i, p) in points.iter().enumerate() {
-            let pose = Pose::from_translation(vector(p));
-            for (h, _) in query.intersect_shape(pose, &ball) {
-                let j = h.into_raw_parts().0 as usize;
+            <Dim<D>>::intersect_ball(&self.world, p, radius, &mut |j| {
                 if j > i && within(i, j) {
                     out.push((i as u32, j as u32));
                 }
-            }
+            });
         }
         out
     }

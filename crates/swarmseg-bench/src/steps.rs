@@ -4,11 +4,11 @@
 
 use crate::workload::step_scene;
 use std::time::{Duration, Instant};
-use swarmseg_core::Vector;
+use swarmseg_core::{Dim, Vector};
 use swarmseg_geometry::{BvhMode, NeighborSearch};
 use swarmseg_sim::backend::rapier::RapierBackend;
 use swarmseg_sim::backend::{Actuator, Backend};
-use swarmseg_sim::{BackendKind, Simulation};
+use swarmseg_sim::{BackendKind, SimDim, Simulation};
 
 /// What one timed call does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -54,7 +54,10 @@ pub const WINDOW: u64 = 50;
 
 /// A workload of `n` robots in `D` dimensions: each [`Workload::sample`] call does one unit
 /// of its [`StepKind`] and returns how long that took (setup and untimed stepping excluded).
-pub struct Workload<const D: usize> {
+pub struct Workload<const D: usize>
+where
+    Dim<D>: SimDim<D>,
+{
     kind: StepKind,
     n: usize,
     sim: Simulation<D>,
@@ -63,7 +66,10 @@ pub struct Workload<const D: usize> {
     zeros: Vec<Vector<D>>,
 }
 
-impl<const D: usize> Workload<D> {
+impl<const D: usize> Workload<D>
+where
+    Dim<D>: SimDim<D>,
+{
     /// Sets the workload up (placement and topology of `n` robots: not timed).
     pub fn new(kind: StepKind, n: usize) -> Self {
         let backend = match kind {
@@ -74,9 +80,9 @@ impl<const D: usize> Workload<D> {
         let sim = Simulation::<D>::new(&scene).expect("the bench scene is valid");
         let bare = (kind == StepKind::RapierBare).then(|| {
             let actuator = Actuator {
-                mass: scene.robot.mass,
-                max_force: scene.robot.max_force,
-                max_speed: scene.robot.max_speed,
+                mass: scene.robot().mass,
+                max_force: scene.robot().max_force,
+                max_speed: scene.robot().max_speed,
             };
             RapierBackend::new(sim.positions(), &scene, actuator)
         });
@@ -99,7 +105,7 @@ impl<const D: usize> Workload<D> {
             StepKind::Query => {
                 // The swarm moves as in the ideal step; the pass at its positions is timed.
                 self.sim.step().expect("a bench step stays finite");
-                let p = &self.sim.scene().controller;
+                let p = &self.sim.scene().controller();
                 let (c, c_out) = (p.c, p.c_out);
                 let start = Instant::now();
                 std::hint::black_box(self.search.pass(self.sim.positions(), c, c_out));

@@ -136,7 +136,7 @@ mod tests {
         for dim in [2, 3] {
             let s = step_scene(1000, dim, BackendKind::Rapier);
             assert_eq!(s.robot_count(), 1000);
-            assert_eq!(s.groups.len(), 10);
+            assert_eq!(s.groups().len(), 10);
         }
     }
 }

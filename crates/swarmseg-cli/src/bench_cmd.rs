@@ -12,6 +12,8 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 use swarmseg_bench::quick::{self, Row};
 use swarmseg_bench::{Method, StepKind};
+use swarmseg_core::{Dim, Dimension};
+use swarmseg_sim::{dispatch, InDimension, SimDim};
 
 #[derive(Args, Debug)]
 pub struct BenchArgs {
@@ -124,17 +126,59 @@ fn spinner() -> ProgressBar {
     bar
 }
 
+fn dimension(q: &QuickArgs) -> Result<Dimension, Failure> {
+    Dimension::new(q.dim as usize).ok_or_else(|| bad(format!("--dim: 2 or 3, got {}", q.dim)))
+}
+
+/// The neighbour query of every method at one size, in a dimension.
+struct Neighbors<'a> {
+    n: usize,
+    methods: &'a [Method],
+    budget: Duration,
+    tell: &'a mut dyn FnMut(&str),
+}
+
+impl InDimension for Neighbors<'_> {
+    type Output = Result<Vec<Row>, String>;
+    fn run<const D: usize>(self) -> Self::Output
+    where
+        Dim<D>: SimDim<D>,
+    {
+        quick::neighbors::<D>(self.n, self.methods, 5, self.budget, self.tell)
+    }
+}
+
+/// The step workloads at one size, in a dimension.
+struct Steps<'a> {
+    n: usize,
+    kinds: &'a [StepKind],
+    budget: Duration,
+    tell: &'a mut dyn FnMut(&str),
+}
+
+impl InDimension for Steps<'_> {
+    type Output = Vec<Row>;
+    fn run<const D: usize>(self) -> Self::Output
+    where
+        Dim<D>: SimDim<D>,
+    {
+        quick::steps::<D>(self.n, self.kinds, 3, self.budget, self.tell)
+    }
+}
+
 fn neighbors(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let budget = check_quick(&q)?;
     let methods = pick(&q.only, &Method::ALL, Method::name, "method")?;
     let bar = spinner();
     for &n in &q.sizes {
         let mut tell = |m: &str| bar.set_message(format!("{}D, N = {n}: {m}", q.dim));
-        let rows = match q.dim {
-            2 => quick::neighbors::<2>(n, &methods, 5, budget, &mut tell),
-            _ => quick::neighbors::<3>(n, &methods, 5, budget, &mut tell),
-        }
-        .map_err(|e| Failure {
+        let task = Neighbors {
+            n,
+            methods: &methods,
+            budget,
+            tell: &mut tell,
+        };
+        let rows = dispatch(dimension(&q)?, task).map_err(|e| Failure {
             code: 1,
             error: anyhow::anyhow!("pair sets differ: {e}"),
         })?;
@@ -150,10 +194,13 @@ fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let bar = spinner();
     for &n in &q.sizes {
         let mut tell = |k: &str| bar.set_message(format!("{}D, N = {n}: {k}", q.dim));
-        let rows = match q.dim {
-            2 => quick::steps::<2>(n, &kinds, 3, budget, &mut tell),
-            _ => quick::steps::<3>(n, &kinds, 3, budget, &mut tell),
+        let task = Steps {
+            n,
+            kinds: &kinds,
+            budget,
+            tell: &mut tell,
         };
+        let rows = dispatch(dimension(&q)?, task);
         bar.suspend(|| table(out, &rows, "neighbour-pass"))?;
     }
     bar.finish_and_clear();

@@ -5,6 +5,11 @@
 //! and prints it resolved; `swarmseg sweep` runs Monte-Carlo studies; `swarmseg bench` times the
 //! neighbour query and the control step. Bad input exits with code 2 and a message naming the
 //! key; a run that fails (divergence, an output that cannot be written) exits with 1.
+//!
+//! The binary (`src/main.rs` of the root package) calls [`main_with`]; tests drive it
+//! in-process. Each command loads its input, then runs in the input's dimension through
+//! [`swarmseg_sim::dispatch`]; the sweep work itself is `swarmseg-study`'s, the pictures are
+//! drawn here (`plot.rs`, plotters).
 
 mod bench_cmd;
 mod plot;
@@ -17,8 +22,12 @@ use clap::{Args, Parser, Subcommand};
 use std::ffi::OsString;
 use std::io::Write;
 use std::path::PathBuf;
+use swarmseg_core::Dim;
 use swarmseg_sim::observer::Observers;
-use swarmseg_sim::{BackendKind, Observer, Scene, SceneError, SimError, Simulation, Summary};
+use swarmseg_sim::{
+    dispatch, BackendKind, InDimension, Observer, Scene, SceneError, SimDim, SimError, Simulation,
+    Summary,
+};
 
 /// The default scene `swarmseg run` uses without a SCENE argument (`scenes/curve-a.toml`).
 pub const DEFAULT_SCENE: &str = include_str!("../../../scenes/curve-a.toml");
@@ -152,32 +161,33 @@ where
     }
 }
 
-/// Loads `path` (or the default scene) and applies the overrides, revalidating.
+/// Loads `path` (or the default scene) with the command line's overrides, each compiled like
+/// the file (a seed or backend changes topology and placement).
 fn load_scene(
     path: Option<&PathBuf>,
     steps: Option<u64>,
     seed: Option<u64>,
     backend: Option<BackendKind>,
 ) -> Result<Scene, Failure> {
-    let mut scene = match path {
+    let scene = match path {
         Some(p) => Scene::load(p)?,
         None => Scene::from_toml_str(DEFAULT_SCENE)?,
     };
     if steps == Some(0) {
         return Err(SceneError::at("steps", "--steps must be at least 1").into());
     }
-    if steps.is_some() || seed.is_some() || backend.is_some() {
-        scene.steps = steps.unwrap_or(scene.steps);
-        scene.seed = seed.unwrap_or(scene.seed);
-        scene.backend = backend.unwrap_or(scene.backend);
-        // Seed and backend change the topology and placement: validate again.
-        scene = Scene::from_toml_str(&scene.to_toml())?;
+    if steps.is_none() && seed.is_none() && backend.is_none() {
+        return Ok(scene);
     }
-    Ok(scene)
+    Ok(scene.edit(|raw| {
+        raw.steps = steps.or(raw.steps);
+        raw.seed = seed.or(raw.seed);
+        raw.backend = backend.map(|b| b.name().into()).or(raw.backend.take());
+    })?)
 }
 
 fn print_warnings(scene: &Scene, err: &mut dyn Write) {
-    for w in &scene.warnings {
+    for w in scene.warnings() {
         let _ = writeln!(err, "warning: {w}");
     }
 }
@@ -208,10 +218,14 @@ fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Fa
         Some(t) => Some(viewer::open(t, &scene, args.log_every, args.rerun_links)?),
         None => None,
     };
-    let result = match scene.dim {
-        2 => run_dim::<2>(&scene, rerun.as_mut(), figure.as_mut()),
-        _ => run_dim::<3>(&scene, rerun.as_mut(), figure.as_mut()),
-    };
+    let result = dispatch(
+        scene.dimension(),
+        RunWith {
+            scene: &scene,
+            rerun: rerun.as_mut(),
+            figure: figure.as_mut(),
+        },
+    );
     let summary = match result {
         Ok(s) => s,
         Err(e) => {
@@ -229,32 +243,43 @@ fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Fa
         writeln!(out, "{text}").context("writing the summary")?;
     } else {
         write!(out, "{}", summary.human()).context("writing the summary")?;
-        if summary.max_penetration > 0.1 * scene.robot.radius {
+        if summary.max_penetration > 0.1 * scene.robot().radius {
             let _ = writeln!(
                 err,
                 "warning: bodies overlapped by up to {:.4} m (more than 10% of R_b = {})",
-                summary.max_penetration, scene.robot.radius
+                summary.max_penetration,
+                scene.robot().radius
             );
         }
     }
     Ok(())
 }
 
-fn run_dim<const D: usize>(
-    scene: &Scene,
-    rerun: Option<&mut viewer::Recorder>,
-    figure: Option<&mut sweep_cmd::FigureRecorder>,
-) -> Result<Summary, Failure> {
-    let mut sim = Simulation::<D>::new(scene)?;
-    let mut progress = progress::ProgressObserver::new(scene.steps);
-    let mut list: Vec<&mut dyn Observer<D>> = vec![&mut progress];
-    if let Some(r) = rerun {
-        list.push(r);
+/// A run with its observers, in the scene's dimension.
+struct RunWith<'a> {
+    scene: &'a Scene,
+    rerun: Option<&'a mut viewer::Recorder>,
+    figure: Option<&'a mut sweep_cmd::FigureRecorder>,
+}
+
+impl InDimension for RunWith<'_> {
+    type Output = Result<Summary, Failure>;
+
+    fn run<const D: usize>(self) -> Self::Output
+    where
+        Dim<D>: SimDim<D>,
+    {
+        let mut sim = Simulation::<D>::new(self.scene)?;
+        let mut progress = progress::ProgressObserver::new(self.scene.steps());
+        let mut list: Vec<&mut dyn Observer<D>> = vec![&mut progress];
+        if let Some(r) = self.rerun {
+            list.push(r);
+        }
+        if let Some(f) = self.figure {
+            list.push(f);
+        }
+        Ok(sim.run(&mut Observers(list))?)
     }
-    if let Some(f) = figure {
-        list.push(f);
-    }
-    Ok(sim.run(&mut Observers(list))?)
 }
 
 fn check(path: &std::path::Path, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Failure> {
@@ -266,12 +291,12 @@ fn check(path: &std::path::Path, out: &mut dyn Write, err: &mut dyn Write) -> Re
     let _ = writeln!(
         out,
         "# OK: {}D scene {:?}: {} robots in {} groups, backend {}, curve {}, topology with {} edges (max degree {})",
-        scene.dim,
-        scene.name,
+        scene.dim(),
+        scene.name(),
         scene.robot_count(),
-        scene.groups.len(),
-        scene.backend.name(),
-        scene.curve.label(),
+        scene.groups().len(),
+        scene.backend().name(),
+        scene.curve().label(),
         topology.edge_count(),
         topology.max_degree()
     );

@@ -3,7 +3,7 @@
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
-use swarmseg_sim::sweep::{CellSeries, CellStats};
+use swarmseg_study::{CellSeries, CellStats, StepStats};
 
 static FONT: Once = Once::new();
 
@@ -81,13 +81,17 @@ pub fn sweep_figure(path: &Path, series: &[CellSeries], title: &str) -> PlotResu
     root.fill(&WHITE)?;
     let max_step = series
         .iter()
-        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .flat_map(|s| s.points.iter().map(|p| p.step))
         .max()
         .unwrap_or(10)
         .max(10);
     let max_err = series
         .iter()
-        .flat_map(|s| s.points.iter().map(|p| p.2 + p.3))
+        .flat_map(|s| {
+            s.points
+                .iter()
+                .map(|p| p.segregation_error_mean + p.segregation_error_std)
+        })
         .fold(0.0f64, f64::max)
         .max(1e-6);
     let mut chart = ChartBuilder::on(&root)
@@ -104,22 +108,30 @@ pub fn sweep_figure(path: &Path, series: &[CellSeries], title: &str) -> PlotResu
         .draw()?;
     for (k, s) in series.iter().enumerate() {
         let c = color(k);
-        let pts: Vec<_> = s.points.iter().filter(|p| p.0 >= 1).collect();
+        let pts: Vec<_> = s.points.iter().filter(|p| p.step >= 1).collect();
+        let (mean, std) = (
+            |p: &&StepStats| p.segregation_error_mean,
+            |p: &&StepStats| p.segregation_error_std,
+        );
         let band: Vec<(u64, f64)> = pts
             .iter()
-            .map(|p| (p.0, p.2 + p.3))
-            .chain(pts.iter().rev().map(|p| (p.0, (p.2 - p.3).max(0.0))))
+            .map(|p| (p.step, mean(p) + std(p)))
+            .chain(
+                pts.iter()
+                    .rev()
+                    .map(|p| (p.step, (mean(p) - std(p)).max(0.0))),
+            )
             .collect();
         chart.draw_series(std::iter::once(Polygon::new(band, c.mix(0.18).filled())))?;
         chart
             .draw_series(LineSeries::new(
-                pts.iter().map(|p| (p.0, p.2)),
+                pts.iter().map(|p| (p.step, mean(p))),
                 c.stroke_width(2),
             ))?
             .label(format!(
                 "{} ({} runs)",
                 s.cell,
-                pts.first().map_or(0, |p| p.1)
+                pts.first().map_or(0, |p| p.runs)
             ))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(3)));
     }

@@ -6,10 +6,10 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use swarmseg_core::Vector;
-use swarmseg_geometry::hull::hull2;
-use swarmseg_sim::sweep::{aggregate, cell_stats, execute, merge as merge_dirs, Shard, Sweep};
+use swarmseg_core::{Dim, Vector};
+use swarmseg_geometry::Space;
 use swarmseg_sim::{Frame, Observer, ObserverError, Scene, Summary};
+use swarmseg_study::{aggregate, cell_stats, execute, merge as merge_dirs, Shard, Sweep};
 
 #[derive(Args, Debug)]
 pub(crate) struct SweepArgs {
@@ -113,7 +113,7 @@ pub(crate) struct FigureRecorder {
 impl FigureRecorder {
     pub(crate) fn new(scene: &Scene) -> Self {
         Self {
-            every: (scene.steps / 1000).max(1),
+            every: (scene.steps() / 1000).max(1),
             series: Vec::new(),
             robots: Vec::new(),
             curve: Vec::new(),
@@ -121,38 +121,31 @@ impl FigureRecorder {
         }
     }
 
-    fn capture<const D: usize>(&mut self, f: &Frame<'_, D>) {
+    /// The final configuration, projected on x-y: robots, the curve over the range of `d` in
+    /// use, each group's hull (in 3D, the hull's edges).
+    fn capture<const D: usize>(&mut self, f: &Frame<'_, D>)
+    where
+        Dim<D>: Space<D>,
+    {
+        let xy = |p: &Vector<D>| (p[0], p[1]);
         self.robots = f
             .positions
             .iter()
             .zip(f.group)
             .map(|(p, &g)| (p[0], p[1], g as usize))
             .collect();
-        let s = f.state;
-        let end = (0..s.len())
-            .map(|i| s.distance_travelled(i))
-            .fold(0.0, f64::max)
-            .max(0.1)
-            * 1.2;
-        self.curve = (0..=300)
-            .map(|k| {
-                let p: Vector<D> = f.model.curve.point(end * k as f64 / 300.0);
-                (p[0], p[1])
+        let end = f.d_max().max(0.1) * 1.2;
+        self.curve = f.curve_samples(end, 300).iter().map(xy).collect();
+        self.hulls = f
+            .hull_outlines()
+            .into_iter()
+            .enumerate()
+            .flat_map(|(g, strips)| {
+                strips
+                    .into_iter()
+                    .map(move |s| (g, s.iter().map(xy).collect()))
             })
             .collect();
-        self.hulls.clear();
-        for g in 0..f.scene.groups.len() {
-            let pts: Vec<[f64; 2]> = self
-                .robots
-                .iter()
-                .filter(|r| r.2 == g)
-                .map(|r| [r.0, r.1])
-                .collect();
-            if let Some(h) = hull2(&pts, [0.0, 0.0]) {
-                let ring = h.closed_ring().iter().map(|p| (p[0], p[1])).collect();
-                self.hulls.push((g, ring));
-            }
-        }
     }
 
     pub(crate) fn draw(
@@ -161,12 +154,12 @@ impl FigureRecorder {
         scene: &Scene,
         summary: &Summary,
     ) -> Result<(), Box<dyn std::error::Error>> {
-        let names: Vec<String> = scene.groups.iter().map(|g| g.name.clone()).collect();
+        let names: Vec<String> = scene.groups().iter().map(|g| g.name.clone()).collect();
         let verdict = match summary.steps_to_segregation {
             Some(s) => format!("segregated from step {s}"),
             None => "not segregated".into(),
         };
-        let projection = if scene.dim == 3 {
+        let projection = if scene.dim() == 3 {
             ", x-y projection"
         } else {
             ""
@@ -174,10 +167,12 @@ impl FigureRecorder {
         let fig = RunFigure {
             title: format!(
                 "{} [{}] after {} steps: {verdict}{projection}",
-                scene.name, summary.backend, summary.steps
+                scene.name(),
+                summary.backend,
+                summary.steps
             ),
             robots: self.robots.clone(),
-            radius: scene.robot.radius,
+            radius: scene.robot().radius,
             curve: self.curve.clone(),
             hulls: self.hulls.clone(),
             names: &names,
@@ -187,7 +182,10 @@ impl FigureRecorder {
     }
 }
 
-impl<const D: usize> Observer<D> for FigureRecorder {
+impl<const D: usize> Observer<D> for FigureRecorder
+where
+    Dim<D>: Space<D>,
+{
     fn start(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
         self.series
             .push((0, f.measures.segregation_error, f.measures.mixed_pairs));
@@ -195,11 +193,11 @@ impl<const D: usize> Observer<D> for FigureRecorder {
         Ok(())
     }
     fn step(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
-        if f.step % self.every == 0 || f.step == f.scene.steps {
+        if f.step % self.every == 0 || f.step == f.scene.steps() {
             self.series
                 .push((f.step, f.measures.segregation_error, f.measures.mixed_pairs));
         }
-        if f.step == f.scene.steps {
+        if f.step == f.scene.steps() {
             self.capture(f);
         }
         Ok(())

@@ -49,10 +49,10 @@ mod imp {
         log_every: Option<u64>,
         links: bool,
     ) -> Result<Recorder, Failure> {
-        let mut options = RerunOptions::default_for(scene.steps);
+        let mut options = RerunOptions::default_for(scene.steps());
         options.log_every = log_every.unwrap_or(options.log_every);
         options.links = links;
-        Ok(RerunObserver::open(target, &scene.name, options).map_err(anyhow::Error::new)?)
+        Ok(RerunObserver::open(target, scene.name(), options).map_err(anyhow::Error::new)?)
     }
 
     /// Closes a recording whose run failed; a saved file is removed (nothing half-written).

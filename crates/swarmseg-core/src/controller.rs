@@ -107,12 +107,10 @@ impl<const D: usize> ControllerState<D> {
     }
 }
 
-/// SplitMix64 of `seed` and a stream index: decorrelated seeds for per-robot streams.
+/// Decorrelated seeds for per-robot streams: SplitMix64 of `seed` and a stream index.
 fn stream_seed(seed: u64, index: u64) -> u64 {
-    let mut z = seed ^ index.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+    use crate::seed::{mix64, GOLDEN};
+    mix64(seed ^ index.wrapping_add(1).wrapping_mul(GOLDEN))
 }
 
 /// Steps 1–3 of SPEC §2: rank, segregation distance, offsets. `comm` is `C_i` (radius `c`) from

@@ -18,6 +18,9 @@
 //! | the same under noisy perception and lost messages | [`controller::control_perceived`], [`controller::update_estimates_heard`] |
 //! | curve `s(d)` | [`curve`] |
 //! | fixed topology `a_ij` | [`topology`] |
+//! | neighbour sets `C_i`, `K_i` (as lists) | [`neighbors`] |
+//! | the dimension `D ∈ {2, 3}` as a type | [`dim`] |
+//! | per-robot random streams (SplitMix64) | [`seed`] |
 //!
 //! The split follows MuJoCo's model/data: [`Model`] is what does not change during a run
 //! (parameters, hierarchy, topology); [`ControllerState`] is what does (`r`, `b`, `w`, `W` and
@@ -28,12 +31,15 @@
 
 pub mod controller;
 pub mod curve;
+pub mod dim;
 pub mod neighbors;
 pub mod params;
+pub mod seed;
 pub mod topology;
 
 pub use controller::{ControllerState, EstimateEvents, Exact, Model, Perception};
 pub use curve::{Curve, NamedCurve};
+pub use dim::{Dim, Dimension, Select, Supported};
 pub use neighbors::{within, NeighborLists};
 pub use params::ControllerParams;
 pub use topology::{Topology, TopologyError, TopologyKind};

@@ -132,10 +132,7 @@ impl Topology {
 
     /// The largest degree (bounds the stable consensus step: `dt·k_b·max_degree < 1`).
     pub fn max_degree(&self) -> usize {
-        (0..self.len())
-            .map(|i| self.neighbors(i).len())
-            .max()
-            .unwrap_or(0)
+        self.lists.max_degree()
     }
 
     /// True when every robot is reachable from robot 0 (an empty or one-robot swarm is).

@@ -55,6 +55,19 @@ pub fn hull2(points: &[[f64; 2]], origin: [f64; 2]) -> Option<Hull2> {
 }
 
 impl Hull2 {
+    /// The lower and upper corners of the hull's bounding box (relative to its origin).
+    pub fn bounds(&self) -> ([f64; 2], [f64; 2]) {
+        let mut lo = [f64::INFINITY; 2];
+        let mut hi = [f64::NEG_INFINITY; 2];
+        for v in &self.vertices {
+            for (k, x) in [v.x as f64, v.y as f64].into_iter().enumerate() {
+                lo[k] = lo[k].min(x);
+                hi[k] = hi[k].max(x);
+            }
+        }
+        (lo, hi)
+    }
+
     /// The hull's vertices as a closed ring (first vertex repeated at the end), in `f64`.
     pub fn closed_ring(&self) -> Vec<[f64; 2]> {
         let mut ring: Vec<[f64; 2]> = self
@@ -200,6 +213,11 @@ fn from_triangles(vertices: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>, scale: f64)
 }
 
 impl Hull3 {
+    /// The lower and upper corners of the hull's bounding box (relative to its origin).
+    pub fn bounds(&self) -> ([f64; 3], [f64; 3]) {
+        self.bounds
+    }
+
     /// The hull's unique edges, as index pairs into [`Hull3::vertices`].
     pub fn edges(&self) -> &[(u32, u32)] {
         &self.edges

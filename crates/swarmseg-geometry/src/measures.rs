@@ -1,8 +1,35 @@
 //! The measures of SPEC §3 that need geometry: `segregation_error`, `mixed_pairs` and
 //! cohesion (`cohesive`: every group is one cluster).
 
-use crate::hull::{hull2, hull3, intersection_area, intersection_volume};
-use swarmseg_core::{NeighborLists, Vector};
+use crate::space::Space;
+use swarmseg_core::{Dim, NeighborLists, Vector};
+
+/// The convex hull of each group's positions (`None` where a group's points do not span `D`
+/// dimensions), all built relative to `origin`: the hulls [`segregation_error`] intersects,
+/// and the ones the observers draw.
+pub fn group_hulls<const D: usize>(
+    points: &[Vector<D>],
+    group: &[u32],
+    groups: usize,
+    origin: &Vector<D>,
+) -> Vec<Option<<Dim<D> as Space<D>>::Hull>>
+where
+    Dim<D>: Space<D>,
+{
+    let mut members: Vec<Vec<Vector<D>>> = vec![Vec::new(); groups];
+    for (p, &g) in points.iter().zip(group) {
+        members[g as usize].push(*p);
+    }
+    members.iter().map(|m| <Dim<D>>::hull(m, origin)).collect()
+}
+
+/// The centroid of `points` (the origin hulls are built relative to, for `f32` precision).
+pub fn centroid<const D: usize>(points: &[Vector<D>]) -> Vector<D> {
+    let n = points.len().max(1) as f64;
+    points
+        .iter()
+        .fold(Vector::<D>::zeros(), |acc, p| acc + p / n)
+}
 
 /// The segregation error of Santos et al. (ICRA 2014), the metric of the paper's Fig. 2:
 ///
@@ -11,48 +38,16 @@ use swarmseg_core::{NeighborLists, Vector};
 /// A group whose points do not span `D` dimensions adds 0.
 ///
 /// `group[i]` is robot `i`'s group index in `0..groups`.
-pub fn segregation_error<const D: usize>(
-    points: &[Vector<D>],
-    group: &[u32],
-    groups: usize,
-) -> f64 {
-    assert!(D == 2 || D == 3, "swarmseg works in 2 or 3 dimensions");
-    let n = points.len().max(1) as f64;
-    let mut origin = [0.0; 3];
-    for p in points {
-        for k in 0..D {
-            origin[k] += p[k] / n;
-        }
-    }
-    let mut members: Vec<Vec<[f64; 3]>> = vec![Vec::new(); groups];
-    for (p, &g) in points.iter().zip(group) {
-        let mut a = [0.0; 3];
-        a[..D].copy_from_slice(p.as_slice());
-        members[g as usize].push(a);
-    }
+pub fn segregation_error<const D: usize>(points: &[Vector<D>], group: &[u32], groups: usize) -> f64
+where
+    Dim<D>: Space<D>,
+{
+    let hulls = group_hulls(points, group, groups, &centroid(points));
     let mut total = 0.0;
-    if D == 2 {
-        let hulls: Vec<_> = members
-            .iter()
-            .map(|m| {
-                let pts: Vec<[f64; 2]> = m.iter().map(|p| [p[0], p[1]]).collect();
-                hull2(&pts, [origin[0], origin[1]])
-            })
-            .collect();
-        for k in 0..groups {
-            for l in k + 1..groups {
-                if let (Some(a), Some(b)) = (&hulls[k], &hulls[l]) {
-                    total += 2.0 * intersection_area(a, b);
-                }
-            }
-        }
-    } else {
-        let hulls: Vec<_> = members.iter().map(|m| hull3(m, origin)).collect();
-        for k in 0..groups {
-            for l in k + 1..groups {
-                if let (Some(a), Some(b)) = (&hulls[k], &hulls[l]) {
-                    total += 2.0 * intersection_volume(a, b);
-                }
+    for k in 0..groups {
+        for l in k + 1..groups {
+            if let (Some(a), Some(b)) = (&hulls[k], &hulls[l]) {
+                total += 2.0 * <Dim<D>>::intersection(a, b);
             }
         }
     }

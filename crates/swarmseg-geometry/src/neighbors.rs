@@ -6,16 +6,78 @@
 //! yields a superset of the pairs within `c`. The exact test [`within`] on the `f64` positions
 //! then keeps the true pairs, and splits off those within `c_out`.
 
-use swarmseg_core::{within, NeighborLists, Vector};
+use crate::space::Space;
+use swarmseg_core::{within, Dim, NeighborLists, Vector};
 
-mod bvh2 {
-    use parry2d as parry;
-    include!("bvh_impl.rs");
+/// A BVH over the robots' leaf boxes (leaf `i` is robot `i`).
+struct Index<const D: usize>
+where
+    Dim<D>: Space<D>,
+{
+    bvh: <Dim<D> as Space<D>>::Bvh,
+    workspace: <Dim<D> as Space<D>>::Workspace,
+    leaves: usize,
+    updates: Vec<(<Dim<D> as Space<D>>::Aabb, u32, f32)>,
+    statuses: Vec<<Dim<D> as Space<D>>::LeafStatus>,
 }
 
-mod bvh3 {
-    use parry3d as parry;
-    include!("bvh_impl.rs");
+impl<const D: usize> Default for Index<D>
+where
+    Dim<D>: Space<D>,
+{
+    fn default() -> Self {
+        Self {
+            bvh: Default::default(),
+            workspace: Default::default(),
+            leaves: 0,
+            updates: Vec::new(),
+            statuses: Vec::new(),
+        }
+    }
+}
+
+impl<const D: usize> Index<D>
+where
+    Dim<D>: Space<D>,
+{
+    /// Rebuilds the tree from scratch.
+    fn rebuild(&mut self, points: &[Vector<D>], half: f64) {
+        self.leaves = points.len();
+        let leaves: Vec<_> = points
+            .iter()
+            .map(|p| <Dim<D>>::leaf_aabb(p, half))
+            .collect();
+        self.bvh = <Dim<D>>::bvh_build(&leaves);
+    }
+
+    /// Moves the leaves to the new boxes and refits the tree (topology kept; the caller
+    /// rebuilds once the robots have drifted, see [`NeighborSearch`]).
+    fn refit(&mut self, points: &[Vector<D>], half: f64) {
+        if points.len() != self.leaves {
+            return self.rebuild(points, half);
+        }
+        for (i, p) in points.iter().enumerate() {
+            <Dim<D>>::bvh_update(&mut self.bvh, <Dim<D>>::leaf_aabb(p, half), i as u32);
+        }
+        <Dim<D>>::bvh_refit(&mut self.bvh, &mut self.workspace);
+    }
+
+    /// [`Self::refit`] on all threads: the leaf boxes are computed and written in parallel
+    /// (parry's batch update) and the tree refitted in parallel.
+    fn refit_parallel(&mut self, points: &[Vector<D>], half: f64) {
+        use rayon::prelude::*;
+        if points.len() != self.leaves {
+            return self.rebuild(points, half);
+        }
+        self.updates.clear();
+        points
+            .par_iter()
+            .enumerate()
+            .map(|(i, p)| (<Dim<D>>::leaf_aabb(p, half), i as u32, 0.0))
+            .collect_into_vec(&mut self.updates);
+        <Dim<D>>::bvh_update_parallel(&mut self.bvh, &self.updates, &mut self.statuses);
+        <Dim<D>>::bvh_refit_parallel(&mut self.bvh, &mut self.workspace);
+    }
 }
 
 /// How the BVH follows moving robots between queries.
@@ -31,17 +93,15 @@ pub enum BvhMode {
     Refit,
 }
 
-enum Tree {
-    D2(bvh2::Index),
-    D3(bvh3::Index),
-}
-
 /// A reusable neighbour search over a swarm in `D` dimensions.
 ///
 /// Single-threaded by default; [`NeighborSearch::parallel`] spreads the tree update, the
 /// traversal and the exact test over rayon's threads. Both give the same pairs.
-pub struct NeighborSearch<const D: usize> {
-    tree: Tree,
+pub struct NeighborSearch<const D: usize>
+where
+    Dim<D>: Space<D>,
+{
+    tree: Index<D>,
     mode: BvhMode,
     parallel: bool,
     built: bool,
@@ -66,26 +126,23 @@ pub struct ProximityPass {
     pub min_distance: Option<f64>,
 }
 
-impl<const D: usize> Default for NeighborSearch<D> {
+impl<const D: usize> Default for NeighborSearch<D>
+where
+    Dim<D>: Space<D>,
+{
     fn default() -> Self {
         Self::new(BvhMode::default())
     }
 }
 
-impl<const D: usize> NeighborSearch<D> {
-    const CHECK: () = assert!(D == 2 || D == 3, "swarmseg works in 2 or 3 dimensions");
-
+impl<const D: usize> NeighborSearch<D>
+where
+    Dim<D>: Space<D>,
+{
     /// A search that follows the robots with `mode`.
     pub fn new(mode: BvhMode) -> Self {
-        #[allow(clippy::let_unit_value)]
-        let _ = Self::CHECK;
-        let tree = if D == 2 {
-            Tree::D2(Default::default())
-        } else {
-            Tree::D3(Default::default())
-        };
         Self {
-            tree,
+            tree: Index::default(),
             mode,
             parallel: false,
             built: false,
@@ -127,20 +184,10 @@ impl<const D: usize> NeighborSearch<D> {
             self.anchor.clear();
             self.anchor.extend_from_slice(points);
         }
-        if self.parallel && refit {
-            let slices: Vec<&[f64]> = points.iter().map(|p| p.as_slice()).collect();
-            match &mut self.tree {
-                Tree::D2(t) => t.refit_parallel(&slices, half),
-                Tree::D3(t) => t.refit_parallel(&slices, half),
-            }
-        } else {
-            let slices = points.iter().map(|p| p.as_slice());
-            match &mut self.tree {
-                Tree::D2(t) if refit => t.refit(slices, half),
-                Tree::D2(t) => t.rebuild(slices, half),
-                Tree::D3(t) if refit => t.refit(slices, half),
-                Tree::D3(t) => t.rebuild(slices, half),
-            }
+        match (refit, self.parallel) {
+            (true, true) => self.tree.refit_parallel(points, half),
+            (true, false) => self.tree.refit(points, half),
+            (false, _) => self.tree.rebuild(points, half),
         }
         self.built = true;
         self.half = half;
@@ -150,20 +197,14 @@ impl<const D: usize> NeighborSearch<D> {
     fn traverse_serial(&mut self) {
         let out = &mut self.candidates;
         out.clear();
-        let mut push = |a: u32, b: u32| out.push((a, b));
-        match &mut self.tree {
-            Tree::D2(t) => t.overlapping_pairs(&mut push),
-            Tree::D3(t) => t.overlapping_pairs(&mut push),
-        }
+        let t = &mut self.tree;
+        <Dim<D>>::bvh_overlaps(&t.bvh, &mut t.workspace, &mut |a, b| out.push((a, b)));
     }
 
     fn candidates(&mut self, points: &[Vector<D>], r: f64) {
         self.update_tree(points, 0.5 * r);
         if self.parallel {
-            self.candidates = match &self.tree {
-                Tree::D2(t) => t.overlapping_pairs_parallel(),
-                Tree::D3(t) => t.overlapping_pairs_parallel(),
-            };
+            self.candidates = <Dim<D>>::bvh_overlaps_parallel(&self.tree.bvh);
             return;
         }
         self.traverse_serial();
@@ -273,7 +314,10 @@ pub fn brute_force_pairs<const D: usize>(points: &[Vector<D>], r: f64) -> Vec<(u
 
 /// The smallest distance between two of `points` (`None` for fewer than two), found by
 /// doubling the search radius from `start` until a pair turns up.
-pub fn closest_pair_distance<const D: usize>(points: &[Vector<D>], start: f64) -> Option<f64> {
+pub fn closest_pair_distance<const D: usize>(points: &[Vector<D>], start: f64) -> Option<f64>
+where
+    Dim<D>: Space<D>,
+{
     if points.len() < 2 {
         return None;
     }
@@ -315,7 +359,10 @@ mod tests {
             .collect()
     }
 
-    fn check<const D: usize>(points: &[Vector<D>], r: f64) {
+    fn check<const D: usize>(points: &[Vector<D>], r: f64)
+    where
+        Dim<D>: Space<D>,
+    {
         let expect = brute_force_pairs(points, r);
         for mode in [BvhMode::Rebuild, BvhMode::Refit] {
             for parallel in [false, true] {

@@ -24,8 +24,8 @@ use rerun::{
     RecordingStreamBuilder, Rgba32, Scalars,
 };
 use std::path::Path;
-use swarmseg_core::Vector;
-use swarmseg_geometry::hull::{hull2, hull3};
+use swarmseg_core::{Dim, Select, Vector};
+use swarmseg_geometry::Space;
 use swarmseg_sim::{Frame, Observer, ObserverError, Summary};
 
 /// Where a recording goes.
@@ -145,13 +145,16 @@ impl RerunObserver {
             .map_err(|e| Box::new(e) as ObserverError)
     }
 
-    fn log_frame<const D: usize>(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
+    fn log_frame<const D: usize>(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError>
+    where
+        Dim<D>: Space<D>,
+    {
         self.rec.set_time_sequence("step", f.step as i64);
         self.rec.set_duration_secs("sim_time", f.time);
         self.log_curve(f)?;
         let rec = &self.rec;
         let class_ids: Vec<u16> = f.group.iter().map(|&g| g as u16).collect();
-        let radius = f.scene.robot.radius as f32;
+        let radius = f.scene.robot().radius as f32;
         points(rec, "swarm/robots", f.positions, radius, &class_ids)?;
         points(rec, "swarm/desired", f.desired, 0.3 * radius, &class_ids)?;
         self.log_hulls(f)?;
@@ -174,30 +177,30 @@ impl RerunObserver {
         )?;
         rec.log("metrics/b_mean", &Scalars::single(m.b_mean))?;
         rec.log("metrics/b_spread", &Scalars::single(m.b_spread))?;
-        if f.scene.backend == swarmseg_sim::BackendKind::Rapier {
+        if f.scene.backend() == swarmseg_sim::BackendKind::Rapier {
             rec.log(
                 "metrics/contacts",
                 &Scalars::single(f.report.contacts_active as f64),
             )?;
         }
-        let groups = f.scene.groups.len();
+        let groups = f.scene.groups().len();
         let mut sums = vec![(0u64, 0u64); groups];
         for (i, &g) in f.group.iter().enumerate() {
             sums[g as usize].0 += f.state.rank[i] as u64;
             sums[g as usize].1 += 1;
         }
         for (k, (sum, count)) in sums.iter().enumerate() {
-            let path = format!("metrics/rank/{}", f.scene.groups[k].name);
+            let path = format!("metrics/rank/{}", f.scene.groups()[k].name);
             rec.log(path, &Scalars::single(*sum as f64 / (*count).max(1) as f64))?;
         }
         Ok(())
     }
 
-    fn log_curve<const D: usize>(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
-        let s = f.state;
-        let d_max = (0..s.len())
-            .map(|i| s.distance_travelled(i))
-            .fold(0.0, f64::max);
+    fn log_curve<const D: usize>(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError>
+    where
+        Dim<D>: Space<D>,
+    {
+        let d_max = f.d_max();
         // Show the curve a quarter beyond the farthest desired point; log it again only when
         // that range has grown past what was logged, so long runs do not carry one curve per
         // frame.
@@ -206,54 +209,20 @@ impl RerunObserver {
         }
         let end = (d_max * 1.25).max(0.1);
         self.curve_end = end;
-        let n = 300;
-        let pts: Vec<Vector<D>> = (0..=n)
-            .map(|k| f.model.curve.point(end * k as f64 / n as f64))
-            .collect();
         strips(
             &self.rec,
             "swarm/curve",
-            vec![pts],
+            vec![f.curve_samples(end, 300)],
             Rgba32::from_rgb(200, 200, 200),
         )
     }
 
-    fn log_hulls<const D: usize>(&self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
-        for (k, g) in f.scene.groups.iter().enumerate() {
-            let members: Vec<&Vector<D>> = f
-                .positions
-                .iter()
-                .zip(f.group)
-                .filter(|(_, &gi)| gi as usize == k)
-                .map(|(p, _)| p)
-                .collect();
+    fn log_hulls<const D: usize>(&self, f: &Frame<'_, D>) -> Result<(), ObserverError>
+    where
+        Dim<D>: Space<D>,
+    {
+        for (k, (g, lines)) in f.scene.groups().iter().zip(f.hull_outlines()).enumerate() {
             let path = format!("swarm/hulls/{}", g.name);
-            let lines: Vec<Vec<Vector<D>>> = if D == 2 {
-                let pts: Vec<[f64; 2]> = members.iter().map(|p| [p[0], p[1]]).collect();
-                match hull2(&pts, [0.0, 0.0]) {
-                    Some(h) => vec![h
-                        .closed_ring()
-                        .iter()
-                        .map(|p| Vector::<D>::from_fn(|i, _| p[i]))
-                        .collect()],
-                    None => Vec::new(),
-                }
-            } else {
-                let pts: Vec<[f64; 3]> = members.iter().map(|p| [p[0], p[1], p[2]]).collect();
-                match hull3(&pts, [0.0; 3]) {
-                    Some(h) => h
-                        .edges()
-                        .iter()
-                        .map(|&(a, b)| {
-                            [a, b]
-                                .iter()
-                                .map(|&i| Vector::<D>::from_fn(|k, _| h.vertices[i as usize][k]))
-                                .collect()
-                        })
-                        .collect(),
-                    None => Vec::new(),
-                }
-            };
             strips(&self.rec, &path, lines, group_color(k))?;
         }
         Ok(())
@@ -266,21 +235,24 @@ fn points<const D: usize>(
     pts: &[Vector<D>],
     radius: f32,
     class_ids: &[u16],
-) -> Result<(), ObserverError> {
-    let ids = class_ids.iter().copied();
-    if D == 2 {
-        let p = pts.iter().map(|p| (p[0] as f32, p[1] as f32));
-        rec.log(
-            path,
-            &Points2D::new(p).with_radii([radius]).with_class_ids(ids),
-        )?;
-    } else {
-        let p = pts.iter().map(|p| (p[0] as f32, p[1] as f32, p[2] as f32));
-        rec.log(
-            path,
-            &Points3D::new(p).with_radii([radius]).with_class_ids(ids),
-        )?;
-    }
+) -> Result<(), ObserverError>
+where
+    Dim<D>: Space<D>,
+{
+    let ids = || class_ids.iter().copied();
+    <Dim<D>>::select(
+        pts,
+        |p| {
+            let p = p.iter().map(|p| (p.x as f32, p.y as f32));
+            let points = Points2D::new(p).with_radii([radius]).with_class_ids(ids());
+            rec.log(path, &points)
+        },
+        |p| {
+            let p = p.iter().map(|p| (p.x as f32, p.y as f32, p.z as f32));
+            let points = Points3D::new(p).with_radii([radius]).with_class_ids(ids());
+            rec.log(path, &points)
+        },
+    )?;
     Ok(())
 }
 
@@ -289,22 +261,44 @@ fn strips<const D: usize>(
     path: &str,
     lines: Vec<Vec<Vector<D>>>,
     color: Rgba32,
-) -> Result<(), ObserverError> {
-    if D == 2 {
-        let l = lines.iter().map(|s| {
-            s.iter()
-                .map(|p| [p[0] as f32, p[1] as f32])
-                .collect::<Vec<_>>()
-        });
-        rec.log(path, &LineStrips2D::new(l).with_colors([color]))?;
-    } else {
-        let l = lines.iter().map(|s| {
-            s.iter()
-                .map(|p| [p[0] as f32, p[1] as f32, p[2] as f32])
-                .collect::<Vec<_>>()
-        });
-        rec.log(path, &LineStrips3D::new(l).with_colors([color]))?;
+) -> Result<(), ObserverError>
+where
+    Dim<D>: Space<D>,
+{
+    // One flat slice of the strips' points, cut back into strips in the dimension's arm.
+    let lengths: Vec<usize> = lines.iter().map(Vec::len).collect();
+    let flat: Vec<Vector<D>> = lines.into_iter().flatten().collect();
+    fn cut<T: Copy>(flat: &[T], lengths: &[usize]) -> Vec<Vec<T>> {
+        let mut rest = flat;
+        lengths
+            .iter()
+            .map(|&n| {
+                let (strip, tail) = rest.split_at(n);
+                rest = tail;
+                strip.to_vec()
+            })
+            .collect()
     }
+    <Dim<D>>::select(
+        &flat,
+        |p| {
+            let p: Vec<[f32; 2]> = p.iter().map(|p| [p.x as f32, p.y as f32]).collect();
+            rec.log(
+                path,
+                &LineStrips2D::new(cut(&p, &lengths)).with_colors([color]),
+            )
+        },
+        |p| {
+            let p: Vec<[f32; 3]> = p
+                .iter()
+                .map(|p| [p.x as f32, p.y as f32, p.z as f32])
+                .collect();
+            rec.log(
+                path,
+                &LineStrips3D::new(cut(&p, &lengths)).with_colors([color]),
+            )
+        },
+    )?;
     Ok(())
 }
 
@@ -313,25 +307,31 @@ fn segments<const D: usize>(
     path: &str,
     pts: &[Vector<D>],
     pairs: impl Iterator<Item = (u32, u32)>,
-) -> Result<(), ObserverError> {
+) -> Result<(), ObserverError>
+where
+    Dim<D>: Space<D>,
+{
     let lines: Vec<Vec<Vector<D>>> = pairs
         .map(|(i, j)| vec![pts[i as usize], pts[j as usize]])
         .collect();
     strips(rec, path, lines, Rgba32::from_rgb(120, 120, 120))
 }
 
-impl<const D: usize> Observer<D> for RerunObserver {
+impl<const D: usize> Observer<D> for RerunObserver
+where
+    Dim<D>: Space<D>,
+{
     fn start(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
         let classes: Vec<(u16, &str, Rgba32)> = f
             .scene
-            .groups
+            .groups()
             .iter()
             .enumerate()
             .map(|(k, g)| (k as u16, g.name.as_str(), group_color(k)))
             .collect();
         self.rec
             .log_static("swarm", &AnnotationContext::new(classes))?;
-        self.last_step = f.scene.steps;
+        self.last_step = f.scene.steps();
         self.log_frame(f)
     }
 

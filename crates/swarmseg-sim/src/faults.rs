@@ -21,6 +21,11 @@
 //! Every draw is a stateless hash of (seed, step, call, robot, neighbour): the same draw
 //! whatever order robots are visited in.
 
+use crate::scene::validate_helpers::non_negative;
+use crate::scene::{RawFailure, RawFaults, SceneError};
+use rand::rngs::SmallRng;
+use rand::SeedableRng;
+use swarmseg_core::seed::{mix64, GOLDEN};
 use swarmseg_core::{Perception, Vector};
 
 /// The resolved `[faults]` table.
@@ -45,6 +50,101 @@ pub struct FaultSpec {
 }
 
 impl FaultSpec {
+    /// Checks `[faults]` for a swarm of `n` robots and draws the random failures from `seed`.
+    pub(crate) fn resolve(raw: RawFaults, n: usize, seed: u64) -> Result<FaultSpec, SceneError> {
+        let message_loss = non_negative("faults.message_loss", raw.message_loss.unwrap_or(0.0))?;
+        if message_loss > 1.0 {
+            return Err(SceneError::at(
+                "faults.message_loss",
+                format!("is a probability, at most 1, got {message_loss}"),
+            ));
+        }
+        let step = |key: &str, s: i64| -> Result<u64, SceneError> {
+            u64::try_from(s).map_err(|_| SceneError::at(key, format!("must be 0 or more, got {s}")))
+        };
+        let mut listed = Vec::new();
+        for (k, f) in raw.failures.unwrap_or_default().iter().enumerate() {
+            let key = format!("faults.failures[{k}]");
+            let robot = usize::try_from(f.robot)
+                .ok()
+                .filter(|&r| r < n)
+                .ok_or_else(|| {
+                    SceneError::at(
+                        format!("{key}.robot"),
+                        format!(
+                            "must be a robot index 0..{n} (hierarchy order), got {}",
+                            f.robot
+                        ),
+                    )
+                })?;
+            if listed.iter().any(|&(r, _)| r == robot) {
+                return Err(SceneError::at(
+                    format!("{key}.robot"),
+                    format!("robot {robot} is listed twice"),
+                ));
+            }
+            listed.push((robot, step(&format!("{key}.step"), f.step)?));
+        }
+        let random = raw.random_failures.unwrap_or(0);
+        let free = n - listed.len();
+        let random = usize::try_from(random)
+            .ok()
+            .filter(|&k| k <= free)
+            .ok_or_else(|| {
+                SceneError::at(
+                    "faults.random_failures",
+                    format!("must be 0..={free} (robots not already in `failures`), got {random}"),
+                )
+            })?;
+        let failure_step = step("faults.failure_step", raw.failure_step.unwrap_or(0))?;
+        let mut failures = listed.clone();
+        if random > 0 {
+            let mut rng = SmallRng::seed_from_u64(seed);
+            let candidates: Vec<usize> = (0..n)
+                .filter(|i| !listed.iter().any(|&(r, _)| r == *i))
+                .collect();
+            let chosen = rand::seq::index::sample(&mut rng, candidates.len(), random);
+            failures.extend(chosen.iter().map(|k| (candidates[k], failure_step)));
+        }
+        failures.sort_unstable();
+        Ok(FaultSpec {
+            position_noise: non_negative(
+                "faults.position_noise",
+                raw.position_noise.unwrap_or(0.0),
+            )?,
+            message_loss,
+            actuator_noise: non_negative(
+                "faults.actuator_noise",
+                raw.actuator_noise.unwrap_or(0.0),
+            )?,
+            failures,
+            random_failures: random,
+            failure_step,
+            listed_failures: listed,
+        })
+    }
+
+    /// The `[faults]` table that resolves to this spec (the listed failures as written, the
+    /// drawn ones as their count and step).
+    pub(crate) fn to_raw(&self) -> RawFaults {
+        RawFaults {
+            position_noise: Some(self.position_noise),
+            message_loss: Some(self.message_loss),
+            actuator_noise: Some(self.actuator_noise),
+            failures: (!self.listed_failures.is_empty()).then(|| {
+                self.listed_failures
+                    .iter()
+                    .map(|&(robot, step)| RawFailure {
+                        robot: robot as i64,
+                        step: step as i64,
+                    })
+                    .collect()
+            }),
+            random_failures: Some(self.random_failures as i64),
+            failure_step: Some(self.failure_step as i64),
+        }
+    }
+
     /// No fault at all: the paper's assumptions.
     pub fn is_none(&self) -> bool {
         self.position_noise == 0.0
@@ -54,17 +154,10 @@ impl FaultSpec {
     }
 }
 
-/// SplitMix64 finaliser.
-fn mix(mut z: u64) -> u64 {
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
 /// A uniform number in (0, 1) from the hash of `keys`.
 fn uniform(keys: [u64; 5]) -> f64 {
     let h = keys.iter().fold(0x243F_6A88_85A3_08D3u64, |h, &k| {
-        mix(h ^ k.wrapping_mul(0x9E37_79B9_7F4A_7C15))
+        mix64(h ^ k.wrapping_mul(GOLDEN))
     });
     ((h >> 11) as f64 + 0.5) / (1u64 << 53) as f64
 }

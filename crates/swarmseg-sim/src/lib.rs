@@ -8,20 +8,23 @@
 //! * [`faults`]: the `[faults]` table — perception noise, message loss, actuator noise, robot
 //!   failures — as the run loop applies them.
 //! * [`summary`]: the run summary of SPEC §6.
+//! * [`dim`]: the one place a scene's dimension picks the code for `Dim<2>` or `Dim<3>`.
 
 // Index loops mirror the paper's sums over robots i and j.
 #![allow(clippy::needless_range_loop)]
 
 pub mod backend;
+pub mod dim;
 pub mod expr_curve;
 pub mod faults;
 pub mod observer;
 pub mod run;
 pub mod scene;
 pub mod summary;
-pub mod sweep;
 
+pub use backend::rapier::Physics;
 pub use backend::{Backend, StepReport};
+pub use dim::{dispatch, InDimension, SimDim};
 pub use observer::{Frame, Observer, ObserverError, StepMeasures};
 pub use run::{run_scene, run_scene_with, SimError, Simulation};
 pub use scene::{BackendKind, Scene, SceneError};

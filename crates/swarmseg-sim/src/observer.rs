@@ -4,8 +4,9 @@
 use crate::backend::StepReport;
 use crate::scene::Scene;
 use crate::summary::Summary;
-use swarmseg_core::{ControllerState, Model, Vector};
-use swarmseg_geometry::ProximityPass;
+use swarmseg_core::{ControllerState, Dim, Model, Vector};
+use swarmseg_geometry::measures::{centroid, group_hulls};
+use swarmseg_geometry::{ProximityPass, Space};
 
 /// An observer's failure (it stops the run).
 pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
@@ -61,6 +62,42 @@ pub struct Frame<'a, const D: usize> {
     pub measures: StepMeasures,
     /// What the backend saw during the step.
     pub report: StepReport,
+}
+
+impl<const D: usize> Frame<'_, D> {
+    /// The largest distance `d_i = r_i b_i` a robot travels along the curve: the range of `d`
+    /// in use.
+    pub fn d_max(&self) -> f64 {
+        let s = self.state;
+        (0..s.len())
+            .map(|i| s.distance_travelled(i))
+            .fold(0.0, f64::max)
+    }
+
+    /// The curve `s(d)` sampled at `n + 1` points from `d = 0` to `end` (what the plot and the
+    /// viewer draw).
+    pub fn curve_samples(&self, end: f64, n: usize) -> Vec<Vector<D>> {
+        (0..=n)
+            .map(|k| self.model.curve.point(end * k as f64 / n as f64))
+            .collect()
+    }
+
+    /// Each group's convex hull (the hulls of the segregation error) as line strips to draw:
+    /// 2D a closed ring, 3D one strip per edge; empty for a group without interior.
+    pub fn hull_outlines(&self) -> Vec<Vec<Vec<Vector<D>>>>
+    where
+        Dim<D>: Space<D>,
+    {
+        let origin = centroid(self.positions);
+        let groups = self.scene.groups().len();
+        group_hulls(self.positions, self.group, groups, &origin)
+            .iter()
+            .map(|h| {
+                h.as_ref()
+                    .map_or_else(Vec::new, |h| <Dim<D>>::outline(h, &origin))
+            })
+            .collect()
+    }
 }
 
 /// A reporter plugged into the run loop.

@@ -13,8 +13,9 @@
 //! 6. `C_i`, `K_i` are recomputed at `P_k`, the measures of `P_k` taken, observers called.
 
 use crate::backend::ideal::IdealBackend;
-use crate::backend::rapier::RapierBackend;
+use crate::backend::rapier::{Physics, RapierBackend};
 use crate::backend::{Actuator, Backend, StepReport};
+use crate::dim::{dispatch, InDimension, SimDim};
 use crate::faults::Faults;
 use crate::observer::{Frame, NoObserver, Observer, ObserverError, StepMeasures};
 use crate::scene::{BackendKind, Scene, SceneError, SeedPurpose};
@@ -22,7 +23,7 @@ use crate::summary::Summary;
 use std::fmt;
 use std::time::Instant;
 use swarmseg_core::controller::{control_perceived, desired_points, update_estimates_heard};
-use swarmseg_core::{ControllerState, Exact, Model, NeighborLists, Vector};
+use swarmseg_core::{ControllerState, Dim, Exact, Model, NeighborLists, Vector};
 use swarmseg_geometry::neighbors::closest_pair_distance;
 use swarmseg_geometry::{
     cohesion_length, cohesive_groups, mixed_pairs, segregation_error, BvhMode, NeighborSearch,
@@ -85,7 +86,10 @@ struct Totals {
 }
 
 /// A scene being simulated in `D` dimensions (D = the scene's `dim`).
-pub struct Simulation<const D: usize> {
+pub struct Simulation<const D: usize>
+where
+    Dim<D>: Physics<D>,
+{
     scene: Scene,
     model: Model<D>,
     state: ControllerState<D>,
@@ -114,7 +118,10 @@ pub struct Simulation<const D: usize> {
 /// it was within `c_out` at the step's start or its robots moved more than `(c_out − 2 R_b)/2`
 /// since: the start-of-step `K_i` are checked while no robot has moved that far, a fresh query
 /// otherwise. Either way the set is exact.
-struct OverlapWatch<const D: usize> {
+struct OverlapWatch<const D: usize>
+where
+    Dim<D>: Physics<D>,
+{
     two_r: f64,
     slack: f64,
     /// Pairs overlapping at the last check, sorted.
@@ -125,7 +132,10 @@ struct OverlapWatch<const D: usize> {
     search: NeighborSearch<D>,
 }
 
-impl<const D: usize> OverlapWatch<D> {
+impl<const D: usize> OverlapWatch<D>
+where
+    Dim<D>: Physics<D>,
+{
     fn new(two_r: f64, c_out: f64) -> Self {
         Self {
             two_r,
@@ -172,18 +182,21 @@ impl<const D: usize> OverlapWatch<D> {
     }
 }
 
-impl<const D: usize> Simulation<D> {
-    /// Sets up a scene at step 0. Panics if `scene.dim != D` (use [`run_scene`] to dispatch).
+impl<const D: usize> Simulation<D>
+where
+    Dim<D>: Physics<D>,
+{
+    /// Sets up a scene at step 0. Panics if `scene.dim() != D` (use [`run_scene`] to dispatch).
     pub fn new(scene: &Scene) -> Result<Self, SimError> {
-        assert_eq!(scene.dim, D, "scene is {}D", scene.dim);
+        assert_eq!(scene.dim(), D, "scene is {}D", scene.dim());
         let topology = scene
             .build_topology()
             .map_err(|e| SceneError::at("topology", e.to_string()))?;
         let model = Model {
-            params: scene.controller.clone(),
+            params: scene.controller().clone(),
             hierarchy: scene.hierarchy_keys(),
             topology,
-            curve: scene.curve.build::<D>(),
+            curve: scene.curve().build::<D>(),
         };
         let n = model.len();
         let positions: Vec<Vector<D>> = scene
@@ -192,15 +205,15 @@ impl<const D: usize> Simulation<D> {
             .map(|p| Vector::<D>::from_fn(|k, _| p[k]))
             .collect();
         let actuator = Actuator {
-            mass: scene.robot.mass,
-            max_force: scene.robot.max_force,
-            max_speed: scene.robot.max_speed,
+            mass: scene.robot().mass,
+            max_force: scene.robot().max_force,
+            max_speed: scene.robot().max_speed,
         };
-        let backend: Box<dyn Backend<D>> = match scene.backend {
+        let backend: Box<dyn Backend<D>> = match scene.backend() {
             BackendKind::Ideal => Box::new(IdealBackend::new(
                 positions,
-                scene.dt,
-                scene.substeps,
+                scene.dt(),
+                scene.substeps(),
                 actuator,
             )),
             BackendKind::Rapier => Box::new(RapierBackend::new(&positions, scene, actuator)),
@@ -215,13 +228,13 @@ impl<const D: usize> Simulation<D> {
             desired: Vec::with_capacity(n),
             command: vec![Vector::<D>::zeros(); n],
             group: scene.robot_groups(),
-            overlaps: OverlapWatch::new(2.0 * scene.robot.radius, model.params.c_out),
+            overlaps: OverlapWatch::new(2.0 * scene.robot().radius, model.params.c_out),
             model,
             step: 0,
             measures: StepMeasures::default(),
             report: StepReport::default(),
             totals: Totals::default(),
-            faults: Faults::new(&scene.faults, n, scene.seed_for(SeedPurpose::Faults)),
+            faults: Faults::new(scene.faults(), n, scene.seed_for(SeedPurpose::Faults)),
         };
         desired_points(&sim.model, &sim.state, &mut sim.desired);
         sim.observe(StepReport::default(), 0);
@@ -262,7 +275,7 @@ impl<const D: usize> Simulation<D> {
     pub fn frame(&self) -> Frame<'_, D> {
         Frame {
             step: self.step,
-            time: self.step as f64 * self.scene.dt,
+            time: self.step as f64 * self.scene.dt(),
             scene: &self.scene,
             model: &self.model,
             group: &self.group,
@@ -280,8 +293,8 @@ impl<const D: usize> Simulation<D> {
     pub fn step(&mut self) -> Result<(), SimError> {
         let step = self.step + 1;
         let faults = &self.faults;
-        let lossy = self.scene.faults.message_loss > 0.0;
-        let noisy = self.scene.faults.position_noise > 0.0;
+        let lossy = self.scene.faults().message_loss > 0.0;
+        let noisy = self.scene.faults().position_noise > 0.0;
         // What each robot heard this step (every message, unless messages get lost).
         let heard = |lists: &NeighborLists| lists.filtered(|i, j| !faults.lost(step, i, j));
         let lost_lists = lossy.then(|| {
@@ -299,7 +312,7 @@ impl<const D: usize> Simulation<D> {
                 &self.pass.avoid,
             ),
         };
-        update_estimates_heard(&self.model, &mut self.state, comm, links, self.scene.dt);
+        update_estimates_heard(&self.model, &mut self.state, comm, links, self.scene.dt());
         desired_points(&self.model, &self.state, &mut self.desired);
         // The controller runs once per control step (SPEC §1), at the step's start.
         let (model, desired, u) = (&self.model, &self.desired, &mut self.command);
@@ -312,7 +325,7 @@ impl<const D: usize> Simulation<D> {
         }
         if faults.active() {
             // A failed robot brakes: `−v/dt` held for the control period stops it.
-            let dt = self.scene.dt;
+            let dt = self.scene.dt();
             for (i, ui) in u.iter_mut().enumerate() {
                 if faults.failed(i, step) {
                     *ui = -v[i] / dt;
@@ -329,7 +342,7 @@ impl<const D: usize> Simulation<D> {
                 what: "control input",
             });
         }
-        let substeps = self.scene.substeps;
+        let substeps = self.scene.substeps();
         let overlaps = &mut self.overlaps;
         if substeps > 1 {
             overlaps.start.clear();
@@ -371,10 +384,10 @@ impl<const D: usize> Simulation<D> {
     /// Neighbour pass and measures at the current positions; `collisions` counts the overlap
     /// onsets of the step's intermediate sub-steps.
     fn observe(&mut self, report: StepReport, collisions: usize) {
-        let p = &self.scene.controller;
+        let p = &self.scene.controller();
         let q = self.backend.positions();
         self.pass = self.search.pass_linked(q, p.c, p.c_out, self.link);
-        let groups = self.scene.groups.len();
+        let groups = self.scene.groups().len();
         let err = segregation_error(q, &self.group, groups);
         let mixed = mixed_pairs(&self.pass.comm, &self.group);
         let links = self
@@ -429,18 +442,18 @@ impl<const D: usize> Simulation<D> {
         // No pair ever came within `c`: fall back to the closest pair now.
         let min_distance = t
             .min_distance
-            .or_else(|| closest_pair_distance(self.backend.positions(), self.scene.controller.c));
+            .or_else(|| closest_pair_distance(self.backend.positions(), self.scene.controller().c));
         let m = &self.measures;
         Summary {
-            scene: self.scene.name.clone(),
+            scene: self.scene.name().to_string(),
             backend: self.backend.name().to_string(),
             dim: D,
             robots: self.model.len(),
-            groups: self.scene.groups.len(),
+            groups: self.scene.groups().len(),
             steps: self.step,
-            dt: self.scene.dt,
+            dt: self.scene.dt(),
             segregated: m.segregated,
-            cohesive: m.cohesive_groups == self.scene.groups.len(),
+            cohesive: m.cohesive_groups == self.scene.groups().len(),
             steps_to_segregation: t.segregated_since,
             segregation_error: m.segregation_error,
             mixed_pairs: m.mixed_pairs,
@@ -455,7 +468,7 @@ impl<const D: usize> Simulation<D> {
             max_contact_force: t.max_contact_force,
             contact_impulse: t.contact_impulse,
             max_penetration: min_distance
-                .map_or(0.0, |d| (2.0 * self.scene.robot.radius - d).max(0.0)),
+                .map_or(0.0, |d| (2.0 * self.scene.robot().radius - d).max(0.0)),
         }
     }
 
@@ -466,7 +479,7 @@ impl<const D: usize> Simulation<D> {
         if self.step == 0 {
             observer.start(&self.frame()).map_err(SimError::Observer)?;
         }
-        while self.step < self.scene.steps {
+        while self.step < self.scene.steps() {
             self.step()?;
             observer.step(&self.frame()).map_err(SimError::Observer)?;
         }
@@ -481,11 +494,17 @@ pub fn run_scene_with<O: Observer<2> + Observer<3>>(
     scene: &Scene,
     observer: &mut O,
 ) -> Result<Summary, SimError> {
-    match scene.dim {
-        2 => Simulation::<2>::new(scene)?.run(observer),
-        3 => Simulation::<3>::new(scene)?.run(observer),
-        d => Err(SceneError::at("dim", format!("must be 2 or 3, got {d}")).into()),
+    struct Run<'a, O>(&'a Scene, &'a mut O);
+    impl<O: Observer<2> + Observer<3>> InDimension for Run<'_, O> {
+        type Output = Result<Summary, SimError>;
+        fn run<const D: usize>(self) -> Self::Output
+        where
+            Dim<D>: SimDim<D>,
+        {
+            Simulation::<D>::new(self.0)?.run(<Dim<D>>::observer(self.1))
+        }
     }
+    dispatch(scene.dimension(), Run(scene, observer))
 }
 
 /// Runs a scene to the end, unobserved.

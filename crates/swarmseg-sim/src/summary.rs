@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 /// One run's outcome. Field order is SPEC §6's; the rapier fields follow.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// Scene name.
     pub scene: String,
@@ -43,7 +43,9 @@ pub struct Summary {
     pub contacts: u64,
     /// Largest `‖m·u‖` actually applied.
     pub max_applied: f64,
-    /// Wall-clock seconds of the run (the only field that varies between identical runs).
+    /// Wall-clock seconds of the run (the only field that varies between identical runs; a
+    /// sweep's `runs.csv` leaves it out, so it reads back as 0).
+    #[serde(default)]
     pub wall_s: f64,
     /// Largest contact force seen, N (rapier; 0 on `ideal`).
     pub max_contact_force: f64,

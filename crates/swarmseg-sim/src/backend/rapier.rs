@@ -11,79 +11,256 @@
 
 use super::{Actuator, Backend, StepReport, SubstepFn};
 use crate::scene::Scene;
-use swarmseg_core::Vector;
+use std::collections::HashSet;
+use swarmseg_core::{Dim, Vector};
+use swarmseg_geometry::Space;
 
-mod world2 {
-    use super::{Contacts, WorldParams};
-    use rapier2d as rapier;
-    include!("rapier_impl.rs");
+/// What differs between rapier2d and rapier3d, hung on [`Dim<D>`]: the world and body types and
+/// the handful of calls the backend makes. Every method is a thin delegation; the backend
+/// ([`RapierBackend`]) is written once over them. Implemented for `Dim<2>` and `Dim<3>` by one
+/// macro (`rapier_physics!`), the crates' APIs being the same but for their paths.
+pub trait Physics<const D: usize>: Space<D> {
+    /// rapier's `PhysicsWorld`.
+    type World: Send;
+    /// rapier's `RigidBodyHandle`.
+    type Body: Copy + Send;
+
+    /// An empty world without gravity, stepping `h` seconds with `solver_iterations`.
+    fn world(h: f64, solver_iterations: u32) -> Self::World;
+    /// Inserts robot `index`: a dynamic ball at `at`, rotations locked, no damping, never
+    /// sleeping; `index` is the collider's user data.
+    fn add_ball(world: &mut Self::World, at: &Vector<D>, ball: &Ball, index: u32) -> Self::Body;
+    /// Replaces (does not add to) the body's persistent user force.
+    fn set_force(world: &mut Self::World, body: Self::Body, force: &Vector<D>);
+    /// Caps the body's speed at `max`.
+    fn cap_speed(world: &mut Self::World, body: Self::Body, max: f64);
+    /// One rapier step.
+    fn step(world: &mut Self::World);
+    /// Calls `f(i, j, impulse, closest)` for every narrow-phase contact pair: the robots'
+    /// indices, the pair's total impulse this step and its closest contact-point distance
+    /// (`∞` without points).
+    fn contact_pairs(world: &Self::World, f: &mut impl FnMut(u32, u32, f64, f64));
+    /// Puts the body at `q` with velocity `v`.
+    fn teleport(world: &mut Self::World, body: Self::Body, q: &Vector<D>, v: &Vector<D>);
+    /// The body's position and velocity.
+    fn read(world: &Self::World, body: Self::Body) -> (Vector<D>, Vector<D>);
+
+    /// rapier's `ColliderHandle`.
+    type Collider: Copy;
+    /// Inserts a standalone ball collider (no body) of `radius` at `at`: rapier as a pure
+    /// collision world (the `rapier` neighbour-search method of the benchmarks).
+    fn add_collider(world: &mut Self::World, at: &Vector<D>, radius: f64) -> Self::Collider;
+    /// Moves a standalone collider.
+    fn move_collider(world: &mut Self::World, collider: Self::Collider, at: &Vector<D>);
+    /// Updates the broad-phase BVH for `colliders`, as a physics step would.
+    fn update_broad_phase(world: &mut Self::World, colliders: &[Self::Collider]);
+    /// Calls `f(k)` for every collider (`k`: its insertion index) that a ball of `radius` at
+    /// `at` intersects, through the broad phase's query pipeline.
+    fn intersect_ball(world: &Self::World, at: &Vector<D>, radius: f64, f: &mut impl FnMut(usize));
 }
 
-mod world3 {
-    use super::{Contacts, WorldParams};
-    use rapier3d as rapier;
-    include!("rapier_impl.rs");
+/// A robot's body and material.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ball {
+    /// `R_b`.
+    pub radius: f64,
+    /// `m`.
+    pub mass: f64,
+    /// Coefficient of restitution.
+    pub restitution: f64,
+    /// Coefficient of friction.
+    pub friction: f64,
 }
 
-/// Bodies and material of a rapier world.
-pub(crate) struct WorldParams {
-    h: f64,
-    radius: f64,
-    mass: f64,
-    restitution: f64,
-    friction: f64,
-    solver_iterations: u32,
+macro_rules! rapier_physics {
+    ($rapier:ident, $d:literal) => {
+        impl Physics<$d> for Dim<$d> {
+            type World = $rapier::prelude::PhysicsWorld;
+            type Body = $rapier::prelude::RigidBodyHandle;
+
+            fn world(h: f64, solver_iterations: u32) -> Self::World {
+                use $rapier::prelude::*;
+                PhysicsWorld {
+                    gravity: Vector::ZERO,
+                    integration_parameters: IntegrationParameters {
+                        dt: h as f32,
+                        num_solver_iterations: solver_iterations as usize,
+                        ..Default::default()
+                    },
+                    ..Default::default()
+                }
+            }
+            fn add_ball(
+                world: &mut Self::World,
+                at: &Vector<$d>,
+                ball: &Ball,
+                index: u32,
+            ) -> Self::Body {
+                use $rapier::prelude::*;
+                let body = RigidBodyBuilder::dynamic()
+                    .translation(to_rapier!($rapier, at))
+                    .lock_rotations()
+                    .linear_damping(0.0)
+                    .angular_damping(0.0)
+                    .can_sleep(false);
+                let collider = ColliderBuilder::ball(ball.radius as f32)
+                    .mass(ball.mass as f32)
+                    .restitution(ball.restitution as f32)
+                    .friction(ball.friction as f32)
+                    .user_data(index as u128);
+                world.insert(body, collider).0
+            }
+            fn set_force(world: &mut Self::World, body: Self::Body, force: &Vector<$d>) {
+                let b = &mut world.bodies[body];
+                b.reset_forces(false);
+                b.add_force(to_rapier!($rapier, force), true);
+            }
+            fn cap_speed(world: &mut Self::World, body: Self::Body, max: f64) {
+                let b = &mut world.bodies[body];
+                let v = b.linvel();
+                let speed = v.length() as f64;
+                if speed > max {
+                    b.set_linvel(v * (max / speed) as f32, true);
+                }
+            }
+            fn step(world: &mut Self::World) {
+                world.step();
+            }
+            fn contact_pairs(world: &Self::World, f: &mut impl FnMut(u32, u32, f64, f64)) {
+                for pair in world.narrow_phase.contact_pairs() {
+                    let closest = pair
+                        .manifolds()
+                        .iter()
+                        .flat_map(|m| m.points.iter().map(|p| p.dist as f64))
+                        .fold(f64::INFINITY, f64::min);
+                    let a = world.colliders[pair.collider1].user_data as u32;
+                    let b = world.colliders[pair.collider2].user_data as u32;
+                    f(a, b, pair.total_impulse_magnitude() as f64, closest);
+                }
+            }
+            fn teleport(world: &mut Self::World, body: Self::Body, q: &Vector<$d>, v: &Vector<$d>) {
+                let b = &mut world.bodies[body];
+                b.set_translation(to_rapier!($rapier, q), true);
+                b.set_linvel(to_rapier!($rapier, v), true);
+            }
+            fn read(world: &Self::World, body: Self::Body) -> (Vector<$d>, Vector<$d>) {
+                let b = &world.bodies[body];
+                let (q, v) = (b.translation().to_array(), b.linvel().to_array());
+                (
+                    Vector::<$d>::from_fn(|k, _| q[k] as f64),
+                    Vector::<$d>::from_fn(|k, _| v[k] as f64),
+                )
+            }
+
+            type Collider = $rapier::prelude::ColliderHandle;
+            fn add_collider(
+                world: &mut Self::World,
+                at: &Vector<$d>,
+                radius: f64,
+            ) -> Self::Collider {
+                let co = $rapier::prelude::ColliderBuilder::ball(radius as f32)
+                    .translation(to_rapier!($rapier, at));
+                world.insert_collider(co, None)
+            }
+            fn move_collider(world: &mut Self::World, collider: Self::Collider, at: &Vector<$d>) {
+                world.colliders[collider].set_translation(to_rapier!($rapier, at));
+            }
+            fn update_broad_phase(world: &mut Self::World, colliders: &[Self::Collider]) {
+                let mut events = Vec::new();
+                world.broad_phase.update(
+                    &world.integration_parameters,
+                    &world.colliders,
+                    &world.bodies,
+                    colliders,
+                    &[],
+                    &mut events,
+                );
+            }
+            fn intersect_ball(
+                world: &Self::World,
+                at: &Vector<$d>,
+                radius: f64,
+                f: &mut impl FnMut(usize),
+            ) {
+                use $rapier::prelude::*;
+                let query = world.broad_phase.as_query_pipeline(
+                    world.narrow_phase.query_dispatcher(),
+                    &world.bodies,
+                    &world.colliders,
+                    QueryFilter::default(),
+                );
+                let ball = $rapier::parry::shape::Ball::new(radius as f32);
+                let pose = $rapier::math::Pose::from_translation(to_rapier!($rapier, at));
+                for (h, _) in query.intersect_shape(pose, &ball) {
+                    f(h.into_raw_parts().0 as usize);
+                }
+            }
+        }
+    };
 }
 
-/// What one rapier step saw.
-#[derive(Default)]
-pub(crate) struct Contacts {
-    started: usize,
-    active: usize,
-    max_force: f64,
-    impulse: f64,
+/// A `Vector<D>` in `f64` as rapier's `f32` vector.
+macro_rules! to_rapier {
+    ($rapier:ident, $v:expr) => {
+        $rapier::prelude::Vector::from_slice(&$v.map(|x| x as f32).as_slice())
+    };
 }
 
-enum AnyWorld {
-    D2(Box<world2::World>),
-    D3(Box<world3::World>),
-}
+rapier_physics!(rapier2d, 2);
+rapier_physics!(rapier3d, 3);
 
 /// Robots as rapier rigid bodies.
-pub struct RapierBackend<const D: usize> {
-    world: AnyWorld,
+pub struct RapierBackend<const D: usize>
+where
+    Dim<D>: Physics<D>,
+{
+    world: <Dim<D> as Physics<D>>::World,
+    bodies: Vec<<Dim<D> as Physics<D>>::Body>,
     q: Vec<Vector<D>>,
     v: Vec<Vector<D>>,
     forces: Vec<Vector<D>>,
     substeps: u32,
+    h: f64,
     actuator: Actuator,
+    /// Contact pairs touching after the last rapier step, and the scratch set of this one.
+    touching: HashSet<(u32, u32)>,
+    scratch: HashSet<(u32, u32)>,
+    /// rapier rests bodies a few µm apart: a contact point this close counts as touching.
+    touch_tolerance: f64,
 }
 
-impl<const D: usize> RapierBackend<D> {
+impl<const D: usize> RapierBackend<D>
+where
+    Dim<D>: Physics<D>,
+{
     /// Bodies at rest at `positions`, with the scene's robot and physics parameters.
     pub fn new(positions: &[Vector<D>], scene: &Scene, actuator: Actuator) -> Self {
-        let params = WorldParams {
-            h: scene.dt / scene.substeps as f64,
-            radius: scene.robot.radius,
-            mass: scene.robot.mass,
-            restitution: scene.physics.restitution,
-            friction: scene.physics.friction,
-            solver_iterations: scene.physics.solver_iterations,
+        let h = scene.dt() / scene.substeps() as f64;
+        let mut world = <Dim<D>>::world(h, scene.physics().solver_iterations);
+        let ball = Ball {
+            radius: scene.robot().radius,
+            mass: scene.robot().mass,
+            restitution: scene.physics().restitution,
+            friction: scene.physics().friction,
         };
-        let slices = positions.iter().map(|p| p.as_slice());
-        let world = match D {
-            2 => AnyWorld::D2(Box::new(world2::World::new(slices, &params))),
-            3 => AnyWorld::D3(Box::new(world3::World::new(slices, &params))),
-            _ => unreachable!("swarmseg works in 2 or 3 dimensions"),
-        };
+        let bodies = positions
+            .iter()
+            .enumerate()
+            .map(|(i, p)| <Dim<D>>::add_ball(&mut world, p, &ball, i as u32))
+            .collect();
         let n = positions.len();
         let mut backend = Self {
             world,
+            bodies,
             q: positions.to_vec(),
             v: vec![Vector::<D>::zeros(); n],
             forces: vec![Vector::<D>::zeros(); n],
-            substeps: scene.substeps,
+            substeps: scene.substeps(),
+            h,
             actuator,
+            touching: HashSet::new(),
+            scratch: HashSet::new(),
+            touch_tolerance: 1e-3 * ball.radius,
         };
         backend.read_back();
         backend
@@ -93,31 +270,46 @@ impl<const D: usize> RapierBackend<D> {
     /// at the next step). The benches use it to step the bare physics along another run's
     /// trajectory.
     pub fn set_state(&mut self, positions: &[Vector<D>], velocities: &[Vector<D>]) {
-        let state = positions
-            .iter()
-            .zip(velocities)
-            .map(|(q, v)| (q.as_slice(), v.as_slice()));
-        match &mut self.world {
-            AnyWorld::D2(w) => w.write(state),
-            AnyWorld::D3(w) => w.write(state),
+        for ((b, q), v) in self.bodies.iter().zip(positions).zip(velocities) {
+            <Dim<D>>::teleport(&mut self.world, *b, q, v);
         }
         self.read_back();
     }
 
     fn read_back(&mut self) {
-        let slots = self
-            .q
-            .iter_mut()
-            .zip(self.v.iter_mut())
-            .map(|(q, v)| (q.as_mut_slice(), v.as_mut_slice()));
-        match &self.world {
-            AnyWorld::D2(w) => w.read(slots),
-            AnyWorld::D3(w) => w.read(slots),
+        for ((b, q), v) in self.bodies.iter().zip(&mut self.q).zip(&mut self.v) {
+            (*q, *v) = <Dim<D>>::read(&self.world, *b);
         }
+    }
+
+    /// One rapier step of `h`, then the contact bookkeeping into `report`.
+    fn rapier_step(&mut self, report: &mut StepReport) {
+        <Dim<D>>::step(&mut self.world);
+        self.scratch.clear();
+        let (h, tol) = (self.h, self.touch_tolerance);
+        let (touching, scratch) = (&self.touching, &mut self.scratch);
+        <Dim<D>>::contact_pairs(&self.world, &mut |a, b, impulse, closest| {
+            // Touching: the solver pushed the pair apart this step, or a contact point is at
+            // (or within a hair of) zero distance.
+            report.contact_impulse += impulse;
+            report.max_contact_force = report.max_contact_force.max(impulse / h);
+            if impulse > 0.0 || closest <= tol {
+                let key = (a.min(b), a.max(b));
+                scratch.insert(key);
+                if !touching.contains(&key) {
+                    report.contacts_started += 1;
+                }
+            }
+        });
+        report.contacts_active = self.scratch.len();
+        std::mem::swap(&mut self.touching, &mut self.scratch);
     }
 }
 
-impl<const D: usize> Backend<D> for RapierBackend<D> {
+impl<const D: usize> Backend<D> for RapierBackend<D>
+where
+    Dim<D>: Physics<D>,
+{
     fn positions(&self) -> &[Vector<D>] {
         &self.q
     }
@@ -128,31 +320,19 @@ impl<const D: usize> Backend<D> for RapierBackend<D> {
 
     fn step(&mut self, u: &[Vector<D>], after_substep: &mut SubstepFn<'_, D>) -> StepReport {
         let mut report = StepReport::default();
-        for (f, u) in self.forces.iter_mut().zip(u) {
+        for ((f, u), b) in self.forces.iter_mut().zip(u).zip(&self.bodies) {
             let (force, norm) = self.actuator.force(u);
             *f = force;
             report.max_applied = report.max_applied.max(norm);
-        }
-        let forces = self.forces.iter().map(|f| f.as_slice());
-        match &mut self.world {
-            AnyWorld::D2(w) => w.set_forces(forces),
-            AnyWorld::D3(w) => w.set_forces(forces),
+            <Dim<D>>::set_force(&mut self.world, *b, f);
         }
         for k in 1..=self.substeps {
-            let c = match &mut self.world {
-                AnyWorld::D2(w) => w.step(),
-                AnyWorld::D3(w) => w.step(),
-            };
+            self.rapier_step(&mut report);
             if let Some(max) = self.actuator.max_speed {
-                match &mut self.world {
-                    AnyWorld::D2(w) => w.cap_speed(max),
-                    AnyWorld::D3(w) => w.cap_speed(max),
+                for b in &self.bodies {
+                    <Dim<D>>::cap_speed(&mut self.world, *b, max);
                 }
             }
-            report.contacts_started += c.started;
-            report.contacts_active = c.active;
-            report.max_contact_force = report.max_contact_force.max(c.max_force);
-            report.contact_impulse += c.impulse;
             self.read_back();
             after_substep(k, &self.q);
         }
@@ -183,7 +363,10 @@ mod tests {
 
     /// The body's mass is `m` (not left to density), and the user force is replaced every
     /// step, not accumulated: a constant `u` gives the same `Δv = u·dt` each step.
-    fn constant_acceleration<const D: usize>() {
+    fn constant_acceleration<const D: usize>()
+    where
+        Dim<D>: Physics<D>,
+    {
         let scene = lone_robot_scene(D, 2.5);
         let act = Actuator {
             mass: 2.5,

@@ -1,0 +1,517 @@
+//! Scene files (SPEC §5) as MuJoCo treats its models: a file is parsed into a raw layer that
+//! mirrors it ([`raw`]), and compiled once ([`Scene::compile`], rules in `validate`) into an
+//! immutable [`Scene`] with every default filled in — the model every backend runs. Errors name
+//! the key (`controller.c_in`, `groups.sizes[2]`, …) or, for malformed TOML, the line.
+//!
+//! * [`raw`] — the serde structs of the file (unknown keys and wrong types rejected there);
+//! * `validate` — the rules of SPEC §5, key by key;
+//! * `placement` — `[init]`: the uniform box (rejection sampling on a hash grid) and explicit
+//!   positions;
+//! * `[faults]` are resolved beside their spec, in [`crate::faults`].
+//!
+//! A compiled scene prints back as complete TOML with [`Scene::to_toml`] (what `swarmseg
+//! check` shows) and as its raw form with [`Scene::to_raw`]; both compile to the same scene.
+
+mod placement;
+pub mod raw;
+mod validate;
+
+/// The value checks of `validate`, for the tables resolved beside their specs ([`crate::faults`]).
+pub(crate) mod validate_helpers {
+    pub(crate) use super::validate::non_negative;
+}
+
+use crate::expr_curve::ExprCurve;
+use crate::faults::FaultSpec;
+use rand::rngs::SmallRng;
+use rand::SeedableRng;
+pub use raw::{
+    RawController, RawCurve, RawFailure, RawFaults, RawGroups, RawInit, RawPhysics, RawRobot,
+    RawScene, RawTopology,
+};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::Path;
+use swarmseg_core::{
+    ControllerParams, Dimension, NamedCurve, Topology, TopologyError, TopologyKind,
+};
+pub use validate::MAX_ROBOTS;
+
+/// A scene that could not be used, with the key (`controller.c_in`, `groups.sizes[2]`, …) or
+/// line it is about.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneError {
+    /// Dotted key path, or `None` when the TOML itself is malformed (the message has the line).
+    pub key: Option<String>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl SceneError {
+    /// An error about `key`.
+    pub fn at(key: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            key: Some(key.into()),
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.key {
+            Some(key) => write!(f, "`{key}`: {}", self.message),
+            None => write!(f, "{}", self.message.trim_end()),
+        }
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+/// Which dynamics run the robots (SPEC §2 step 6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BackendKind {
+    /// Exact double integrator, semi-implicit Euler.
+    Ideal,
+    /// rapier rigid bodies with real contacts.
+    Rapier,
+}
+
+impl BackendKind {
+    /// The name used in scene files and summaries.
+    pub fn name(self) -> &'static str {
+        match self {
+            BackendKind::Ideal => "ideal",
+            BackendKind::Rapier => "rapier",
+        }
+    }
+
+    /// Parses `ideal` or `rapier`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "ideal" => Some(BackendKind::Ideal),
+            "rapier" => Some(BackendKind::Rapier),
+            _ => None,
+        }
+    }
+}
+
+/// The curve of a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CurveSpec {
+    /// One of SPEC §4's named curves.
+    Named(NamedCurve),
+    /// Expressions in `d`, one per coordinate.
+    Expr(Vec<String>),
+}
+
+impl CurveSpec {
+    /// Builds the curve for `D` dimensions (the scene was validated, so this cannot fail).
+    pub fn build<const D: usize>(&self) -> Box<dyn swarmseg_core::Curve<D>> {
+        match self {
+            CurveSpec::Named(c) => Box::new(*c),
+            CurveSpec::Expr(parts) => {
+                let named: Vec<(&'static str, &str)> = ["x", "y", "z"]
+                    .into_iter()
+                    .zip(parts.iter().map(String::as_str))
+                    .collect();
+                Box::new(ExprCurve::compile(&named).expect("validated expression"))
+            }
+        }
+    }
+
+    /// A short label: the curve's name, or `expr`.
+    pub fn label(&self) -> String {
+        match self {
+            CurveSpec::Named(c) => c.name().to_string(),
+            CurveSpec::Expr(parts) => format!("expr({})", parts.join(", ")),
+        }
+    }
+}
+
+/// One group, in hierarchy order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Group {
+    /// Display name.
+    pub name: String,
+    /// Number of robots.
+    pub size: usize,
+    /// Hierarchy key `h` (only compared; lower is nearer the curve's origin).
+    pub key: i64,
+}
+
+/// How the robots are placed at step 0.
+#[derive(Clone, Debug, PartialEq)]
+pub enum InitSpec {
+    /// Uniform in the box `center ± half_extent`, rejection-sampled to `min_separation`.
+    Uniform {
+        /// Box centre.
+        center: Vec<f64>,
+        /// Box half-size per axis.
+        half_extent: Vec<f64>,
+        /// Smallest allowed distance between two robots.
+        min_separation: f64,
+    },
+    /// Given positions, one per robot, in hierarchy order.
+    Explicit {
+        /// The positions.
+        positions: Vec<Vec<f64>>,
+    },
+}
+
+/// The robots' bodies and actuators.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotSpec {
+    /// Body radius `R_b`.
+    pub radius: f64,
+    /// Mass `m`.
+    pub mass: f64,
+    /// Force saturation `‖m·u‖ ≤ max_force` (newtons), both backends.
+    pub max_force: Option<f64>,
+    /// Speed cap (m/s), both backends.
+    pub max_speed: Option<f64>,
+}
+
+/// Contact material of the rapier backend.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PhysicsSpec {
+    /// Coefficient of restitution.
+    pub restitution: f64,
+    /// Coefficient of friction.
+    pub friction: f64,
+    /// rapier's solver iterations per rapier step (rapier's default 4). rapier integrates each
+    /// step in this many sub-steps; 1 makes its integration plain semi-implicit Euler, the same
+    /// as the ideal backend's.
+    pub solver_iterations: u32,
+}
+
+/// A validated scene with every default filled in: the immutable model of a run (MuJoCo's
+/// compiled `mjModel`). Only [`Scene::compile`] makes one, so every `Scene` is valid: its fields
+/// are private, read through accessors, and every change ([`Scene::with_steps`],
+/// [`Scene::with_seed`], [`Scene::with_backend`], [`Scene::edit`]) is a new compile.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    name: String,
+    dim: Dimension,
+    seed: u64,
+    steps: u64,
+    dt: f64,
+    substeps: u32,
+    backend: BackendKind,
+    curve: CurveSpec,
+    groups: Vec<Group>,
+    controller: ControllerParams,
+    topology: TopologyKind,
+    init: InitSpec,
+    robot: RobotSpec,
+    physics: PhysicsSpec,
+    faults: FaultSpec,
+    warnings: Vec<String>,
+}
+
+/// Seeds of the independent random choices of a scene, derived from its `seed`.
+#[derive(Clone, Copy, Debug)]
+pub enum SeedPurpose {
+    /// The random topology.
+    Topology,
+    /// Initial placement.
+    Init,
+    /// The controller's per-robot streams.
+    Controller,
+    /// The faults' draws (noise, loss, which robots fail).
+    Faults,
+}
+impl Scene {
+    /// Reads and validates a scene file.
+    pub fn load(path: &Path) -> Result<Self, SceneError> {
+        let text = read_text(path)?;
+        Self::from_toml_str(&text).map_err(|mut e| {
+            if e.key.is_none() {
+                e.message = format!("{}: {}", path.display(), e.message);
+            }
+            e
+        })
+    }
+
+    /// Parses and validates a scene from TOML text.
+    pub fn from_toml_str(text: &str) -> Result<Self, SceneError> {
+        let raw: RawScene = toml::from_str(text).map_err(|e| SceneError {
+            key: None,
+            message: format!("invalid scene TOML: {e}"),
+        })?;
+        Self::compile(raw)
+    }
+
+    /// Validates a raw scene into a compiled one, every default filled in (SPEC §5): the one
+    /// place a `Scene` is made.
+    pub fn compile(raw: RawScene) -> Result<Self, SceneError> {
+        validate::compile(raw)
+    }
+
+    /// This scene with its raw form edited by `edit`, compiled again (every rule checked).
+    pub fn edit(&self, edit: impl FnOnce(&mut RawScene)) -> Result<Self, SceneError> {
+        let mut raw = self.to_raw();
+        edit(&mut raw);
+        Self::compile(raw)
+    }
+
+    /// This scene running `steps` control steps.
+    pub fn with_steps(&self, steps: u64) -> Result<Self, SceneError> {
+        self.edit(|r| r.steps = Some(steps))
+    }
+
+    /// This scene with another seed (topology, placement, offsets and faults drawn anew).
+    pub fn with_seed(&self, seed: u64) -> Result<Self, SceneError> {
+        self.edit(|r| r.seed = Some(seed))
+    }
+
+    /// This scene on another backend.
+    pub fn with_backend(&self, backend: BackendKind) -> Result<Self, SceneError> {
+        self.edit(|r| r.backend = Some(backend.name().into()))
+    }
+
+    /// Total number of robots.
+    pub fn robot_count(&self) -> usize {
+        self.groups.iter().map(|g| g.size).sum()
+    }
+
+    /// Each robot's group index (hierarchy position), robots laid out group by group.
+    pub fn robot_groups(&self) -> Vec<u32> {
+        self.groups
+            .iter()
+            .enumerate()
+            .flat_map(|(k, g)| std::iter::repeat_n(k as u32, g.size))
+            .collect()
+    }
+
+    /// Each robot's hierarchy key `h_i`.
+    pub fn hierarchy_keys(&self) -> Vec<i64> {
+        self.groups
+            .iter()
+            .flat_map(|g| std::iter::repeat_n(g.key, g.size))
+            .collect()
+    }
+
+    /// Scene name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// 2 or 3.
+    pub fn dim(&self) -> usize {
+        self.dim.get()
+    }
+
+    /// The dimension, as a value to dispatch on ([`crate::dim::dispatch`]).
+    pub fn dimension(&self) -> Dimension {
+        self.dim
+    }
+
+    /// Seed of every random choice (topology, placement, offsets, faults). At most
+    /// `i64::MAX`, the range of a TOML integer (so that [`Scene::to_toml`] can write it).
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// Control steps to run.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The control period (s): the controller runs once per `dt` and its command is held.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Integration sub-steps per control step.
+    pub fn substeps(&self) -> u32 {
+        self.substeps
+    }
+
+    /// The dynamics.
+    pub fn backend(&self) -> BackendKind {
+        self.backend
+    }
+
+    /// The curve.
+    pub fn curve(&self) -> &CurveSpec {
+        &self.curve
+    }
+
+    /// Groups in hierarchy order (lowest first).
+    pub fn groups(&self) -> &[Group] {
+        &self.groups
+    }
+
+    /// Controller parameters.
+    pub fn controller(&self) -> &ControllerParams {
+        &self.controller
+    }
+
+    /// How the underlying topology is built.
+    pub fn topology(&self) -> TopologyKind {
+        self.topology
+    }
+
+    /// Placement at step 0.
+    pub fn init(&self) -> &InitSpec {
+        &self.init
+    }
+
+    /// Bodies and actuators.
+    pub fn robot(&self) -> &RobotSpec {
+        &self.robot
+    }
+
+    /// Contact material (rapier).
+    pub fn physics(&self) -> &PhysicsSpec {
+        &self.physics
+    }
+
+    /// Noise, message loss and robot failures (all off by default; [`crate::faults`]).
+    pub fn faults(&self) -> &FaultSpec {
+        &self.faults
+    }
+
+    /// Things that do not stop the run but void an assumption (printed by the CLI).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// The seed of one purpose, derived from [`Scene::seed`].
+    pub fn seed_for(&self, purpose: SeedPurpose) -> u64 {
+        derive_seed(self.seed, purpose as u64)
+    }
+
+    /// The topology (built from the scene's seed; the same every time).
+    pub fn build_topology(&self) -> Result<Topology, TopologyError> {
+        let mut rng = SmallRng::seed_from_u64(self.seed_for(SeedPurpose::Topology));
+        Topology::build(self.topology, self.robot_count(), &mut rng)
+    }
+
+    /// The positions at step 0, in hierarchy order, each of length `dim`.
+    pub fn initial_positions(&self) -> Result<Vec<Vec<f64>>, SceneError> {
+        match &self.init {
+            InitSpec::Explicit { positions } => Ok(positions.clone()),
+            InitSpec::Uniform {
+                center,
+                half_extent,
+                min_separation,
+            } => {
+                let mut rng = SmallRng::seed_from_u64(self.seed_for(SeedPurpose::Init));
+                placement::place_uniform(
+                    self.robot_count(),
+                    center,
+                    half_extent,
+                    *min_separation,
+                    &mut rng,
+                )
+            }
+        }
+    }
+
+    /// The complete scene as TOML, every default written out; parses back to the same scene.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(&self.to_raw()).expect("a compiled scene serialises")
+    }
+
+    /// The scene's raw form with every default written out: compiles back to the same scene.
+    pub fn to_raw(&self) -> RawScene {
+        let curve = match &self.curve {
+            CurveSpec::Named(c) => RawCurve {
+                kind: Some(c.name().into()),
+                ..Default::default()
+            },
+            CurveSpec::Expr(p) => RawCurve {
+                kind: Some("expr".into()),
+                x: p.first().cloned(),
+                y: p.get(1).cloned(),
+                z: p.get(2).cloned(),
+            },
+        };
+        let (kind, extra) = match self.topology {
+            TopologyKind::RandomTree { extra_edges } => ("random-tree", Some(extra_edges as i64)),
+            TopologyKind::Ring => ("ring", None),
+            TopologyKind::Path => ("path", None),
+            TopologyKind::Complete => ("complete", None),
+        };
+        let init = match &self.init {
+            InitSpec::Uniform {
+                center,
+                half_extent,
+                min_separation,
+            } => RawInit {
+                kind: Some("uniform".into()),
+                center: Some(center.clone()),
+                half_extent: Some(half_extent.clone()),
+                min_separation: Some(*min_separation),
+                positions: None,
+            },
+            InitSpec::Explicit { positions } => RawInit {
+                kind: Some("explicit".into()),
+                positions: Some(positions.clone()),
+                ..Default::default()
+            },
+        };
+        let c = &self.controller;
+        RawScene {
+            name: Some(self.name.clone()),
+            dim: Some(self.dim.get() as i64),
+            seed: Some(self.seed),
+            steps: Some(self.steps),
+            dt: Some(self.dt),
+            substeps: Some(self.substeps),
+            backend: Some(self.backend.name().into()),
+            curve: Some(curve),
+            groups: Some(RawGroups {
+                sizes: Some(self.groups.iter().map(|g| g.size as i64).collect()),
+                names: Some(self.groups.iter().map(|g| g.name.clone()).collect()),
+                order: Some(self.groups.iter().map(|g| g.key).collect()),
+            }),
+            controller: RawController {
+                c: Some(c.c),
+                c_out: Some(c.c_out),
+                c_in: Some(c.c_in),
+                gamma: Some(c.gamma),
+                delta_b: Some(c.delta_b),
+                delta_w: Some(c.delta_w),
+                q_col: Some(c.q_col),
+                k_b: Some(c.k_b),
+                u_max: c.u_max,
+            },
+            topology: RawTopology {
+                kind: Some(kind.into()),
+                extra_edges: extra,
+            },
+            init,
+            robot: RawRobot {
+                radius: Some(self.robot.radius),
+                mass: Some(self.robot.mass),
+                max_force: self.robot.max_force,
+                max_speed: self.robot.max_speed,
+            },
+            physics: RawPhysics {
+                restitution: Some(self.physics.restitution),
+                friction: Some(self.physics.friction),
+                solver_iterations: Some(self.physics.solver_iterations),
+            },
+            faults: self.faults.to_raw(),
+        }
+    }
+}
+
+/// A file's text, or an error naming the file.
+pub fn read_text(path: &Path) -> Result<String, SceneError> {
+    std::fs::read_to_string(path).map_err(|e| SceneError {
+        key: None,
+        message: format!("cannot read {}: {e}", path.display()),
+    })
+}
+
+/// SplitMix64 of a seed and a purpose (the `purpose + 1`-th output of SplitMix64 from
+/// `seed`): the seeds of a scene's independent streams, and of a sweep's runs.
+pub fn derive_seed(seed: u64, purpose: u64) -> u64 {
+    use swarmseg_core::seed::{mix64, GOLDEN};
+    mix64(seed.wrapping_add(GOLDEN.wrapping_mul(purpose + 1)))
+}

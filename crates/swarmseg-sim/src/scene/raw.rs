@@ -1,0 +1,143 @@
+//! The raw layer of a scene file: exactly the file's shape, every key optional, nothing
+//! checked but the TOML types and unknown keys (serde, `deny_unknown_fields`). A [`RawScene`] is
+//! data, not a scene: [`Scene::compile`](super::Scene::compile) validates it into one.
+//!
+//! The field docs are in the README's "Scene format" and SPEC §5; a missing table is the same
+//! as an empty one (every key at its default), except `[curve]` and `[groups]`, which a scene
+//! must have.
+
+use serde::{Deserialize, Serialize};
+
+/// A scene file: top-level keys, then one table each.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawScene {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    pub dim: Option<i64>,
+    pub seed: Option<u64>,
+    pub steps: Option<u64>,
+    pub dt: Option<f64>,
+    pub substeps: Option<u32>,
+    pub backend: Option<String>,
+    pub curve: Option<RawCurve>,
+    pub groups: Option<RawGroups>,
+    #[serde(default)]
+    pub controller: RawController,
+    #[serde(default)]
+    pub topology: RawTopology,
+    #[serde(default)]
+    pub init: RawInit,
+    #[serde(default)]
+    pub robot: RawRobot,
+    #[serde(default)]
+    pub physics: RawPhysics,
+    #[serde(default)]
+    pub faults: RawFaults,
+}
+
+/// `[curve]`.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawCurve {
+    pub kind: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub x: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub y: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub z: Option<String>,
+}
+
+/// `[groups]`.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawGroups {
+    pub sizes: Option<Vec<i64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub names: Option<Vec<String>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub order: Option<Vec<i64>>,
+}
+
+/// `[controller]`.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawController {
+    pub c: Option<f64>,
+    pub c_out: Option<f64>,
+    pub c_in: Option<f64>,
+    pub gamma: Option<f64>,
+    pub delta_b: Option<f64>,
+    pub delta_w: Option<f64>,
+    pub q_col: Option<f64>,
+    pub k_b: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub u_max: Option<f64>,
+}
+
+/// `[topology]`.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTopology {
+    pub kind: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extra_edges: Option<i64>,
+}
+
+/// `[init]`.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawInit {
+    pub kind: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub center: Option<Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub half_extent: Option<Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_separation: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub positions: Option<Vec<Vec<f64>>>,
+}
+
+/// `[robot]`.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRobot {
+    pub radius: Option<f64>,
+    pub mass: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_force: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_speed: Option<f64>,
+}
+
+/// `[physics]` (rapier only).
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPhysics {
+    pub restitution: Option<f64>,
+    pub friction: Option<f64>,
+    pub solver_iterations: Option<u32>,
+}
+
+/// `[faults]`.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawFaults {
+    pub position_noise: Option<f64>,
+    pub message_loss: Option<f64>,
+    pub actuator_noise: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failures: Option<Vec<RawFailure>>,
+    pub random_failures: Option<i64>,
+    pub failure_step: Option<i64>,
+}
+
+/// One entry of `faults.failures`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawFailure {
+    pub robot: i64,
+    pub step: i64,
+}

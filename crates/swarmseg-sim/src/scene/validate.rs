@@ -1,0 +1,422 @@
+//! SPEC §5's rules: every value checked, every default resolved, errors naming the key.
+
+use super::{
+    derive_seed, placement, BackendKind, CurveSpec, Group, InitSpec, PhysicsSpec, RawController,
+    RawCurve, RawGroups, RawPhysics, RawRobot, RawScene, RawTopology, RobotSpec, Scene, SceneError,
+    SeedPurpose,
+};
+use crate::expr_curve::ExprCurve;
+use crate::faults::FaultSpec;
+use std::collections::HashMap;
+use swarmseg_core::{ControllerParams, Dimension, NamedCurve, TopologyKind};
+
+pub(crate) fn finite(key: &str, v: f64) -> Result<f64, SceneError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(SceneError::at(
+            key,
+            format!("must be a finite number, got {v}"),
+        ))
+    }
+}
+
+pub(crate) fn positive(key: &str, v: f64) -> Result<f64, SceneError> {
+    finite(key, v)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(SceneError::at(
+            key,
+            format!("must be greater than 0, got {v}"),
+        ))
+    }
+}
+
+pub(crate) fn non_negative(key: &str, v: f64) -> Result<f64, SceneError> {
+    finite(key, v)?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(SceneError::at(key, format!("must be 0 or more, got {v}")))
+    }
+}
+
+pub(crate) fn vector(key: &str, v: &[f64], dim: usize) -> Result<Vec<f64>, SceneError> {
+    if v.len() != dim {
+        return Err(SceneError::at(
+            key,
+            format!("must have {dim} components (dim = {dim}), got {}", v.len()),
+        ));
+    }
+    for (k, x) in v.iter().enumerate() {
+        finite(&format!("{key}[{k}]"), *x)?;
+    }
+    Ok(v.to_vec())
+}
+
+pub(crate) fn missing(key: &str) -> SceneError {
+    SceneError::at(key, "is required")
+}
+
+/// SPEC §5's rules, in file order, into a [`Scene`]: [`Scene::compile`].
+pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
+    let dimension = match raw.dim {
+        Some(d) => usize::try_from(d)
+            .ok()
+            .and_then(Dimension::new)
+            .ok_or_else(|| SceneError::at("dim", format!("must be 2 or 3, got {d}")))?,
+        None => return Err(missing("dim")),
+    };
+    let dim = dimension.get();
+    let name = raw.name.unwrap_or_else(|| "scene".into());
+    let seed = raw.seed.unwrap_or(0);
+    let steps = raw.steps.unwrap_or(20_000);
+    if steps == 0 {
+        return Err(SceneError::at("steps", "must be at least 1"));
+    }
+    let dt = positive("dt", raw.dt.unwrap_or(0.01))?;
+    let substeps = raw.substeps.unwrap_or(1);
+    if substeps == 0 {
+        return Err(SceneError::at("substeps", "must be at least 1"));
+    }
+    let backend = match raw.backend.as_deref() {
+        None => BackendKind::Ideal,
+        Some(b) => BackendKind::from_name(b).ok_or_else(|| {
+            SceneError::at(
+                "backend",
+                format!("unknown backend {b:?} (expected \"ideal\" or \"rapier\")"),
+            )
+        })?,
+    };
+
+    let curve = resolve_curve(raw.curve.ok_or_else(|| missing("curve"))?, dim)?;
+    let groups = resolve_groups(raw.groups.ok_or_else(|| missing("groups"))?)?;
+    let controller = resolve_controller(raw.controller)?;
+    let robot = resolve_robot(raw.robot, &controller)?;
+    let physics = resolve_physics(raw.physics)?;
+    let n: usize = groups.iter().map(|g| g.size).sum();
+    let faults = FaultSpec::resolve(raw.faults, n, derive_seed(seed, SeedPurpose::Faults as u64))?;
+    let topology = resolve_topology(raw.topology, n)?;
+    let init = placement::resolve_init(raw.init, dim, n, &controller)?;
+
+    // Lay the groups out in hierarchy order (a stable sort by key), permuting explicit
+    // positions with them, so a scene listed out of order is the same scene as the sorted one.
+    let mut order: Vec<usize> = (0..groups.len()).collect();
+    order.sort_by_key(|&k| groups[k].key);
+    let init = match init {
+        InitSpec::Explicit { positions } => {
+            let mut starts = Vec::with_capacity(groups.len());
+            let mut acc = 0;
+            for g in &groups {
+                starts.push(acc);
+                acc += g.size;
+            }
+            let sorted = order
+                .iter()
+                .flat_map(|&k| {
+                    positions[starts[k]..starts[k] + groups[k].size]
+                        .iter()
+                        .cloned()
+                })
+                .collect();
+            InitSpec::Explicit { positions: sorted }
+        }
+        other => other,
+    };
+    let groups: Vec<Group> = order.iter().map(|&k| groups[k].clone()).collect();
+
+    let mut scene = Scene {
+        name,
+        dim: dimension,
+        seed,
+        steps,
+        dt,
+        substeps,
+        backend,
+        curve,
+        groups,
+        controller,
+        topology,
+        init,
+        robot,
+        physics,
+        faults,
+        warnings: Vec::new(),
+    };
+
+    let topo = scene
+        .build_topology()
+        .map_err(|e| SceneError::at("topology.extra_edges", e.to_string()))?;
+    let degree = topo.max_degree();
+    let stiffness = scene.dt * scene.controller.k_b * degree as f64;
+    if stiffness >= 1.0 {
+        return Err(SceneError::at(
+            "controller.k_b",
+            format!(
+                "unstable consensus step: dt · k_b · max_degree = {} · {} · {degree} = {stiffness:.3} must be below 1 \
+                 (lower k_b or dt, or use a sparser topology)",
+                scene.dt, scene.controller.k_b
+            ),
+        ));
+    }
+    scene.initial_positions()?;
+    scene.warnings = assumption_v_warnings(&scene);
+    Ok(scene)
+}
+
+fn resolve_curve(raw: RawCurve, dim: usize) -> Result<CurveSpec, SceneError> {
+    let kind = raw.kind.ok_or_else(|| missing("curve.kind"))?;
+    let comps = [("x", &raw.x), ("y", &raw.y), ("z", &raw.z)];
+    if kind != "expr" {
+        let named = NamedCurve::from_name(&kind).ok_or_else(|| {
+            let names: Vec<_> = NamedCurve::ALL.iter().map(|c| c.name()).collect();
+            SceneError::at(
+                "curve.kind",
+                format!(
+                    "unknown curve {kind:?} (expected one of {}, or \"expr\")",
+                    names.join(", ")
+                ),
+            )
+        })?;
+        if named.dim() != dim {
+            return Err(SceneError::at(
+                "curve.kind",
+                format!(
+                    "curve {kind:?} is {}D but the scene has dim = {dim}",
+                    named.dim()
+                ),
+            ));
+        }
+        if let Some((c, _)) = comps.iter().find(|(_, v)| v.is_some()) {
+            return Err(SceneError::at(
+                format!("curve.{c}"),
+                format!("only for kind = \"expr\" (kind is {kind:?})"),
+            ));
+        }
+        return Ok(CurveSpec::Named(named));
+    }
+    let mut parts = Vec::new();
+    for (k, (c, v)) in comps.iter().enumerate() {
+        match (k < dim, v) {
+            (true, Some(text)) => parts.push((*c, text.as_str())),
+            (true, None) => return Err(missing(&format!("curve.{c}"))),
+            (false, Some(_)) => {
+                return Err(SceneError::at(
+                    format!("curve.{c}"),
+                    format!("not allowed when dim = {dim}"),
+                ))
+            }
+            (false, None) => {}
+        }
+    }
+    ExprCurve::compile(&parts)
+        .map_err(|e| SceneError::at(format!("curve.{}", e.component), e.message))?;
+    Ok(CurveSpec::Expr(
+        parts.iter().map(|(_, t)| t.to_string()).collect(),
+    ))
+}
+
+/// The largest swarm a scene may hold (ten times the largest the benchmarks time; beyond it the
+/// per-robot state alone outgrows a workstation's memory, found by the fuzzer with 10¹² robots).
+pub const MAX_ROBOTS: usize = 10_000_000;
+
+fn resolve_groups(raw: RawGroups) -> Result<Vec<Group>, SceneError> {
+    let sizes = raw.sizes.ok_or_else(|| missing("groups.sizes"))?;
+    if sizes.is_empty() {
+        return Err(SceneError::at(
+            "groups.sizes",
+            "must list at least one group",
+        ));
+    }
+    for (k, &s) in sizes.iter().enumerate() {
+        if s <= 0 {
+            return Err(SceneError::at(
+                format!("groups.sizes[{k}]"),
+                format!("a group needs at least one robot, got {s}"),
+            ));
+        }
+    }
+    let total = sizes.iter().fold(0i64, |acc, &s| acc.saturating_add(s));
+    if total > MAX_ROBOTS as i64 {
+        return Err(SceneError::at(
+            "groups.sizes",
+            format!("the swarm has {total} robots; at most {MAX_ROBOTS} are supported"),
+        ));
+    }
+    let names = match raw.names {
+        Some(names) if names.len() != sizes.len() => {
+            return Err(SceneError::at(
+                "groups.names",
+                format!("has {} names for {} groups", names.len(), sizes.len()),
+            ))
+        }
+        Some(names) => names,
+        None => (0..sizes.len()).map(|k| format!("group-{k}")).collect(),
+    };
+    let order = match raw.order {
+        Some(order) if order.len() != sizes.len() => {
+            return Err(SceneError::at(
+                "groups.order",
+                format!("has {} entries for {} groups", order.len(), sizes.len()),
+            ))
+        }
+        Some(order) => {
+            let mut seen = HashMap::new();
+            for (k, &o) in order.iter().enumerate() {
+                if let Some(first) = seen.insert(o, k) {
+                    return Err(SceneError::at(
+                        "groups.order",
+                        format!("value {o} is repeated (groups {first} and {k}); hierarchy keys must be distinct"),
+                    ));
+                }
+            }
+            order
+        }
+        None => (0..sizes.len() as i64).collect(),
+    };
+    Ok(sizes
+        .iter()
+        .zip(names)
+        .zip(order)
+        .map(|((&size, name), key)| Group {
+            name,
+            size: size as usize,
+            key,
+        })
+        .collect())
+}
+
+fn resolve_controller(raw: RawController) -> Result<ControllerParams, SceneError> {
+    let d = ControllerParams::default();
+    let p = ControllerParams {
+        c: positive("controller.c", raw.c.unwrap_or(d.c))?,
+        c_out: positive("controller.c_out", raw.c_out.unwrap_or(d.c_out))?,
+        c_in: positive("controller.c_in", raw.c_in.unwrap_or(d.c_in))?,
+        gamma: positive("controller.gamma", raw.gamma.unwrap_or(d.gamma))?,
+        delta_b: non_negative("controller.delta_b", raw.delta_b.unwrap_or(d.delta_b))?,
+        delta_w: non_negative("controller.delta_w", raw.delta_w.unwrap_or(d.delta_w))?,
+        q_col: positive("controller.q_col", raw.q_col.unwrap_or(d.q_col))?,
+        k_b: non_negative("controller.k_b", raw.k_b.unwrap_or(d.k_b))?,
+        u_max: raw
+            .u_max
+            .map(|u| positive("controller.u_max", u))
+            .transpose()?,
+    };
+    if p.c_in >= p.c_out {
+        return Err(SceneError::at(
+            "controller.c_in",
+            format!("must be smaller than c_out ({}), got {}", p.c_out, p.c_in),
+        ));
+    }
+    if p.c_out >= p.c {
+        return Err(SceneError::at(
+            "controller.c_out",
+            format!("must be smaller than c ({}), got {}", p.c, p.c_out),
+        ));
+    }
+    Ok(p)
+}
+
+fn resolve_topology(raw: RawTopology, n: usize) -> Result<TopologyKind, SceneError> {
+    let kind = raw.kind.as_deref().unwrap_or("random-tree");
+    let extra = match raw.extra_edges {
+        Some(e) if e < 0 => {
+            return Err(SceneError::at(
+                "topology.extra_edges",
+                format!("must be 0 or more, got {e}"),
+            ))
+        }
+        e => e,
+    };
+    let only_tree = || {
+        SceneError::at(
+            "topology.extra_edges",
+            format!("only for kind = \"random-tree\" (kind is {kind:?})"),
+        )
+    };
+    match kind {
+        "random-tree" => {
+            // The default is the authors' one extra edge, when the swarm has a non-edge left.
+            let non_edges =
+                (n.saturating_mul(n.saturating_sub(1)) / 2).saturating_sub(n.saturating_sub(1));
+            let extra_edges = extra.map_or(1.min(non_edges), |e| e as usize);
+            Ok(TopologyKind::RandomTree { extra_edges })
+        }
+        "ring" | "path" | "complete" if extra.is_some() => Err(only_tree()),
+        "ring" => Ok(TopologyKind::Ring),
+        "path" => Ok(TopologyKind::Path),
+        "complete" => Ok(TopologyKind::Complete),
+        other => Err(SceneError::at(
+            "topology.kind",
+            format!("unknown topology {other:?} (expected \"random-tree\", \"ring\", \"path\" or \"complete\")"),
+        )),
+    }
+}
+
+fn resolve_robot(raw: RawRobot, c: &ControllerParams) -> Result<RobotSpec, SceneError> {
+    let radius = positive("robot.radius", raw.radius.unwrap_or(0.05))?;
+    if 2.0 * radius > c.c_in {
+        return Err(SceneError::at(
+            "robot.radius",
+            format!("2·R_b = {} must not exceed c_in = {} (bodies would touch before avoidance saturates)", 2.0 * radius, c.c_in),
+        ));
+    }
+    Ok(RobotSpec {
+        radius,
+        mass: positive("robot.mass", raw.mass.unwrap_or(1.0))?,
+        max_force: raw
+            .max_force
+            .map(|f| positive("robot.max_force", f))
+            .transpose()?,
+        max_speed: raw
+            .max_speed
+            .map(|s| positive("robot.max_speed", s))
+            .transpose()?,
+    })
+}
+
+fn resolve_physics(raw: RawPhysics) -> Result<PhysicsSpec, SceneError> {
+    let restitution = non_negative("physics.restitution", raw.restitution.unwrap_or(0.0))?;
+    if restitution > 1.0 {
+        return Err(SceneError::at(
+            "physics.restitution",
+            format!("must be at most 1, got {restitution}"),
+        ));
+    }
+    let solver_iterations = raw.solver_iterations.unwrap_or(4);
+    if solver_iterations == 0 {
+        return Err(SceneError::at(
+            "physics.solver_iterations",
+            "must be at least 1",
+        ));
+    }
+    Ok(PhysicsSpec {
+        restitution,
+        friction: non_negative("physics.friction", raw.friction.unwrap_or(0.5))?,
+        solver_iterations,
+    })
+}
+
+/// Assumption (v) of Theorem 1: every group must fit in the offset box (side `2·W_max`) with
+/// spacing `c_out`. Counted on a square/cubic lattice, a safe lower bound of the capacity.
+fn assumption_v_warnings(scene: &Scene) -> Vec<String> {
+    let p = &scene.controller;
+    let side = 2.0 * p.w_max();
+    // In f64: with a huge `c` the count overflows any integer (found by the fuzzer).
+    let per_axis = (side / p.c_out).floor() + 1.0;
+    let capacity = per_axis.powi(scene.dim.get() as i32);
+    scene
+        .groups
+        .iter()
+        .enumerate()
+        .filter(|(_, g)| g.size as f64 > capacity)
+        .map(|(k, g)| {
+            format!(
+                "group {k} ({:?}) has {} robots but the offset box (side 2·W_max = {side:.3}) holds {capacity} at \
+                 spacing c_out = {}: assumption (v) of Theorem 1 fails, segregation is no longer guaranteed",
+                g.name, g.size, p.c_out
+            )
+        })
+        .collect()
+}

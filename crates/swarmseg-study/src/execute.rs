@@ -1,0 +1,152 @@
+//! Running a planned sweep (or one shard of it) on all cores, and writing `runs.csv`,
+//! `series.csv` and `manifest.json` — only once every run has finished, so a failed sweep
+//! leaves nothing half-written.
+
+use crate::plan::{PlannedRun, Shard, Sweep};
+use crate::table::{csv_text, rows_text, run_record, runs_header, RunKey, SeriesRow};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use swarmseg_core::Dim;
+use swarmseg_sim::{dispatch, Frame, InDimension, Observer, ObserverError, SimDim, Simulation};
+
+/// Which runs a sweep folder holds.
+#[derive(Debug, Serialize, Deserialize, PartialEq)]
+pub struct Manifest {
+    /// Fingerprint of the sweep's plan.
+    pub fingerprint: String,
+    /// Runs in the whole sweep.
+    pub total_runs: usize,
+    /// Runs in this folder.
+    pub runs: Vec<usize>,
+}
+
+/// Records the series of one run.
+struct SeriesRecorder {
+    run: usize,
+    every: u64,
+    last: u64,
+    rows: Vec<SeriesRow>,
+}
+
+impl SeriesRecorder {
+    fn record<const D: usize>(&mut self, f: &Frame<'_, D>) {
+        let m = &f.measures;
+        self.rows.push(SeriesRow {
+            run: self.run,
+            step: f.step,
+            segregation_error: m.segregation_error,
+            mixed_pairs: m.mixed_pairs,
+            cohesive_groups: m.cohesive_groups,
+        });
+    }
+}
+
+impl<const D: usize> Observer<D> for SeriesRecorder {
+    fn start(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
+        self.record(f);
+        Ok(())
+    }
+    fn step(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
+        if f.step % self.every == 0 || f.step == self.last {
+            self.record(f);
+        }
+        Ok(())
+    }
+}
+
+/// One run, in its scene's dimension: its `runs.csv` record and its series.
+struct Run<'a> {
+    sweep: &'a Sweep,
+    run: &'a PlannedRun,
+}
+
+impl InDimension for Run<'_> {
+    type Output = Result<(csv::StringRecord, Vec<SeriesRow>), String>;
+
+    fn run<const D: usize>(self) -> Self::Output
+    where
+        Dim<D>: SimDim<D>,
+    {
+        let (sweep, run) = (self.sweep, self.run);
+        let mut rec = SeriesRecorder {
+            run: run.index,
+            every: sweep.record_every,
+            last: run.scene.steps(),
+            rows: Vec::new(),
+        };
+        let summary = Simulation::<D>::new(&run.scene)
+            .and_then(|mut s| s.run(&mut rec))
+            .map_err(|e| format!("run {} ({}): {e}", run.index, run.cell))?;
+        let key = RunKey {
+            run: run.index,
+            cell: &run.cell,
+            seed: run.seed,
+            axis: sweep
+                .has_axes
+                .then(|| run.axis.as_ref().map_or("", |a| a.0.as_str())),
+            values: &run.values,
+            sizes: run.scene.groups().iter().map(|g| g.size).collect(),
+        };
+        Ok((run_record(&key, &summary), rec.rows))
+    }
+}
+
+/// Runs the shard's part of the sweep in parallel and writes `runs.csv`, `series.csv` and
+/// `manifest.json` into `out`; `progress` is called after each finished run.
+pub fn execute(
+    sweep: &Sweep,
+    shard: Shard,
+    out: &Path,
+    progress: &(dyn Fn() + Sync),
+) -> Result<(), String> {
+    let mine: Vec<&PlannedRun> = sweep.runs.iter().filter(|r| shard.owns(r.index)).collect();
+    let results: Vec<Result<_, String>> = mine
+        .par_iter()
+        .map(|run| {
+            let result = dispatch(run.scene.dimension(), Run { sweep, run });
+            progress();
+            result
+        })
+        .collect();
+    let mut records = Vec::with_capacity(results.len());
+    let mut series = Vec::new();
+    for r in results {
+        let (record, rows) = r?;
+        records.push(record);
+        series.extend(rows);
+    }
+    let manifest = Manifest {
+        fingerprint: sweep.fingerprint.clone(),
+        total_runs: sweep.runs.len(),
+        runs: mine.iter().map(|r| r.index).collect(),
+    };
+    write_folder(
+        out,
+        &csv_text(&runs_header(&sweep.params, sweep.has_axes), &records),
+        &rows_text(&series),
+        &manifest,
+    )
+}
+
+/// Writes a sweep folder's three primary files.
+pub(crate) fn write_folder(
+    out: &Path,
+    runs_csv: &str,
+    series_csv: &str,
+    manifest: &Manifest,
+) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    write(out, "runs.csv", runs_csv)?;
+    write(out, "series.csv", series_csv)?;
+    write(
+        out,
+        "manifest.json",
+        &(serde_json::to_string_pretty(manifest).expect("json") + "\n"),
+    )
+}
+
+pub(crate) fn write(dir: &Path, name: &str, text: &str) -> Result<(), String> {
+    std::fs::write(dir.join(name), text)
+        .map_err(|e| format!("cannot write {}: {e}", dir.join(name).display()))
+}

@@ -1,0 +1,443 @@
+//! A sweep file (`swarmseg sweep SPEC.toml`), planned: every run's scene compiled and checked
+//! before anything runs or is written.
+//!
+//! A sweep names a base scene, the runs per grid cell, random draws of groups and sizes
+//! (`[draw]`), a grid crossed in full (`[vary]`), parameters varied one at a time (`[axes]`)
+//! and edits for every run (`[set]`). Edits are paths into the scene's raw form
+//! ([`swarmseg_sim::scene::RawScene`]); each run's scene is the base's raw form with its edits,
+//! compiled ([`Scene::compile`]), so a path that does not exist or a value a scene may not have
+//! is an error naming the sweep key.
+
+use rand::rngs::SmallRng;
+use rand::{Rng, SeedableRng};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use swarmseg_sim::scene::{derive_seed, RawScene, MAX_ROBOTS};
+use swarmseg_sim::{Scene, SceneError};
+
+/// A sweep file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSweep {
+    base: String,
+    runs: i64,
+    seed: Option<u64>,
+    steps: Option<u64>,
+    record_every: Option<u64>,
+    draw: Option<RawDraw>,
+    #[serde(default)]
+    vary: BTreeMap<String, Vec<toml::Value>>,
+    #[serde(default)]
+    axes: BTreeMap<String, Vec<toml::Value>>,
+    #[serde(default)]
+    set: BTreeMap<String, toml::Value>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDraw {
+    groups: Option<[i64; 2]>,
+    sizes: Option<[i64; 2]>,
+}
+
+/// One planned run.
+#[derive(Clone, Debug)]
+pub struct PlannedRun {
+    /// Global index in the sweep (0-based).
+    pub index: usize,
+    /// Grid cell label, e.g. `curve.kind=line`.
+    pub cell: String,
+    /// The run's seed.
+    pub seed: u64,
+    /// The values of the sweep's parameters (`vary`, then `axes`), in [`Sweep::params`] order;
+    /// an axis not varied in this run shows the base scene's value.
+    pub values: Vec<String>,
+    /// The axis this run varies (`[axes]` sweeps), with its value.
+    pub axis: Option<(String, String)>,
+    /// The scene to run.
+    pub scene: Scene,
+}
+
+/// A validated sweep: every run's scene, ready to execute.
+#[derive(Debug)]
+pub struct Sweep {
+    /// The parameter paths of `vary`, then of `axes` (columns of `runs.csv`).
+    pub params: Vec<String>,
+    /// Whether the sweep has `[axes]` (then `runs.csv` has an `axis` column).
+    pub has_axes: bool,
+    /// Every run, in index order.
+    pub runs: Vec<PlannedRun>,
+    /// Series granularity in steps.
+    pub record_every: u64,
+    /// Fingerprint of the plan (shards of one sweep share it).
+    pub fingerprint: String,
+}
+
+/// A shard `K/N` (1-based `K`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// Which slice, 1..=count.
+    pub index: usize,
+    /// How many slices.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole sweep.
+    pub const ALL: Shard = Shard { index: 1, count: 1 };
+
+    /// Parses `K/N`.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        let (k, n) = s
+            .split_once('/')
+            .ok_or_else(|| format!("expected K/N, got {s:?}"))?;
+        let k: usize = k
+            .trim()
+            .parse()
+            .map_err(|_| format!("bad shard index in {s:?}"))?;
+        let n: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("bad shard count in {s:?}"))?;
+        if n == 0 || k == 0 || k > n {
+            return Err(format!("shard {s:?} must have 1 ≤ K ≤ N"));
+        }
+        Ok(Self { index: k, count: n })
+    }
+
+    /// True if run `i` belongs to this shard (runs are dealt round-robin).
+    pub fn owns(&self, i: usize) -> bool {
+        i % self.count == self.index - 1
+    }
+}
+
+fn bad(key: impl Into<String>, message: impl Into<String>) -> SceneError {
+    SceneError::at(key, message)
+}
+
+/// How a parameter's value reads in cell labels and `runs.csv`.
+fn value_label(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// Sets the dotted `path` of a scene's raw form (as a TOML value tree) to `value`, creating
+/// missing tables on the way.
+fn set_path(root: &mut toml::Value, path: &str, value: toml::Value) -> Result<(), String> {
+    let mut cur = root;
+    let parts: Vec<&str> = path.split('.').collect();
+    for p in &parts[..parts.len() - 1] {
+        let table = cur
+            .as_table_mut()
+            .ok_or_else(|| format!("`{p}` is not a table"))?;
+        cur = table
+            .entry(p.to_string())
+            .or_insert_with(|| toml::Value::Table(Default::default()));
+    }
+    let table = cur
+        .as_table_mut()
+        .ok_or_else(|| "not a table".to_string())?;
+    table.insert(parts[parts.len() - 1].to_string(), value);
+    Ok(())
+}
+
+/// `[draw]`: ranges the groups and sizes of each run are drawn from.
+#[derive(Clone, Copy, Debug)]
+struct Draws {
+    groups: Option<(usize, usize)>,
+    sizes: Option<(usize, usize)>,
+}
+
+impl Draws {
+    fn check(raw: Option<&RawDraw>) -> Result<Self, SceneError> {
+        let range =
+            |key: &str, r: Option<[i64; 2]>| -> Result<Option<(usize, usize)>, SceneError> {
+                match r {
+                    None => Ok(None),
+                    Some([lo, hi]) if lo >= 1 && lo <= hi && hi <= MAX_ROBOTS as i64 => {
+                        Ok(Some((lo as usize, hi as usize)))
+                    }
+                    Some([lo, hi]) => Err(bad(
+                        format!("draw.{key}"),
+                        format!("needs 1 ≤ low ≤ high ≤ {MAX_ROBOTS}, got [{lo}, {hi}]"),
+                    )),
+                }
+            };
+        let Some(d) = raw else {
+            return Ok(Self {
+                groups: None,
+                sizes: None,
+            });
+        };
+        let draws = Self {
+            groups: range("groups", d.groups)?,
+            sizes: range("sizes", d.sizes)?,
+        };
+        if let (Some((_, g)), Some((_, s))) = (draws.groups, draws.sizes) {
+            if g.saturating_mul(s) > MAX_ROBOTS {
+                return Err(bad(
+                    "draw",
+                    format!(
+                        "up to {g} groups of up to {s} robots can exceed a scene's {MAX_ROBOTS} robots"
+                    ),
+                ));
+            }
+        }
+        Ok(draws)
+    }
+
+    fn any(&self) -> bool {
+        self.groups.is_some() || self.sizes.is_some()
+    }
+
+    /// Draws one run's group sizes into `v` (the run's raw scene), dropping the base's group
+    /// names and order; `current` are the base's sizes.
+    fn apply(&self, v: &mut toml::Value, current: &[i64], seed: u64) -> Result<(), String> {
+        let mut rng = SmallRng::seed_from_u64(derive_seed(seed, 99));
+        let count = self
+            .groups
+            .map_or(current.len(), |(lo, hi)| rng.random_range(lo..=hi));
+        let sizes: Vec<i64> = (0..count)
+            .map(|k| {
+                self.sizes.map_or(current[k % current.len()], |(lo, hi)| {
+                    rng.random_range(lo..=hi) as i64
+                })
+            })
+            .collect();
+        let n: i64 = sizes.iter().sum();
+        let groups = v
+            .get_mut("groups")
+            .and_then(|g| g.as_table_mut())
+            .ok_or("`groups` is not a table (is it edited in [set]?)")?;
+        groups.insert(
+            "sizes".into(),
+            toml::Value::Array(sizes.into_iter().map(toml::Value::Integer).collect()),
+        );
+        groups.remove("names");
+        groups.remove("order");
+        // A drawn swarm may be too small for the base's extra edges: keep as many as it has
+        // non-edges (n ≤ MAX_ROBOTS: no overflow).
+        if let Some(extra) = v.get_mut("topology").and_then(|t| t.get_mut("extra_edges")) {
+            let non_edges = (n * (n - 1) / 2 - (n - 1)).max(0);
+            if let Some(e) = extra.as_integer() {
+                *extra = toml::Value::Integer(e.min(non_edges));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Which table of the sweep file a parameter path comes from.
+fn table_of(raw: &RawSweep, p: &str) -> &'static str {
+    if raw.axes.contains_key(p) {
+        "axes"
+    } else if raw.set.contains_key(p) {
+        "set"
+    } else {
+        "vary"
+    }
+}
+
+/// The cells of a sweep: every `[vary]` combination (first parameter slowest), times every
+/// value of every axis varied alone. A cell's values follow [`Sweep::params`]; `None` means
+/// "the base's value"; the index is the axis the cell varies.
+fn cells(raw: &RawSweep) -> Vec<(Vec<Option<toml::Value>>, Option<usize>)> {
+    let mut grid: Vec<Vec<toml::Value>> = vec![Vec::new()];
+    for values in raw.vary.values() {
+        grid = grid
+            .into_iter()
+            .flat_map(|prefix| {
+                values.iter().map(move |v| {
+                    let mut c = prefix.clone();
+                    c.push(v.clone());
+                    c
+                })
+            })
+            .collect();
+    }
+    let axes: Vec<&Vec<toml::Value>> = raw.axes.values().collect();
+    let mut cells = Vec::new();
+    for g in &grid {
+        let fixed: Vec<Option<toml::Value>> = g.iter().cloned().map(Some).collect();
+        if axes.is_empty() {
+            cells.push((fixed, None));
+            continue;
+        }
+        for (a, values) in axes.iter().enumerate() {
+            for v in values.iter() {
+                let mut c = fixed.clone();
+                c.extend((0..axes.len()).map(|k| (k == a).then(|| v.clone())));
+                cells.push((c, Some(raw.vary.len() + a)));
+            }
+        }
+    }
+    cells
+}
+
+impl Sweep {
+    /// Reads and plans a sweep file; `base` is resolved relative to the file.
+    pub fn load(path: &Path) -> Result<Self, SceneError> {
+        let text = swarmseg_sim::scene::read_text(path)?;
+        let raw: RawSweep = toml::from_str(&text).map_err(|e| SceneError {
+            key: None,
+            message: format!("invalid sweep TOML in {}: {e}", path.display()),
+        })?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        Self::plan(raw, dir)
+    }
+
+    fn plan(raw: RawSweep, dir: &Path) -> Result<Self, SceneError> {
+        if raw.runs <= 0 {
+            return Err(bad("runs", format!("must be at least 1, got {}", raw.runs)));
+        }
+        let base_path: PathBuf = dir.join(&raw.base);
+        let base = Scene::load(&base_path)
+            .map_err(|e| bad("base", format!("{}: {e}", base_path.display())))?;
+        let master = raw.seed.unwrap_or(0);
+        let draws = Draws::check(raw.draw.as_ref())?;
+        for (p, values) in raw.vary.iter().chain(&raw.axes) {
+            if values.is_empty() {
+                return Err(bad(
+                    format!("{}.\"{p}\"", table_of(&raw, p)),
+                    "the grid for this parameter is empty",
+                ));
+            }
+        }
+        if let Some(p) = raw.axes.keys().find(|p| raw.vary.contains_key(*p)) {
+            return Err(bad(
+                format!("axes.\"{p}\""),
+                "is also in [vary]: a parameter is either crossed (vary) or varied alone (axes)",
+            ));
+        }
+        let cells = cells(&raw);
+        let params: Vec<String> = raw.vary.keys().chain(raw.axes.keys()).cloned().collect();
+        let mut base_value =
+            toml::Value::try_from(base.to_raw()).expect("a compiled scene's raw form is TOML");
+        // `[set]`: the same value in every run (an edit of the base scene).
+        for (p, value) in &raw.set {
+            if raw.vary.contains_key(p) || raw.axes.contains_key(p) {
+                return Err(bad(
+                    format!("set.\"{p}\""),
+                    "is also varied ([vary] or [axes])",
+                ));
+            }
+            set_path(&mut base_value, p, value.clone())
+                .map_err(|m| bad(format!("set.\"{p}\""), m))?;
+        }
+        let steps = raw.steps.unwrap_or(base.steps());
+        let current: Vec<i64> = base.groups().iter().map(|g| g.size as i64).collect();
+        let base_label = |path: &str| -> String {
+            path.split('.')
+                .try_fold(&base_value, |v, key| v.get(key))
+                .map_or("none".to_string(), value_label)
+        };
+        let mut runs = Vec::new();
+        let mut fingerprint = String::new();
+        for (c, (values, axis)) in cells.iter().enumerate() {
+            let cell = if params.is_empty() {
+                "all".to_string()
+            } else {
+                params
+                    .iter()
+                    .zip(values)
+                    .filter_map(|(p, v)| v.as_ref().map(|v| format!("{p}={}", value_label(v))))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            let labels: Vec<String> = params
+                .iter()
+                .zip(values)
+                .map(|(p, v)| v.as_ref().map_or_else(|| base_label(p), value_label))
+                .collect();
+            for r in 0..raw.runs as usize {
+                let index = c * raw.runs as usize + r;
+                // TOML integers are i64: keep seeds in that range so the scene and runs.csv agree.
+                let seed = derive_seed(master, index as u64) & i64::MAX as u64;
+                let mut v = base_value.clone();
+                for (p, value) in params.iter().zip(values) {
+                    if let Some(value) = value {
+                        set_path(&mut v, p, value.clone())
+                            .map_err(|m| bad(format!("{}.\"{p}\"", table_of(&raw, p)), m))?;
+                    }
+                }
+                set_path(&mut v, "seed", toml::Value::Integer(seed as i64)).expect("top level");
+                set_path(&mut v, "steps", toml::Value::Integer(steps as i64)).expect("top level");
+                if draws.any() {
+                    draws
+                        .apply(&mut v, &current, seed)
+                        .map_err(|m| bad("draw", m))?;
+                }
+                let scene = compile_run(&raw, &params, v)
+                    .map_err(|e| e.unwrap_or_else(|e| in_run(e, index, &cell)))?;
+                let _ = writeln!(fingerprint, "{index}|{cell}|{seed}|{}", scene.robot_count());
+                runs.push(PlannedRun {
+                    index,
+                    cell: cell.clone(),
+                    seed,
+                    values: labels.clone(),
+                    axis: axis.map(|a| (params[a].clone(), labels[a].clone())),
+                    scene,
+                });
+            }
+        }
+        let record_every = raw.record_every.unwrap_or((steps / 400).max(1)).max(1);
+        let fingerprint = format!("{:016x}", fnv1a(fingerprint.as_bytes()));
+        Ok(Self {
+            has_axes: !raw.axes.is_empty(),
+            params,
+            runs,
+            record_every,
+            fingerprint,
+        })
+    }
+}
+
+/// A run's edited raw scene, compiled. An unknown path is the sweep's error (`Err(Ok(..))`,
+/// naming the sweep key); a rule the compiled scene breaks is the run's (`Err(Err(..))`).
+fn compile_run(
+    raw: &RawSweep,
+    params: &[String],
+    v: toml::Value,
+) -> Result<Scene, Result<SceneError, SceneError>> {
+    let scene_raw = RawScene::deserialize(v).map_err(|e| {
+        let message = e.to_string();
+        if !message.contains("unknown field") {
+            return Err(SceneError { key: None, message });
+        }
+        let p = params
+            .iter()
+            .chain(raw.set.keys())
+            .find(|p| message.contains(&format!("`{}`", p.rsplit('.').next().unwrap())))
+            .cloned()
+            .unwrap_or_default();
+        Ok(bad(
+            format!("{}.\"{p}\"", table_of(raw, &p)),
+            format!(
+                "unknown parameter path: {}",
+                message.lines().last().unwrap_or("")
+            ),
+        ))
+    })?;
+    Scene::compile(scene_raw).map_err(Err)
+}
+
+/// A run's scene error, named by the run.
+fn in_run(e: SceneError, index: usize, cell: &str) -> SceneError {
+    match &e.key {
+        Some(k) => bad(
+            format!("run {index} ({cell})"),
+            format!("`{k}`: {}", e.message),
+        ),
+        None => bad(format!("run {index} ({cell})"), e.message),
+    }
+}
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}

@@ -1,0 +1,211 @@
+//! The schema of the CSV files a sweep writes, each derived from one Rust type through serde
+//! (and the `csv` crate), so the writer, the merge, the report and the tests cannot disagree:
+//!
+//! * `runs.csv` — one row per run: `run, cell, seed`, `axis` (in an `[axes]` sweep), one
+//!   column per swept parameter, `sizes` (the groups' sizes, `;`-separated), then every field
+//!   of [`Summary`] in its order but `wall_s` (the one field that varies between identical
+//!   runs; SPEC §6);
+//! * `series.csv` — [`SeriesRow`]s: per run, every `record_every` steps.
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use std::sync::OnceLock;
+use swarmseg_sim::Summary;
+
+/// The one [`Summary`] field `runs.csv` leaves out: wall time is not a result.
+const UNRECORDED: &str = "wall_s";
+
+/// One row of `series.csv`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SeriesRow {
+    /// The run's index in the sweep.
+    pub run: usize,
+    /// The control step.
+    pub step: u64,
+    /// `M` at that step.
+    pub segregation_error: f64,
+    /// Mixed pairs at that step.
+    pub mixed_pairs: usize,
+    /// Groups that are one cluster at that step.
+    pub cohesive_groups: usize,
+}
+
+/// The [`Summary`] fields in their serde order (what `--json` prints), wall time included.
+fn summary_fields() -> &'static [String] {
+    static FIELDS: OnceLock<Vec<String>> = OnceLock::new();
+    FIELDS.get_or_init(|| {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.serialize(Summary::default())
+            .expect("a summary serialises");
+        let bytes = w.into_inner().expect("in memory");
+        let mut r = csv::Reader::from_reader(&bytes[..]);
+        r.headers()
+            .expect("the header just written")
+            .iter()
+            .map(str::to_string)
+            .collect()
+    })
+}
+
+/// The columns of `runs.csv` a run's summary fills: [`Summary`]'s fields but `wall_s`.
+pub fn summary_columns() -> impl Iterator<Item = &'static str> {
+    summary_fields()
+        .iter()
+        .map(String::as_str)
+        .filter(|f| *f != UNRECORDED)
+}
+
+/// The header of `runs.csv` for a sweep with these parameter columns.
+pub fn runs_header(params: &[String], has_axes: bool) -> Vec<String> {
+    let mut h: Vec<String> = ["run", "cell", "seed"].map(String::from).into();
+    if has_axes {
+        h.push("axis".into());
+    }
+    h.extend(params.iter().cloned());
+    h.push("sizes".into());
+    h.extend(summary_columns().map(String::from));
+    h
+}
+
+/// One run's identity and parameters, the part of a `runs.csv` row before its summary.
+pub struct RunKey<'a> {
+    /// The run's index.
+    pub run: usize,
+    /// Its cell label.
+    pub cell: &'a str,
+    /// Its seed.
+    pub seed: u64,
+    /// `Some(axis)` in an `[axes]` sweep (empty for none).
+    pub axis: Option<&'a str>,
+    /// The parameter values.
+    pub values: &'a [String],
+    /// The groups' sizes.
+    pub sizes: Vec<usize>,
+}
+
+/// The fields of one `runs.csv` row, in [`runs_header`] order.
+pub fn run_record(key: &RunKey<'_>, summary: &Summary) -> csv::StringRecord {
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    w.serialize(summary).expect("a summary serialises");
+    let bytes = w.into_inner().expect("in memory");
+    let fields = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(&bytes[..])
+        .records()
+        .next()
+        .expect("one record")
+        .expect("a record just written");
+    let sizes: Vec<String> = key.sizes.iter().map(usize::to_string).collect();
+    let mut record = csv::StringRecord::new();
+    record.push_field(&key.run.to_string());
+    record.push_field(key.cell);
+    record.push_field(&key.seed.to_string());
+    if let Some(axis) = key.axis {
+        record.push_field(axis);
+    }
+    for v in key.values {
+        record.push_field(v);
+    }
+    record.push_field(&sizes.join(";"));
+    for (name, value) in summary_fields().iter().zip(fields.iter()) {
+        if name != UNRECORDED {
+            record.push_field(value);
+        }
+    }
+    record
+}
+
+/// CSV text of `header` and `records`.
+pub fn csv_text<'a>(
+    header: &[String],
+    records: impl IntoIterator<Item = &'a csv::StringRecord>,
+) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header).expect("in memory");
+    for r in records {
+        w.write_record(r).expect("in memory");
+    }
+    String::from_utf8(w.into_inner().expect("in memory")).expect("UTF-8 fields")
+}
+
+/// CSV text of serde rows, the header from the type (written even for no rows).
+pub fn rows_text<'a, T: Serialize + Default + 'a>(rows: impl IntoIterator<Item = &'a T>) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut any = false;
+    for r in rows {
+        w.serialize(r).expect("in memory");
+        any = true;
+    }
+    let mut text = String::from_utf8(w.into_inner().expect("in memory")).expect("UTF-8 fields");
+    if !any {
+        let header = rows_text(&[T::default()]);
+        text = header.lines().next().unwrap_or_default().to_string() + "\n";
+    }
+    text
+}
+
+/// A `runs.csv`, read and checked: every row has the header's fields, a run index, and a
+/// summary that parses.
+pub struct RunsTable {
+    /// The header.
+    pub header: csv::StringRecord,
+    /// Each row with its parsed run index and summary.
+    pub rows: Vec<(usize, csv::StringRecord, Summary)>,
+}
+
+impl RunsTable {
+    /// The column `name`'s index.
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.header.iter().position(|h| h == name)
+    }
+}
+
+/// Reads `path` (a `runs.csv`); errors name the file and line.
+pub fn read_runs(path: &Path) -> Result<RunsTable, String> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let header = r
+        .headers()
+        .map_err(|e| format!("{}: {e}", path.display()))?
+        .clone();
+    // The summary is the row's tail (parameter columns may share its names: `backend`).
+    let tail: csv::StringRecord = summary_columns().collect();
+    let k = tail.len();
+    let ours = header.len() >= k + 4
+        && header.iter().take(3).eq(["run", "cell", "seed"])
+        && header.iter().skip(header.len() - k).eq(tail.iter())
+        && header.get(header.len() - k - 1) == Some("sizes");
+    if !ours {
+        return Err(format!(
+            "{}: the header is not that of a runs.csv written by this version of swarmseg \
+             (run, cell, seed, …, sizes, then the summary fields)",
+            path.display()
+        ));
+    }
+    let mut rows = Vec::new();
+    for record in r.records() {
+        let record = record.map_err(|e| format!("{}: {e}", path.display()))?;
+        let line = record.position().map_or(0, |p| p.line());
+        let at = || format!("{}, line {line}", path.display());
+        let run = record[0]
+            .parse::<usize>()
+            .map_err(|_| format!("{}: bad run index {:?}", at(), &record[0]))?;
+        let fields: csv::StringRecord = record.iter().skip(record.len() - k).collect();
+        let summary: Summary = fields
+            .deserialize(Some(&tail))
+            .map_err(|e| format!("{}: {e}", at()))?;
+        rows.push((run, record, summary));
+    }
+    Ok(RunsTable { header, rows })
+}
+
+/// Reads `path` (a `series.csv`); errors name the file and line.
+pub fn read_series(path: &Path) -> Result<Vec<SeriesRow>, String> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut rows = Vec::new();
+    for row in r.deserialize() {
+        rows.push(row.map_err(|e| format!("{}: {e}", path.display()))?);
+    }
+    Ok(rows)
+}
