@@ -135,13 +135,16 @@ fn bench_neighbors_prints_a_table_with_ratios() {
         "--dim",
         "3",
         "--only",
-        "bvh-refit,grid,brute-force",
+        "auto,bvh-refit,grid,brute-force",
+        "--workload",
+        "uniform,clumped",
         "--budget",
         "0.05",
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("3D, N = 500"), "{out}");
-    for m in ["bvh-refit", "grid", "brute-force", "× bvh-refit"] {
+    assert!(out.contains("3D, N = 500, uniform"), "{out}");
+    assert!(out.contains("3D, N = 500, clumped"), "{out}");
+    for m in ["auto", "bvh-refit", "grid", "brute-force", "× auto"] {
         assert!(out.contains(m), "{m} missing from\n{out}");
     }
     let (code, out, err) = common::cli(&["bench", "step", "--n", "200", "--budget", "0.05"]);
@@ -154,8 +157,9 @@ fn bench_neighbors_prints_a_table_with_ratios() {
 
 #[test]
 fn bench_rejects_bad_arguments_with_exit_2() {
-    let cases: [&[&str]; 5] = [
+    let cases: [&[&str]; 6] = [
         &["bench", "neighbors", "--n", "1"],
+        &["bench", "neighbors", "--workload", "galaxy"],
         &["bench", "step", "--n", "1000,100000000000"],
         &["bench", "neighbors", "--only", "octree"],
         &["bench", "step", "--budget", "-1"],
@@ -184,8 +188,8 @@ fn bench_report_fits_exponents_and_draws() {
     for (method, n, ns) in [
         ("grid", 1000, 1.0e5),
         ("grid", 10000, 1.0e6),
-        ("bvh-refit", 1000, 2.0e5),
-        ("bvh-refit", 10000, 4.0e6),
+        ("auto", 1000, 2.0e5),
+        ("auto", 10000, 4.0e6),
     ] {
         let d = crit
             .join("neighbors-2d")
@@ -195,7 +199,7 @@ fn bench_report_fits_exponents_and_draws() {
         std::fs::create_dir_all(&d).unwrap();
         std::fs::write(
             d.join("estimates.json"),
-            format!(r#"{{"median": {{"point_estimate": {ns}}}}}"#),
+            format!(r#"{{"mean": {{"point_estimate": {ns}}}}}"#),
         )
         .unwrap();
     }
@@ -210,13 +214,13 @@ fn bench_report_fits_exponents_and_draws() {
     ]);
     assert_eq!(code, 0, "{err}");
     let md = std::fs::read_to_string(out_dir.join("benchmarks-tables.md")).unwrap();
-    // grid: ×10 time for ×10 robots (exponent 1.00), ratio 0.50 then 0.25 to bvh-refit (×20: 1.30).
+    // grid: ×10 time for ×10 robots (exponent 1.00), ratio 0.50 then 0.25 to auto (×20: 1.30).
     assert!(
         md.contains("| grid | 100.0 µs (0.50) | 1.000 ms (0.25) | 1.00 |"),
         "{md}"
     );
     assert!(
-        md.contains("| bvh-refit | 200.0 µs (1.00) | 4.000 ms (1.00) | 1.30 |"),
+        md.contains("| auto | 200.0 µs (1.00) | 4.000 ms (1.00) | 1.30 |"),
         "{md}"
     );
     assert!(out_dir.join("neighbors-2d.png").exists());

@@ -1,9 +1,13 @@
 //! Every neighbour-query method the benchmarks compare returns exactly the same pair set —
-//! swarmseg's BVH (rebuild and refit, one thread and all), rapier's query pipeline, kiddo,
-//! rstar, the uniform grid and the brute force — on random clouds and on lattices whose
-//! neighbours sit exactly at the radius (ties: a pair at exactly `r` is not a neighbour).
+//! swarmseg's own search (`auto` with its Verlet skin, one thread and all), the cell list, the
+//! parry BVH (refit and rebuild), rapier's query pipeline, kiddo, rstar and the brute force —
+//! on random and clumped clouds moving for many queries (so the skin is rebuilt and
+//! re-tested), and on lattices whose neighbours sit exactly at the radius (ties: a pair at
+//! exactly `r` is not a neighbour).
 
-use swarmseg::swarmseg_bench::{canonical, cloud, lattice, moved, Method};
+mod common;
+
+use swarmseg::swarmseg_bench::{canonical, cloud, lattice, motion, moved, Method, Shape};
 use swarmseg::swarmseg_core::{Dim, Vector};
 use swarmseg::swarmseg_geometry::brute_force_pairs;
 use swarmseg::swarmseg_sim::SimDim;
@@ -30,6 +34,37 @@ where
             "{} on {what} after motion ({D}D, r = {r})",
             m.name()
         );
+    }
+}
+
+/// Every method along 40 queries of a moving swarm (up to 5 mm per query and axis), each query
+/// checked against the brute force.
+fn agree_in_motion<const D: usize>(shape: Shape, n: usize)
+where
+    Dim<D>: SimDim<D>,
+{
+    for m in Method::ALL {
+        let mut q = m.build::<D>();
+        let mut moving = motion::<D>(shape, n);
+        let r = moving.r;
+        for k in 0..40 {
+            let p = moving.next_positions().to_vec();
+            assert_eq!(
+                canonical(q.pairs(&p, r)),
+                brute_force_pairs(&p, r),
+                "{} on {} ({D}D), query {k}",
+                m.name(),
+                shape.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn methods_agree_along_motion_uniform_and_clumped() {
+    for shape in [Shape::Uniform, Shape::Clumped] {
+        agree_in_motion::<2>(shape, 1_500);
+        agree_in_motion::<3>(shape, 1_500);
     }
 }
 
@@ -72,4 +107,57 @@ fn tiny_swarms() {
             assert_eq!(got, want, "{} with {n} robots", m.name());
         }
     }
+}
+
+/// The search's method and skin change its speed, never a run: the same summary for every
+/// setting (and the same as the shipped scene's).
+#[test]
+fn search_settings_never_change_a_run() {
+    let base = common::shipped("curve-c").with_steps(3000).unwrap();
+    let want = summary(&base);
+    for method in ["auto", "grid", "bvh"] {
+        for skin in [0.0, 0.05, 0.3, 1.0] {
+            let scene = base
+                .edit(|r| {
+                    r.neighbors.method = Some(method.into());
+                    r.neighbors.skin = Some(skin);
+                })
+                .unwrap();
+            assert_eq!(summary(&scene), want, "method {method}, skin {skin}");
+        }
+    }
+}
+
+fn summary(scene: &swarmseg::swarmseg_sim::Scene) -> swarmseg::swarmseg_sim::Summary {
+    let mut s = swarmseg::swarmseg_sim::run_scene(scene).unwrap();
+    s.wall_s = 0.0;
+    s
+}
+
+/// Above the threads' threshold the step runs on rayon's threads: the state after each step is
+/// the same, bit for bit, as on one thread.
+#[test]
+fn threads_do_not_change_a_step() {
+    let scene = swarmseg::swarmseg_bench::step_scene(
+        swarmseg::swarmseg_sim::threads::PARALLEL_MIN + 500,
+        2,
+        swarmseg::swarmseg_sim::BackendKind::Ideal,
+    );
+    let one = rayon_one_thread();
+    let mut a = swarmseg::swarmseg_sim::Simulation::<2>::new(&scene).unwrap();
+    let mut b = swarmseg::swarmseg_sim::Simulation::<2>::new(&scene).unwrap();
+    for _ in 0..4 {
+        a.step().unwrap();
+        one.install(|| b.step().unwrap());
+        assert_eq!(a.positions(), b.positions());
+        assert_eq!(a.state().distance, b.state().distance);
+        assert_eq!(a.frame().pass.comm, b.frame().pass.comm);
+    }
+}
+
+fn rayon_one_thread() -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
 }

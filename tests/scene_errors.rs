@@ -358,6 +358,34 @@ fn placement_and_consensus() {
 }
 
 #[test]
+fn neighbor_search_settings() {
+    for (case, rest, needles) in [
+        (
+            "method",
+            "[neighbors]\nmethod = \"octree\"",
+            &["neighbors.method", "octree"][..],
+        ),
+        (
+            "skin-negative",
+            "[neighbors]\nskin = -0.1",
+            &["neighbors.skin"],
+        ),
+        (
+            "skin-huge",
+            "[neighbors]\nskin = 50.0",
+            &["neighbors.skin", "10·c"],
+        ),
+        ("skin-type", "[neighbors]\nskin = \"wide\"", &["skin"]),
+    ] {
+        rejected(
+            &format!("neighbors-{case}"),
+            &text(&Parts { rest, ..DEFAULT }),
+            needles,
+        );
+    }
+}
+
+#[test]
 fn unreadable_file_is_bad_input() {
     let (code, out, err) = common::cli(&["run", "/nonexistent/scene.toml"]);
     assert_eq!(code, 2);

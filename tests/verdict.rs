@@ -26,16 +26,20 @@ fn a_scattered_swarm_with_disjoint_hulls_and_no_mixed_pairs_is_not_segregated() 
     let scene = Scene::from_toml_str(SCATTERED).unwrap();
     let sim = Simulation::<2>::new(&scene).unwrap();
     let m = sim.measures();
-    assert_eq!(m.segregation_error, 0.0);
+    assert_eq!(sim.frame().segregation_error(), 0.0);
     assert_eq!(m.mixed_pairs, 0);
-    assert_eq!(m.cohesive_groups, 0, "each group is two clusters");
+    assert_eq!(
+        sim.frame().cohesive_groups(),
+        0,
+        "each group is two clusters"
+    );
     assert!(!m.segregated);
     // Gather each group's halves within c of each other: now it is segregated.
     let gathered = SCATTERED
         .replace("[6.0, 0.0], [6.0, 0.5]", "[0.9, 0.0], [0.9, 0.5]")
         .replace("[26.0, 0.0], [26.0, 0.5]", "[20.9, 0.0], [20.9, 0.5]");
     let sim = Simulation::<2>::new(&Scene::from_toml_str(&gathered).unwrap()).unwrap();
-    assert_eq!(sim.measures().cohesive_groups, 2);
+    assert_eq!(sim.measures().cohesive_groups, Some(2));
     assert!(sim.measures().segregated);
 }
 

@@ -3,7 +3,7 @@
 //! `cargo run --release -p swarmseg-bench --example bvh_phases -- N DIM`
 use std::time::{Duration, Instant};
 use swarmseg_bench::{cloud, moved};
-use swarmseg_geometry::{BvhMode, NeighborSearch};
+use swarmseg_geometry::{BvhMode, NeighborSearch, SearchMethod};
 
 fn run<const D: usize>(n: usize)
 where
@@ -11,7 +11,7 @@ where
 {
     let c = cloud::<D>(n, 1);
     let next = moved(&c.points, 0.01, 2);
-    let mut s = NeighborSearch::<D>::new(BvhMode::Refit);
+    let mut s = NeighborSearch::<D>::new(SearchMethod::Bvh(BvhMode::Refit));
     s.pairs_unsorted(&c.points, c.r);
     let (mut update, mut traverse, mut total) = (Vec::new(), Vec::new(), Vec::new());
     let mut counts = (0, 0);

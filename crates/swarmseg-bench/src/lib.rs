@@ -18,7 +18,6 @@
 //! [`workload`] makes the inputs: uniform clouds at a fixed density (about 10 neighbours per
 //! robot) and a copy moved by one step, and scenes of N robots for the whole-step benches.
 
-pub mod grid;
 pub mod methods;
 pub mod quick;
 pub mod rapier_query;
@@ -27,7 +26,7 @@ pub mod workload;
 
 pub use methods::{Method, PairQuery};
 pub use steps::{StepKind, Workload};
-pub use workload::{cloud, lattice, moved, step_scene, Cloud};
+pub use workload::{cloud, clumped, lattice, motion, moved, step_scene, Cloud, Motion, Shape};
 
 /// Sorts a pair list so two methods' outputs can be compared.
 pub fn canonical(mut pairs: Vec<(u32, u32)>) -> Vec<(u32, u32)> {

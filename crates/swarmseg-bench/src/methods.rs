@@ -1,12 +1,11 @@
 //! The all-pairs query "every pair closer than `r`", by each method the benchmarks compare.
 
-use crate::grid::Grid;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use rayon::prelude::*;
 use rstar::primitives::GeomWithData;
 use rstar::RTree;
 use swarmseg_core::{within, Vector};
-use swarmseg_geometry::{brute_force_pairs, BvhMode, NeighborSearch};
+use swarmseg_geometry::{brute_force_pairs, BvhMode, NeighborSearch, SearchMethod};
 
 use crate::rapier_query::QueryWorld;
 use swarmseg_core::Dim;
@@ -15,14 +14,25 @@ use swarmseg_sim::SimDim;
 /// A way of answering the all-pairs query.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Method {
-    /// swarmseg's path, the parry BVH built from scratch.
-    BvhRebuild,
-    /// swarmseg's path, the parry BVH refitted after one step of motion (what a run does).
+    /// **swarmseg's path as a run uses it**: `NeighborSearch` with `method = "auto"` and the
+    /// default Verlet skin (`0.3·r`), re-testing its list and rebuilding it when some robot has
+    /// moved half the skin.
+    Auto,
+    /// [`Method::Auto`] allowed all threads (a run's setting: parallel from 20,000 robots).
+    AutoMt,
+    /// A cell list (`grid`, no skin: binned afresh every query).
+    Grid,
+    /// The cell list with the cells spread over rayon's threads.
+    GridMt,
+    /// The parry BVH refitted to the new positions (rebuilt when the robots have drifted), no
+    /// skin: the run loop's path before the cell list and the skin.
     BvhRefit,
-    /// [`Method::BvhRebuild`] on all threads.
-    BvhRebuildMt,
     /// [`Method::BvhRefit`] on all threads (parry's parallel refit and traversal).
     BvhRefitMt,
+    /// The parry BVH built from scratch every query.
+    BvhRebuild,
+    /// [`Method::BvhRebuild`] on all threads.
+    BvhRebuildMt,
     /// rapier: move the colliders, update the broad-phase BVH, one `intersect_shape` per robot.
     Rapier,
     /// rapier's queries alone, against a broad phase already up to date for these positions
@@ -36,10 +46,6 @@ pub enum Method {
     Rstar,
     /// rstar, bulk-load then the queries spread over rayon's threads.
     RstarMt,
-    /// A uniform-grid cell list ([`Grid`]).
-    Grid,
-    /// The cell list with the cells spread over rayon's threads.
-    GridMt,
     /// Every pair tested (only up to [`BRUTE_FORCE_MAX`] robots).
     BruteForce,
 }
@@ -47,12 +53,20 @@ pub enum Method {
 /// The brute force is O(N²): the benches stop it here.
 pub const BRUTE_FORCE_MAX: usize = 10_000;
 
+/// The skin of [`Method::Auto`], as a fraction of the query radius (the run loop's default,
+/// `DEFAULT_SKIN_OF_C`).
+pub const AUTO_SKIN_OF_R: f64 = swarmseg_sim::scene::DEFAULT_SKIN_OF_C;
+
 impl Method {
     /// Every method, swarmseg's first.
-    pub const ALL: [Method; 13] = [
+    pub const ALL: [Method; 15] = [
+        Method::Auto,
+        Method::AutoMt,
+        Method::Grid,
+        Method::GridMt,
         Method::BvhRefit,
-        Method::BvhRebuild,
         Method::BvhRefitMt,
+        Method::BvhRebuild,
         Method::BvhRebuildMt,
         Method::Rapier,
         Method::RapierQueries,
@@ -60,26 +74,26 @@ impl Method {
         Method::KiddoMt,
         Method::Rstar,
         Method::RstarMt,
-        Method::Grid,
-        Method::GridMt,
         Method::BruteForce,
     ];
 
     /// Short name, as used on the command line and in bench ids.
     pub fn name(self) -> &'static str {
         match self {
-            Method::BvhRebuild => "bvh-rebuild",
+            Method::Auto => "auto",
+            Method::AutoMt => "auto-mt",
+            Method::Grid => "grid",
+            Method::GridMt => "grid-mt",
             Method::BvhRefit => "bvh-refit",
-            Method::BvhRebuildMt => "bvh-rebuild-mt",
             Method::BvhRefitMt => "bvh-refit-mt",
+            Method::BvhRebuild => "bvh-rebuild",
+            Method::BvhRebuildMt => "bvh-rebuild-mt",
             Method::Rapier => "rapier",
             Method::RapierQueries => "rapier-queries",
             Method::Kiddo => "kiddo",
             Method::KiddoMt => "kiddo-mt",
             Method::Rstar => "rstar",
             Method::RstarMt => "rstar-mt",
-            Method::Grid => "grid",
-            Method::GridMt => "grid-mt",
             Method::BruteForce => "brute-force",
         }
     }
@@ -93,7 +107,8 @@ impl Method {
     pub fn multi_threaded(self) -> bool {
         matches!(
             self,
-            Method::BvhRebuildMt
+            Method::AutoMt
+                | Method::BvhRebuildMt
                 | Method::BvhRefitMt
                 | Method::KiddoMt
                 | Method::RstarMt
@@ -101,18 +116,9 @@ impl Method {
         )
     }
 
-    /// One of swarmseg's own (parry BVH) variants.
+    /// The run loop's own method (what the targets of docs/benchmarks.md are about).
     pub fn is_swarmseg(self) -> bool {
-        matches!(
-            self,
-            Method::BvhRebuild | Method::BvhRefit | Method::BvhRebuildMt | Method::BvhRefitMt
-        )
-    }
-
-    /// Keeps state from one query to the next, so the benches alternate two positions (before
-    /// and after one step of motion) to time the update too.
-    pub fn incremental(self) -> bool {
-        matches!(self, Method::BvhRefit | Method::BvhRefitMt | Method::Rapier)
+        matches!(self, Method::Auto | Method::AutoMt)
     }
 
     /// Whether the method is run at `n` robots (the brute force stops at [`BRUTE_FORCE_MAX`]).
@@ -125,27 +131,33 @@ impl Method {
     where
         Dim<D>: SimDim<D>,
     {
+        let search = |method, skin: f64, mt: bool| {
+            let s = NeighborSearch::new(method);
+            Box::new(Search {
+                search: if mt { s.parallel_from(0) } else { s },
+                skin_of_r: skin,
+                r: f64::NAN,
+            })
+        };
         match self {
-            Method::BvhRebuild => Box::new(Bvh(NeighborSearch::new(BvhMode::Rebuild))),
-            Method::BvhRefit => Box::new(Bvh(NeighborSearch::new(BvhMode::Refit))),
-            Method::BvhRebuildMt => {
-                Box::new(Bvh(NeighborSearch::new(BvhMode::Rebuild).parallel(true)))
+            Method::Auto => search(SearchMethod::Auto, AUTO_SKIN_OF_R, false),
+            Method::AutoMt => {
+                let mut b = search(SearchMethod::Auto, AUTO_SKIN_OF_R, false);
+                b.search = NeighborSearch::new(SearchMethod::Auto).parallel(true);
+                b
             }
-            Method::BvhRefitMt => Box::new(Bvh(NeighborSearch::new(BvhMode::Refit).parallel(true))),
+            Method::Grid => search(SearchMethod::Grid, 0.0, false),
+            Method::GridMt => search(SearchMethod::Grid, 0.0, true),
+            Method::BvhRefit => search(SearchMethod::Bvh(BvhMode::Refit), 0.0, false),
+            Method::BvhRefitMt => search(SearchMethod::Bvh(BvhMode::Refit), 0.0, true),
+            Method::BvhRebuild => search(SearchMethod::Bvh(BvhMode::Rebuild), 0.0, false),
+            Method::BvhRebuildMt => search(SearchMethod::Bvh(BvhMode::Rebuild), 0.0, true),
             Method::Rapier => Box::new(Rapier::<D>::new(false)),
             Method::RapierQueries => Box::new(Rapier::<D>::new(true)),
             Method::Kiddo => Box::new(Kiddo { parallel: false }),
             Method::KiddoMt => Box::new(Kiddo { parallel: true }),
             Method::Rstar => Box::new(Rstar { parallel: false }),
             Method::RstarMt => Box::new(Rstar { parallel: true }),
-            Method::Grid => Box::new(GridQuery {
-                grid: Grid::default(),
-                parallel: false,
-            }),
-            Method::GridMt => Box::new(GridQuery {
-                grid: Grid::default(),
-                parallel: true,
-            }),
             Method::BruteForce => Box::new(Brute),
         }
     }
@@ -158,16 +170,27 @@ pub trait PairQuery<const D: usize> {
     fn pairs(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)>;
 }
 
-struct Bvh<const D: usize>(NeighborSearch<D>)
+/// A swarmseg `NeighborSearch`, its skin (if any) a fraction of the query radius.
+struct Search<const D: usize>
 where
-    Dim<D>: SimDim<D>;
+    Dim<D>: SimDim<D>,
+{
+    search: NeighborSearch<D>,
+    skin_of_r: f64,
+    r: f64,
+}
 
-impl<const D: usize> PairQuery<D> for Bvh<D>
+impl<const D: usize> PairQuery<D> for Search<D>
 where
     Dim<D>: SimDim<D>,
 {
     fn pairs(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
-        self.0.pairs_unsorted(points, r)
+        if r != self.r && self.skin_of_r > 0.0 {
+            let s = std::mem::take(&mut self.search);
+            self.search = s.skin(self.skin_of_r * r);
+            self.r = r;
+        }
+        self.search.pairs_unsorted(points, r)
     }
 }
 
@@ -301,21 +324,6 @@ impl<const D: usize> PairQuery<D> for Rstar {
                 .collect()
         } else {
             (0..points.len()).flat_map(of).collect()
-        }
-    }
-}
-
-struct GridQuery<const D: usize> {
-    grid: Grid<D>,
-    parallel: bool,
-}
-
-impl<const D: usize> PairQuery<D> for GridQuery<D> {
-    fn pairs(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
-        if self.parallel {
-            self.grid.pairs_parallel(points, r)
-        } else {
-            self.grid.pairs(points, r)
         }
     }
 }

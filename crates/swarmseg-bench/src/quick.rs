@@ -1,43 +1,13 @@
-//! Criterion-free timing for `swarmseg bench`: a median over repeated calls, within a time
-//! budget, and the pair-set check across methods.
+//! Criterion-free timing for `swarmseg bench`: the median and mean of repeated calls within a
+//! time budget, and the pair-set check across methods.
 
 use crate::canonical;
 use crate::methods::Method;
 use crate::steps::{StepKind, Workload};
-use crate::workload::{cloud, moved};
+use crate::workload::{motion, Shape};
 use std::time::{Duration, Instant};
 use swarmseg_core::Dim;
 use swarmseg_sim::SimDim;
-
-/// The median of the times `sample` returns, after one untimed warm-up call: at least
-/// `min_samples` calls, more while the budget lasts (at most 1000).
-pub fn median_of(
-    mut sample: impl FnMut() -> Duration,
-    min_samples: usize,
-    budget: Duration,
-) -> (Duration, usize) {
-    sample();
-    let start = Instant::now();
-    let mut samples = Vec::new();
-    while samples.len() < min_samples || (start.elapsed() < budget && samples.len() < 1000) {
-        samples.push(sample());
-    }
-    samples.sort_unstable();
-    (samples[samples.len() / 2], samples.len())
-}
-
-/// The median time of one call of `f` (see [`median_of`]).
-pub fn median_time(mut f: impl FnMut(), min_samples: usize, budget: Duration) -> (Duration, usize) {
-    median_of(
-        || {
-            let t = Instant::now();
-            f();
-            t.elapsed()
-        },
-        min_samples,
-        budget,
-    )
-}
 
 /// One row of a `swarmseg bench` table.
 #[derive(Clone, Debug, PartialEq)]
@@ -52,17 +22,22 @@ pub struct Row {
     pub n: usize,
     /// Median time of one call.
     pub median: Duration,
+    /// Mean time of one call (for a moving swarm: the rebuilds included).
+    pub mean: Duration,
     /// Calls timed.
     pub samples: usize,
     /// Unordered pairs found (neighbour queries only).
     pub pairs: Option<usize>,
 }
 
-/// Times the all-pairs query of every method in `methods` on a cloud of `n` robots in `D`
-/// dimensions, after checking that all of them return the same pair set. `progress` is told
-/// each method before it runs.
+/// Times the all-pairs query of every method in `methods` on the workload `shape` of `n`
+/// robots in `D` dimensions, after checking that all of them return the same pair set.
+/// Each method answers the same sequence of queries of the moving swarm ([`Motion`]): its
+/// [`Row::mean`] is the cost per query with the rebuilds that motion causes. `progress` is
+/// told each method before it runs.
 pub fn neighbors<const D: usize>(
     n: usize,
+    shape: Shape,
     methods: &[Method],
     min_samples: usize,
     budget: Duration,
@@ -71,38 +46,34 @@ pub fn neighbors<const D: usize>(
 where
     Dim<D>: SimDim<D>,
 {
-    let c = cloud::<D>(n, 1);
-    let next = moved(&c.points, 0.01, 2);
-    let r = c.r;
     let mut reference: Option<(Method, Vec<(u32, u32)>)> = None;
     let mut rows = Vec::new();
     for &m in methods.iter().filter(|m| m.runs_at(n)) {
         progress(m.name());
+        let mut motion = motion::<D>(shape, n);
+        let r = motion.r;
         let mut q = m.build::<D>();
-        let got = canonical(q.pairs(&c.points, r));
+        let got = canonical(q.pairs(motion.first(), r));
         match &reference {
             None => reference = Some((m, got)),
             Some((first, want)) if *want != got => {
                 return Err(format!(
-                    "{} and {} disagree at N = {n} ({D}D): {} vs {} pairs",
+                    "{} and {} disagree on {} at N = {n} ({D}D): {} vs {} pairs",
                     first.name(),
                     m.name(),
+                    shape.name(),
                     want.len(),
                     got.len()
                 ))
             }
             Some(_) => {}
         }
-        let mut flip = false;
-        let (median, samples) = median_time(
+        let (median, mean, samples) = time_calls(
             || {
-                flip = !flip;
-                let p = if flip && m.incremental() {
-                    &next
-                } else {
-                    &c.points
-                };
+                let p = motion.next_positions();
+                let t = Instant::now();
                 std::hint::black_box(q.pairs(p, r));
+                t.elapsed()
             },
             min_samples,
             budget,
@@ -113,11 +84,29 @@ where
             dim: D,
             n,
             median,
+            mean,
             samples,
             pairs: reference.as_ref().map(|(_, p)| p.len()),
         });
     }
     Ok(rows)
+}
+
+/// Calls `sample` (which times one call) at least `min_samples` times and while `budget`
+/// lasts (at most 1000): the median and the mean of the times, and how many.
+fn time_calls(
+    mut sample: impl FnMut() -> Duration,
+    min_samples: usize,
+    budget: Duration,
+) -> (Duration, Duration, usize) {
+    let start = Instant::now();
+    let mut samples = Vec::new();
+    while samples.len() < min_samples || (start.elapsed() < budget && samples.len() < 1000) {
+        samples.push(sample());
+    }
+    let mean = samples.iter().sum::<Duration>() / samples.len() as u32;
+    samples.sort_unstable();
+    (samples[samples.len() / 2], mean, samples.len())
 }
 
 /// Times each workload of `kinds` for `n` robots in `D` dimensions.
@@ -136,13 +125,15 @@ where
         .map(|&k| {
             progress(k.name());
             let mut w = Workload::<D>::new(k, n);
-            let (median, samples) = median_of(|| w.sample(), min_samples, budget);
+            w.sample(); // warm-up
+            let (median, mean, samples) = time_calls(|| w.sample(), min_samples, budget);
             Row {
                 name: k.name().to_string(),
                 multi_threaded: false,
                 dim: D,
                 n,
                 median,
+                mean,
                 samples,
                 pairs: None,
             }

@@ -5,7 +5,9 @@
 use crate::workload::step_scene;
 use std::time::{Duration, Instant};
 use swarmseg_core::{Dim, Vector};
-use swarmseg_geometry::{BvhMode, NeighborSearch};
+use swarmseg_geometry::{
+    cohesion_length, BvhMode, NeighborSearch, ProximityPass, Radii, SearchMethod,
+};
 use swarmseg_sim::backend::rapier::RapierBackend;
 use swarmseg_sim::backend::{Actuator, Backend};
 use swarmseg_sim::{BackendKind, SimDim, Simulation};
@@ -13,12 +15,18 @@ use swarmseg_sim::{BackendKind, SimDim, Simulation};
 /// What one timed call does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum StepKind {
-    /// The neighbour pass alone (`C_i` and `K_i`, refitted BVH), as the run loop calls it, at
-    /// the positions of the ideal step's run.
+    /// The neighbour pass alone (`C_i`, `K_i`, the cohesion links), with the run loop's search
+    /// (its method, skin and threads), at the positions of the ideal step's run.
     Query,
+    /// The all-pairs query within `c` by parry's BVH built from scratch, one thread, at the
+    /// same positions: the yardstick of docs/benchmarks.md's targets.
+    BvhRebuildQuery,
     /// One control step on the ideal backend: estimates, desired points, eq. 11, integration,
-    /// the neighbour pass and the measures (segregation error, mixed pairs, overlaps).
+    /// the neighbour pass and the measures (mixed pairs, cohesion, overlaps; the hulls when the
+    /// verdict needs them), on all threads as a run does.
     Ideal,
+    /// [`StepKind::Ideal`] on one thread.
+    IdealOneThread,
     /// The same control step on the rapier backend.
     Rapier,
     /// One rapier step of the same bodies with zero control, put each step where the controlled
@@ -28,9 +36,11 @@ pub enum StepKind {
 
 impl StepKind {
     /// Every workload.
-    pub const ALL: [StepKind; 4] = [
+    pub const ALL: [StepKind; 6] = [
         StepKind::Query,
+        StepKind::BvhRebuildQuery,
         StepKind::Ideal,
+        StepKind::IdealOneThread,
         StepKind::Rapier,
         StepKind::RapierBare,
     ];
@@ -39,7 +49,9 @@ impl StepKind {
     pub fn name(self) -> &'static str {
         match self {
             StepKind::Query => "neighbour-pass",
+            StepKind::BvhRebuildQuery => "bvh-rebuild-query",
             StepKind::Ideal => "ideal-step",
+            StepKind::IdealOneThread => "ideal-step-1t",
             StepKind::Rapier => "rapier-step",
             StepKind::RapierBare => "rapier-bare-step",
         }
@@ -62,8 +74,11 @@ where
     n: usize,
     sim: Simulation<D>,
     search: NeighborSearch<D>,
+    pass: ProximityPass,
+    radii: Radii,
     bare: Option<RapierBackend<D>>,
     zeros: Vec<Vector<D>>,
+    one_thread: Option<rayon::ThreadPool>,
 }
 
 impl<const D: usize> Workload<D>
@@ -86,13 +101,34 @@ where
             };
             RapierBackend::new(sim.positions(), &scene, actuator)
         });
+        let c = scene.controller();
+        let radii = Radii {
+            c: c.c,
+            c_out: c.c_out,
+            link: cohesion_length(c.c, D),
+        };
+        let search = match kind {
+            StepKind::BvhRebuildQuery => NeighborSearch::new(SearchMethod::Bvh(BvhMode::Rebuild)),
+            _ => NeighborSearch::new(scene.neighbors().method)
+                .skin(scene.neighbors().skin)
+                .parallel(true),
+        };
+        let one_thread = (kind == StepKind::IdealOneThread).then(|| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(1)
+                .build()
+                .expect("a one-thread pool")
+        });
         Self {
             kind,
             n,
             sim,
-            search: NeighborSearch::new(BvhMode::Refit),
+            search,
+            pass: ProximityPass::default(),
+            radii,
             bare,
             zeros: vec![Vector::<D>::zeros(); n],
+            one_thread,
         }
     }
 
@@ -105,11 +141,27 @@ where
             StepKind::Query => {
                 // The swarm moves as in the ideal step; the pass at its positions is timed.
                 self.sim.step().expect("a bench step stays finite");
-                let p = &self.sim.scene().controller();
-                let (c, c_out) = (p.c, p.c_out);
                 let start = Instant::now();
-                std::hint::black_box(self.search.pass(self.sim.positions(), c, c_out));
+                self.search
+                    .pass_into(self.sim.positions(), self.radii, &mut self.pass);
                 start.elapsed()
+            }
+            StepKind::BvhRebuildQuery => {
+                self.sim.step().expect("a bench step stays finite");
+                let start = Instant::now();
+                std::hint::black_box(
+                    self.search
+                        .pairs_unsorted(self.sim.positions(), self.radii.c),
+                );
+                start.elapsed()
+            }
+            StepKind::IdealOneThread => {
+                let (sim, pool) = (&mut self.sim, self.one_thread.as_ref().expect("a pool"));
+                pool.install(|| {
+                    let start = Instant::now();
+                    sim.step().expect("a bench step stays finite");
+                    start.elapsed()
+                })
             }
             StepKind::Ideal | StepKind::Rapier => {
                 let start = Instant::now();

@@ -1,4 +1,4 @@
-//! `swarmseg bench neighbors|step|report`: quick, criterion-free tables of medians and ratios,
+//! `swarmseg bench neighbors|step|report`: quick, criterion-free tables of means and ratios,
 //! and the report (tables, fitted scaling exponents, log-log plot) of a criterion run.
 
 use crate::plot;
@@ -11,7 +11,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 use swarmseg_bench::quick::{self, Row};
-use swarmseg_bench::{Method, StepKind};
+use swarmseg_bench::{Method, Shape, StepKind};
 use swarmseg_core::{Dim, Dimension};
 use swarmseg_sim::{dispatch, InDimension, SimDim};
 
@@ -42,6 +42,10 @@ struct QuickArgs {
     /// Only these methods (neighbors) or workloads (step), comma-separated names.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
+    /// neighbors: the swarms to query, comma-separated (uniform, clumped, run-start, run-mid,
+    /// run-end; default all).
+    #[arg(long, value_delimiter = ',')]
+    workload: Vec<String>,
     /// Time budget per method and size, seconds (at least 5 calls are timed regardless).
     #[arg(long, default_value_t = 1.0)]
     budget: f64,
@@ -130,9 +134,10 @@ fn dimension(q: &QuickArgs) -> Result<Dimension, Failure> {
     Dimension::new(q.dim as usize).ok_or_else(|| bad(format!("--dim: 2 or 3, got {}", q.dim)))
 }
 
-/// The neighbour query of every method at one size, in a dimension.
+/// The neighbour query of every method at one size and workload, in a dimension.
 struct Neighbors<'a> {
     n: usize,
+    shape: Shape,
     methods: &'a [Method],
     budget: Duration,
     tell: &'a mut dyn FnMut(&str),
@@ -144,7 +149,7 @@ impl InDimension for Neighbors<'_> {
     where
         Dim<D>: SimDim<D>,
     {
-        quick::neighbors::<D>(self.n, self.methods, 5, self.budget, self.tell)
+        quick::neighbors::<D>(self.n, self.shape, self.methods, 5, self.budget, self.tell)
     }
 }
 
@@ -169,20 +174,25 @@ impl InDimension for Steps<'_> {
 fn neighbors(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let budget = check_quick(&q)?;
     let methods = pick(&q.only, &Method::ALL, Method::name, "method")?;
+    let shapes = pick(&q.workload, &Shape::ALL, Shape::name, "workload")?;
     let bar = spinner();
     for &n in &q.sizes {
-        let mut tell = |m: &str| bar.set_message(format!("{}D, N = {n}: {m}", q.dim));
-        let task = Neighbors {
-            n,
-            methods: &methods,
-            budget,
-            tell: &mut tell,
-        };
-        let rows = dispatch(dimension(&q)?, task).map_err(|e| Failure {
-            code: 1,
-            error: anyhow::anyhow!("pair sets differ: {e}"),
-        })?;
-        bar.suspend(|| table(out, &rows, "bvh-refit"))?;
+        for &shape in &shapes {
+            let mut tell =
+                |m: &str| bar.set_message(format!("{}D, N = {n}, {}: {m}", q.dim, shape.name()));
+            let task = Neighbors {
+                n,
+                shape,
+                methods: &methods,
+                budget,
+                tell: &mut tell,
+            };
+            let rows = dispatch(dimension(&q)?, task).map_err(|e| Failure {
+                code: 1,
+                error: anyhow::anyhow!("pair sets differ: {e}"),
+            })?;
+            bar.suspend(|| table(out, &rows, "auto", Some(shape.name())))?;
+        }
     }
     bar.finish_and_clear();
     Ok(())
@@ -201,7 +211,7 @@ fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
             tell: &mut tell,
         };
         let rows = dispatch(dimension(&q)?, task);
-        bar.suspend(|| table(out, &rows, "neighbour-pass"))?;
+        bar.suspend(|| table(out, &rows, "neighbour-pass", None))?;
     }
     bar.finish_and_clear();
     Ok(())
@@ -218,46 +228,55 @@ fn human(d: Duration) -> String {
     }
 }
 
-/// Prints one size's rows with each median's ratio to the row named `base`.
-fn table(out: &mut dyn Write, rows: &[Row], base: &str) -> Result<(), Failure> {
+/// Prints one size's rows with each mean's ratio to the row named `base`.
+fn table(
+    out: &mut dyn Write,
+    rows: &[Row],
+    base: &str,
+    workload: Option<&str>,
+) -> Result<(), Failure> {
     let Some(first) = rows.first() else {
         return Ok(());
     };
-    let base_t = rows.iter().find(|r| r.name == base).map(|r| r.median);
+    let base_t = rows.iter().find(|r| r.name == base).map(|r| r.mean);
     let pairs = first
         .pairs
         .map(|p| format!(", {p} pairs"))
         .unwrap_or_default();
-    writeln!(out, "\n{}D, N = {}{pairs}", first.dim, first.n).context("writing the table")?;
+    let workload = workload.map(|w| format!(", {w}")).unwrap_or_default();
+    let w = |e| Failure::from(anyhow::Error::new(e).context("writing the table"));
+    writeln!(out, "\n{}D, N = {}{workload}{pairs}", first.dim, first.n).map_err(w)?;
     writeln!(
         out,
-        "{:<18} {:>8} {:>12} {:>9} {:>8}",
+        "{:<18} {:>8} {:>12} {:>12} {:>9} {:>8}",
         "method",
         "threads",
+        "mean",
         "median",
         format!("× {base}"),
         "samples"
     )
-    .context("writing the table")?;
+    .map_err(w)?;
     for r in rows {
         let ratio = base_t.map_or("—".to_string(), |b| {
-            format!("{:.2}", r.median.as_secs_f64() / b.as_secs_f64())
+            format!("{:.2}", r.mean.as_secs_f64() / b.as_secs_f64())
         });
         writeln!(
             out,
-            "{:<18} {:>8} {:>12} {:>9} {:>8}",
+            "{:<18} {:>8} {:>12} {:>12} {:>9} {:>8}",
             r.name,
             if r.multi_threaded { "all" } else { "1" },
+            human(r.mean),
             human(r.median),
             ratio,
             r.samples
         )
-        .context("writing the table")?;
+        .map_err(w)?;
     }
     Ok(())
 }
 
-/// `group → method → n → median seconds`, read from criterion's `estimates.json` files.
+/// `group → method → n → mean seconds`, read from criterion's `estimates.json` files.
 type Results = BTreeMap<String, BTreeMap<String, BTreeMap<usize, f64>>>;
 
 fn read_criterion(dir: &Path) -> Result<Results, Failure> {
@@ -293,15 +312,15 @@ fn read_criterion(dir: &Path) -> Result<Results, Failure> {
                 };
                 let v: serde_json::Value = serde_json::from_str(&text)
                     .map_err(|e| bad(format!("{}: {e}", file.display())))?;
-                let median_ns = v["median"]["point_estimate"]
+                let mean_ns = v["mean"]["point_estimate"]
                     .as_f64()
-                    .ok_or_else(|| bad(format!("{}: no median.point_estimate", file.display())))?;
+                    .ok_or_else(|| bad(format!("{}: no mean.point_estimate", file.display())))?;
                 results
                     .entry(gname.clone())
                     .or_default()
                     .entry(mname.clone())
                     .or_default()
-                    .insert(n, median_ns * 1e-9);
+                    .insert(n, mean_ns * 1e-9);
             }
         }
     }
@@ -344,7 +363,7 @@ fn report(args: &ReportArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let mut md = String::new();
     for (group, methods) in &results {
         let base = if group.starts_with("neighbors") {
-            "bvh-refit"
+            "auto"
         } else {
             "neighbour-pass"
         };
@@ -354,7 +373,7 @@ fn report(args: &ReportArgs, out: &mut dyn Write) -> Result<(), Failure> {
             s.dedup();
             s
         };
-        md += &format!("### {group}\n\nMedian time per call (criterion), ratio to `{base}` in brackets.\n\n| method | ");
+        md += &format!("### {group}\n\nMean time per call (criterion), ratio to `{base}` in brackets.\n\n| method | ");
         md += &sizes
             .iter()
             .map(|n| format!("N = {n}"))
@@ -382,7 +401,7 @@ fn report(args: &ReportArgs, out: &mut dyn Write) -> Result<(), Failure> {
         let series: Vec<(String, Vec<(usize, f64)>)> = ordered(methods)
             .map(|(m, pts)| (m.clone(), pts.iter().map(|(&n, &t)| (n, t)).collect()))
             .collect();
-        plot::loglog_figure(&png, &format!("{group}: median time per call"), &series)
+        plot::loglog_figure(&png, &format!("{group}: mean time per call"), &series)
             .map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", png.display()))?;
         writeln!(out, "wrote {}", png.display()).context("writing")?;
     }

@@ -1,6 +1,8 @@
 //! A progress bar for long runs, drawn on stderr only when it is a terminal.
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use swarmseg_core::Dim;
+use swarmseg_geometry::Space;
 use swarmseg_sim::{Frame, Observer, ObserverError, Summary};
 
 /// Shows steps done, rate, ETA and the current segregation error.
@@ -26,14 +28,19 @@ impl ProgressObserver {
     }
 }
 
-impl<const D: usize> Observer<D> for ProgressObserver {
+impl<const D: usize> Observer<D> for ProgressObserver
+where
+    Dim<D>: Space<D>,
+{
     fn step(&mut self, frame: &Frame<'_, D>) -> Result<(), ObserverError> {
         if frame.step % self.every == 0 {
             self.bar.set_position(frame.step);
             let m = &frame.measures;
             self.bar.set_message(format!(
                 "M = {:.2e}  mixed = {}  b = {:.3}",
-                m.segregation_error, m.mixed_pairs, m.b_mean
+                frame.segregation_error(),
+                m.mixed_pairs,
+                m.b_mean
             ));
         }
         Ok(())

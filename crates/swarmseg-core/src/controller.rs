@@ -19,6 +19,27 @@ use crate::Vector;
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 
+/// How the per-robot loops of a step are run. Every robot's result in a step depends only on
+/// the values of the step's start (SPEC §2 is synchronous), so the loops may be split over
+/// threads in any way and give the same numbers, bit for bit. Core runs them [`InOrder`];
+/// `swarmseg-sim` supplies a threaded executor for large swarms.
+pub trait Robots: Sync {
+    /// `out[i] = f(i)` for every `i`.
+    fn map<T: Send, F: Fn(usize) -> T + Sync>(&self, out: &mut [T], f: F);
+}
+
+/// Robot after robot, on the caller's thread.
+pub struct InOrder;
+
+impl Robots for InOrder {
+    #[inline]
+    fn map<T: Send, F: Fn(usize) -> T + Sync>(&self, out: &mut [T], f: F) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = f(i);
+        }
+    }
+}
+
 /// What does not change during a run (MuJoCo's `mjModel`).
 pub struct Model<const D: usize> {
     /// Gains and radii.
@@ -60,6 +81,7 @@ pub struct ControllerState<const D: usize> {
     scratch_rank: Vec<u32>,
     scratch_distance: Vec<f64>,
     scratch_flags: Vec<bool>,
+    scratch_scan: Vec<(u32, bool, bool)>,
 }
 
 /// Counts of what happened in [`update_estimates`], for reporting.
@@ -88,6 +110,7 @@ impl<const D: usize> ControllerState<D> {
             scratch_rank: vec![0; n],
             scratch_distance: vec![0.0; n],
             scratch_flags: vec![false; n],
+            scratch_scan: vec![(0, false, false); n],
         }
     }
 
@@ -121,7 +144,7 @@ pub fn update_estimates<const D: usize>(
     comm: &NeighborLists,
     dt: f64,
 ) -> EstimateEvents {
-    update_estimates_heard(model, state, comm, model.topology.lists(), dt)
+    update_estimates_heard(model, state, comm, model.topology.lists(), dt, &InOrder)
 }
 
 /// [`update_estimates`] when not every message arrives: `comm` is what each robot heard of
@@ -133,46 +156,141 @@ pub fn update_estimates_heard<const D: usize>(
     comm: &NeighborLists,
     links: &NeighborLists,
     dt: f64,
+    robots: &impl Robots,
 ) -> EstimateEvents {
-    EstimateEvents {
-        rank_changes: update_ranks(model, state, comm),
-        distance_increments: update_segregation_distance(model, state, comm, links, dt),
-        offset_draws: update_offsets(model, state, comm),
+    // The three rules read `C_i` once per robot, while its row is in cache; each applies its
+    // own change from the start-of-step values (synchronous), so the order is free.
+    let mut scan = std::mem::take(&mut state.scratch_scan);
+    let st = &*state;
+    robots.map(&mut scan, |i| {
+        (
+            rank_rule(model, st, comm, i),
+            hears_another_group(model, comm, i),
+            offset_conflict(model, st, comm, i),
+        )
+    });
+    let mut events = EstimateEvents::default();
+    for (i, &(rank, other, conflict)) in scan.iter().enumerate() {
+        events.rank_changes += usize::from(rank != state.rank[i]);
+        state.scratch_rank[i] = rank;
+        state.scratch_flags[i] = other;
+        events.distance_increments += usize::from(other);
+        events.offset_draws += usize::from(conflict);
     }
+    std::mem::swap(&mut state.rank, &mut state.scratch_rank);
+    increment_and_agree(model, state, links, dt, robots);
+    for (i, &(_, _, conflict)) in scan.iter().enumerate() {
+        if conflict {
+            draw_offset(model, state, i);
+        }
+    }
+    state.scratch_scan = scan;
+    events
 }
 
-/// Step 1, the rank `r_i` (Algorithm 1, lines 7–9 and 12–14), order-independent form:
+/// Step 1's rule for robot `i` (Algorithm 1, lines 7–9 and 12–14), order-independent form:
 ///
 /// `r_i ← max( r_i, max{ r_j + 1 : j ∈ C_i, h_j < h_i }, max{ r_j : j ∈ C_i, h_j = h_i } )`.
-///
-/// Returns how many ranks changed.
+#[inline]
+pub fn rank_rule<const D: usize>(
+    model: &Model<D>,
+    state: &ControllerState<D>,
+    comm: &NeighborLists,
+    i: usize,
+) -> u32 {
+    let (h, r) = (&model.hierarchy, &state.rank);
+    let mut ri = r[i];
+    for &j in comm.of(i) {
+        let j = j as usize;
+        if h[j] < h[i] {
+            ri = ri.max(r[j] + 1);
+        } else if h[j] == h[i] {
+            ri = ri.max(r[j]);
+        }
+    }
+    ri
+}
+
+/// Step 2's trigger for robot `i` (eq. 6): some `j ∈ C_i` has `h_j ≠ h_i` (then
+/// `b_i ← b_i + δ_b`, once however many such neighbours).
+#[inline]
+pub fn hears_another_group<const D: usize>(
+    model: &Model<D>,
+    comm: &NeighborLists,
+    i: usize,
+) -> bool {
+    let h = &model.hierarchy;
+    comm.of(i).iter().any(|&j| h[j as usize] != h[i])
+}
+
+/// Step 3's trigger for robot `i` (Algorithm 1, line 15): some `j ∈ C_i` has `h_j = h_i` and
+/// `‖w_j − w_i‖ < c_out` (the two desired points would keep collision avoidance active).
+#[inline]
+pub fn offset_conflict<const D: usize>(
+    model: &Model<D>,
+    state: &ControllerState<D>,
+    comm: &NeighborLists,
+    i: usize,
+) -> bool {
+    let (h, w) = (&model.hierarchy, &state.offset);
+    comm.of(i)
+        .iter()
+        .any(|&j| h[j as usize] == h[i] && within(&w[j as usize], &w[i], model.params.c_out))
+}
+
+/// Step 2 once the triggers are known (`state.scratch_flags[i]`: robot `i` hears another
+/// group): `b_i += δ_b` where triggered, then one explicit-Euler step of the consensus eq. 7.
+fn increment_and_agree<const D: usize>(
+    model: &Model<D>,
+    state: &mut ControllerState<D>,
+    links: &NeighborLists,
+    dt: f64,
+    robots: &impl Robots,
+) {
+    let p = &model.params;
+    for (bi, &other) in state.distance.iter_mut().zip(&state.scratch_flags) {
+        if other {
+            *bi += p.delta_b;
+        }
+    }
+    let gain = dt * p.k_b;
+    let b = &state.distance;
+    robots.map(&mut state.scratch_distance, |i| {
+        let mut flow = 0.0;
+        for &j in links.of(i) {
+            flow += b[j as usize] - b[i];
+        }
+        b[i] + gain * flow
+    });
+    std::mem::swap(&mut state.distance, &mut state.scratch_distance);
+}
+
+/// Step 3 for a robot whose offset conflicts (Algorithm 1, lines 16–17):
+/// `W_i ← min(W_i + δ_W, W_max)`, `w_i` uniform in `[−W_i, W_i]^D` from its own stream.
+fn draw_offset<const D: usize>(model: &Model<D>, state: &mut ControllerState<D>, i: usize) {
+    let p = &model.params;
+    let half = (state.half_width[i] + p.delta_w).min(p.w_max());
+    state.half_width[i] = half;
+    let rng = &mut state.rngs[i];
+    state.offset[i] = Vector::<D>::from_fn(|_, _| half * (2.0 * rng.random::<f64>() - 1.0));
+}
+
+/// Step 1, the rank `r_i` of every robot ([`rank_rule`]). Returns how many ranks changed.
 pub fn update_ranks<const D: usize>(
     model: &Model<D>,
     state: &mut ControllerState<D>,
     comm: &NeighborLists,
+    robots: &impl Robots,
 ) -> usize {
-    let h = &model.hierarchy;
-    let r = &state.rank;
-    let next = &mut state.scratch_rank;
-    let mut changes = 0;
-    for i in 0..r.len() {
-        let mut ri = r[i];
-        for &j in comm.of(i) {
-            let j = j as usize;
-            if h[j] < h[i] {
-                ri = ri.max(r[j] + 1);
-            } else if h[j] == h[i] {
-                ri = ri.max(r[j]);
-            }
-        }
-        changes += usize::from(ri != r[i]);
-        next[i] = ri;
-    }
-    std::mem::swap(&mut state.rank, &mut state.scratch_rank);
+    let mut next = std::mem::take(&mut state.scratch_rank);
+    let st = &*state;
+    robots.map(&mut next, |i| rank_rule(model, st, comm, i));
+    let changes = state.rank.iter().zip(&next).filter(|(a, b)| a != b).count();
+    state.scratch_rank = std::mem::replace(&mut state.rank, next);
     changes
 }
 
-/// Step 2, the segregation distance `b_i`: eq. 6 then eq. 7.
+/// Step 2, the segregation distance `b_i`: eq. 6 ([`hears_another_group`]) then eq. 7.
 ///
 /// If some `j ∈ C_i` has `h_j ≠ h_i`, `b_i ← b_i + δ_b` (once per step, however many such
 /// neighbours). Then one explicit-Euler step of the consensus eq. 7 on the post-increment values:
@@ -187,64 +305,38 @@ pub fn update_segregation_distance<const D: usize>(
     comm: &NeighborLists,
     links: &NeighborLists,
     dt: f64,
+    robots: &impl Robots,
 ) -> usize {
-    let p = &model.params;
-    let h = &model.hierarchy;
-    let b = &mut state.distance;
-    let mut increments = 0;
-    for i in 0..b.len() {
-        if comm.of(i).iter().any(|&j| h[j as usize] != h[i]) {
-            b[i] += p.delta_b;
-            increments += 1;
-        }
-    }
-    let gain = dt * p.k_b;
-    let next = &mut state.scratch_distance;
-    for i in 0..b.len() {
-        let mut flow = 0.0;
-        for &j in links.of(i) {
-            flow += b[j as usize] - b[i];
-        }
-        next[i] = b[i] + gain * flow;
-    }
-    std::mem::swap(&mut state.distance, &mut state.scratch_distance);
+    robots.map(&mut state.scratch_flags, |i| {
+        hears_another_group(model, comm, i)
+    });
+    let increments = state.scratch_flags.iter().filter(|&&f| f).count();
+    increment_and_agree(model, state, links, dt, robots);
     increments
 }
 
-/// Step 3, the offset `w_i` (Algorithm 1, lines 15–17).
-///
-/// If some `j ∈ C_i` has `h_j = h_i` and `‖w_j − w_i‖ < c_out` (the two desired points would keep
-/// collision avoidance active), then `W_i ← min(W_i + δ_W, W_max)` and `w_i` is drawn uniformly
-/// in `[−W_i, W_i]^D` from robot `i`'s own stream. Once per step.
+/// Step 3, the offset `w_i` (Algorithm 1, lines 15–17): a robot whose offset conflicts
+/// ([`offset_conflict`]) grows `W_i ← min(W_i + δ_W, W_max)` and draws `w_i` uniformly in
+/// `[−W_i, W_i]^D` from its own stream. Once per step.
 ///
 /// Returns how many robots drew a new offset.
 pub fn update_offsets<const D: usize>(
     model: &Model<D>,
     state: &mut ControllerState<D>,
     comm: &NeighborLists,
+    robots: &impl Robots,
 ) -> usize {
-    let p = &model.params;
-    let h = &model.hierarchy;
-    let w_max = p.w_max();
-    let flags = &mut state.scratch_flags;
-    for i in 0..flags.len() {
-        let wi = &state.offset[i];
-        flags[i] = comm.of(i).iter().any(|&j| {
-            let j = j as usize;
-            h[j] == h[i] && within(&state.offset[j], wi, p.c_out)
-        });
-    }
+    let mut flags = std::mem::take(&mut state.scratch_flags);
+    let st = &*state;
+    robots.map(&mut flags, |i| offset_conflict(model, st, comm, i));
     let mut draws = 0;
-    for i in 0..flags.len() {
-        if !flags[i] {
-            continue;
+    for (i, &conflict) in flags.iter().enumerate() {
+        if conflict {
+            draw_offset(model, state, i);
+            draws += 1;
         }
-        draws += 1;
-        let half = (state.half_width[i] + p.delta_w).min(w_max);
-        state.half_width[i] = half;
-        let rng = &mut state.rngs[i];
-        state.offset[i] = Vector::<D>::from_fn(|_, _| half * (2.0 * rng.random::<f64>() - 1.0));
     }
+    state.scratch_flags = flags;
     draws
 }
 
@@ -255,10 +347,20 @@ pub fn desired_points<const D: usize>(
     state: &ControllerState<D>,
     out: &mut Vec<Vector<D>>,
 ) {
-    out.clear();
-    out.extend(
-        (0..state.len()).map(|i| model.curve.point(state.distance_travelled(i)) + state.offset[i]),
-    );
+    desired_points_with(model, state, out, &InOrder);
+}
+
+/// [`desired_points`] through `robots`.
+pub fn desired_points_with<const D: usize>(
+    model: &Model<D>,
+    state: &ControllerState<D>,
+    out: &mut Vec<Vector<D>>,
+    robots: &impl Robots,
+) {
+    out.resize(state.len(), Vector::<D>::zeros());
+    robots.map(out, |i| {
+        model.curve.point(state.distance_travelled(i)) + state.offset[i]
+    });
 }
 
 /// `φ(x)`, the magnitude of the collision-avoidance force at centre distance `x` (SPEC §2.5):
@@ -353,6 +455,7 @@ pub fn control<const D: usize>(
         avoid,
         &Exact,
         out,
+        &InOrder,
     );
 }
 
@@ -360,7 +463,7 @@ pub fn control<const D: usize>(
 /// the topology neighbours heard from (row `i`: whose error `e_j` robot `i` received), `avoid`
 /// the `K_i` heard from, and positions pass through `perception`.
 #[allow(clippy::too_many_arguments)]
-pub fn control_perceived<const D: usize, P: Perception<D>>(
+pub fn control_perceived<const D: usize, P: Perception<D> + Sync>(
     model: &Model<D>,
     desired: &[Vector<D>],
     q: &[Vector<D>],
@@ -369,9 +472,10 @@ pub fn control_perceived<const D: usize, P: Perception<D>>(
     avoid: &NeighborLists,
     perception: &P,
     out: &mut [Vector<D>],
+    robots: &impl Robots,
 ) {
     let p = &model.params;
-    for i in 0..q.len() {
+    robots.map(out, |i| {
         let q_i = perception.own(i, &q[i]);
         let e_i = q_i - desired[i];
         // Formation control, eq. 4 (e_j as robot j computed and sent it).
@@ -385,11 +489,11 @@ pub fn control_perceived<const D: usize, P: Perception<D>>(
             let j = j as usize;
             u += collision_avoidance(&(q_i - perception.other(i, j, &q[j])), i < j, p);
         }
-        out[i] = match p.u_max {
+        match p.u_max {
             Some(max) => saturate(u, max),
             None => u,
-        };
-    }
+        }
+    });
 }
 
 /// Scales `u` to norm at most `max` (direction kept).
@@ -433,16 +537,16 @@ mod tests {
         let m = model(vec![0, 5, 5], TopologyKind::Path);
         let mut s = ControllerState::<2>::new(3, 0);
         let comm = NeighborLists::from_pairs(3, &[(0, 1)]);
-        assert_eq!(update_ranks(&m, &mut s, &comm), 1);
+        assert_eq!(update_ranks(&m, &mut s, &comm, &InOrder), 1);
         assert_eq!(s.rank, vec![0, 1, 0]);
         // Robot 2 (same group as 1) hears robot 1: copies its rank; synchronous, so only one
         // hop per step.
         let comm = NeighborLists::from_pairs(3, &[(1, 2)]);
-        update_ranks(&m, &mut s, &comm);
+        update_ranks(&m, &mut s, &comm, &InOrder);
         assert_eq!(s.rank, vec![0, 1, 1]);
         // A lower-group robot with a smaller rank does not lower anyone.
         s.rank = vec![0, 3, 3];
-        update_ranks(&m, &mut s, &all_pairs(3));
+        update_ranks(&m, &mut s, &all_pairs(3), &InOrder);
         assert_eq!(s.rank, vec![0, 3, 3]);
     }
 
@@ -453,9 +557,9 @@ mod tests {
         let m = model(vec![0, 1, 2], TopologyKind::Path);
         let mut s = ControllerState::<2>::new(3, 0);
         let comm = NeighborLists::from_pairs(3, &[(0, 1), (1, 2)]);
-        update_ranks(&m, &mut s, &comm);
+        update_ranks(&m, &mut s, &comm, &InOrder);
         assert_eq!(s.rank, vec![0, 1, 1]);
-        update_ranks(&m, &mut s, &comm);
+        update_ranks(&m, &mut s, &comm, &InOrder);
         assert_eq!(s.rank, vec![0, 1, 2]);
     }
 
@@ -466,7 +570,7 @@ mod tests {
         // Robot 0 sees three robots of another group: one increment, not three.
         let comm = NeighborLists::from_pairs(4, &[(0, 1), (0, 2), (0, 3)]);
         let dt = 0.01;
-        let n = update_segregation_distance(&m, &mut s, &comm, m.topology.lists(), dt);
+        let n = update_segregation_distance(&m, &mut s, &comm, m.topology.lists(), dt, &InOrder);
         assert_eq!(n, 4);
         let sum: f64 = s.distance.iter().sum();
         assert!((sum - 4.0 * m.params.delta_b).abs() < 1e-15);
@@ -474,7 +578,7 @@ mod tests {
         s.distance = vec![1.0, 0.0, 0.0, 0.0];
         let comm = NeighborLists::from_pairs(4, &[(1, 2)]);
         assert_eq!(
-            update_segregation_distance(&m, &mut s, &comm, m.topology.lists(), dt),
+            update_segregation_distance(&m, &mut s, &comm, m.topology.lists(), dt, &InOrder),
             0
         );
         let sum: f64 = s.distance.iter().sum();
@@ -494,7 +598,7 @@ mod tests {
             // Force both to keep conflicting by resetting offsets to the same point.
             s.offset[0] = Vector::<2>::zeros();
             s.offset[1] = Vector::<2>::zeros();
-            assert_eq!(update_offsets(&m, &mut s, &comm), 2);
+            assert_eq!(update_offsets(&m, &mut s, &comm, &InOrder), 2);
             for i in 0..2 {
                 assert!(s.half_width[i] <= w_max + 1e-15);
                 assert!(s.offset[i].amax() <= s.half_width[i]);
@@ -504,7 +608,7 @@ mod tests {
         // Different groups never trigger a draw.
         let m = model(vec![0, 1], TopologyKind::Path);
         let mut s = ControllerState::<2>::new(2, 9);
-        assert_eq!(update_offsets(&m, &mut s, &comm), 0);
+        assert_eq!(update_offsets(&m, &mut s, &comm, &InOrder), 0);
     }
 
     #[test]

@@ -37,7 +37,7 @@ pub mod params;
 pub mod seed;
 pub mod topology;
 
-pub use controller::{ControllerState, EstimateEvents, Exact, Model, Perception};
+pub use controller::{ControllerState, EstimateEvents, Exact, InOrder, Model, Perception, Robots};
 pub use curve::{Curve, NamedCurve};
 pub use dim::{Dim, Dimension, Select, Supported};
 pub use neighbors::{within, NeighborLists};

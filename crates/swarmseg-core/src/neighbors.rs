@@ -55,6 +55,43 @@ impl NeighborLists {
         Self { offsets, indices }
     }
 
+    /// Lists from compressed rows: row `i` is `indices[offsets[i]..offsets[i + 1]]` (each row
+    /// sorted, the rows symmetric: the caller's guarantee, checked in debug builds).
+    pub fn from_csr(offsets: Vec<u32>, indices: Vec<u32>) -> Self {
+        debug_assert!(offsets.first() == Some(&0) || offsets.is_empty());
+        debug_assert_eq!(offsets.last().copied().unwrap_or(0) as usize, indices.len());
+        let lists = Self { offsets, indices };
+        debug_assert!((0..lists.len()).all(|i| lists.of(i).windows(2).all(|w| w[0] < w[1])));
+        lists
+    }
+
+    /// The compressed rows: offsets (`len() + 1` of them) and entries.
+    pub fn as_csr(&self) -> (&[u32], &[u32]) {
+        (&self.offsets, &self.indices)
+    }
+
+    /// Replaces the lists by `n` rows given in consecutive pieces: each piece is a run of row
+    /// lengths and those rows' entries, concatenated (so the allocation is reused).
+    pub fn assign_rows<'a>(
+        &mut self,
+        n: usize,
+        pieces: impl IntoIterator<Item = (&'a Vec<u32>, &'a Vec<u32>)>,
+    ) {
+        self.offsets.clear();
+        self.indices.clear();
+        self.offsets.reserve(n + 1);
+        self.offsets.push(0);
+        for (lens, entries) in pieces {
+            self.indices.extend_from_slice(entries);
+            let mut at = *self.offsets.last().expect("starts with 0");
+            for &len in lens {
+                at += len;
+                self.offsets.push(at);
+            }
+        }
+        debug_assert_eq!(self.offsets.len(), n + 1);
+    }
+
     /// The lists with only the entries `j` of row `i` for which `keep(i, j)` holds (the rows
     /// may then be asymmetric: what each robot heard, not who is near).
     pub fn filtered(&self, mut keep: impl FnMut(usize, u32) -> bool) -> Self {

@@ -1,8 +1,8 @@
 //! # swarmseg-geometry — neighbour search and segregation measures
 //!
 //! * [`neighbors`]: the sets `C_i` (radius `c`) and `K_i` (radius `c_out`) of every robot in one
-//!   pass, through parry's BVH ([`NeighborSearch`]), plus the brute-force reference it must
-//!   equal.
+//!   pass ([`NeighborSearch`]: a Verlet list rebuilt by a cell list or parry's BVH), plus the
+//!   brute-force reference it must equal.
 //! * [`measures`]: the segregation error of Santos et al. (ordered-pair sum of convex-hull
 //!   intersection areas in 2D, volumes in 3D), `mixed_pairs` and cohesion.
 //!
@@ -21,5 +21,7 @@ pub mod neighbors;
 pub mod space;
 
 pub use measures::{cohesion_length, cohesive_groups, mixed_pairs, segregation_error};
-pub use neighbors::{brute_force_pairs, BvhMode, NeighborSearch, ProximityPass};
+pub use neighbors::{
+    brute_force_pairs, BvhMode, NeighborSearch, Picked, ProximityPass, Radii, SearchMethod,
+};
 pub use space::Space;

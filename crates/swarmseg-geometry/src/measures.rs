@@ -54,11 +54,26 @@ where
     total
 }
 
-/// Unordered pairs of robots of different groups closer than `c`, from the `C_i` lists.
+/// Unordered pairs of robots of different groups closer than `c`, from the `C_i` lists (rows
+/// counted on rayon's threads for large swarms).
 pub fn mixed_pairs(comm: &NeighborLists, group: &[u32]) -> usize {
-    comm.pairs()
-        .filter(|&(i, j)| group[i as usize] != group[j as usize])
-        .count()
+    use rayon::prelude::*;
+    let row = |i: usize| {
+        let g = group[i];
+        comm.of(i)
+            .iter()
+            .filter(|&&j| j as usize > i && group[j as usize] != g)
+            .count()
+    };
+    if comm.len() >= crate::neighbors::PARALLEL_MIN {
+        (0..comm.len())
+            .into_par_iter()
+            .with_min_len(1024)
+            .map(row)
+            .sum()
+    } else {
+        (0..comm.len()).map(row).sum()
+    }
 }
 
 /// `ℓ`, the link length of SPEC §3's cohesion: `max(c, 2√D · W_max)`, the larger of the

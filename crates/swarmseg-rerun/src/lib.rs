@@ -165,7 +165,7 @@ impl RerunObserver {
         let m = &f.measures;
         rec.log(
             "metrics/segregation_error",
-            &Scalars::single(m.segregation_error),
+            &Scalars::single(f.segregation_error()),
         )?;
         rec.log(
             "metrics/mixed_pairs",
@@ -173,7 +173,7 @@ impl RerunObserver {
         )?;
         rec.log(
             "metrics/cohesive_groups",
-            &Scalars::single(m.cohesive_groups as f64),
+            &Scalars::single(f.cohesive_groups() as f64),
         )?;
         rec.log("metrics/b_mean", &Scalars::single(m.b_mean))?;
         rec.log("metrics/b_spread", &Scalars::single(m.b_spread))?;

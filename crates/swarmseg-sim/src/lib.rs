@@ -21,6 +21,7 @@ pub mod observer;
 pub mod run;
 pub mod scene;
 pub mod summary;
+pub mod threads;
 
 pub use backend::rapier::Physics;
 pub use backend::{Backend, StepReport};

@@ -5,7 +5,7 @@ use crate::backend::StepReport;
 use crate::scene::Scene;
 use crate::summary::Summary;
 use swarmseg_core::{ControllerState, Dim, Model, Vector};
-use swarmseg_geometry::measures::{centroid, group_hulls};
+use swarmseg_geometry::measures::{centroid, cohesive_groups, group_hulls, segregation_error};
 use swarmseg_geometry::{ProximityPass, Space};
 
 /// An observer's failure (it stops the run).
@@ -14,13 +14,15 @@ pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
 /// The measures of SPEC §3 at one step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepMeasures {
-    /// `M = Σ_{k≠l} |CH_k ∩ CH_l|`.
-    pub segregation_error: f64,
+    /// `M = Σ_{k≠l} |CH_k ∩ CH_l|`, when the verdict needed it (no mixed pair and every group
+    /// one cluster); `None` otherwise — [`Frame::segregation_error`] has it at any step.
+    pub segregation_error: Option<f64>,
     /// Pairs of robots of different groups within `c`.
     pub mixed_pairs: usize,
-    /// Groups that are one cluster (links shorter than `ℓ`, SPEC §3); `cohesive` when this is
-    /// every group.
-    pub cohesive_groups: usize,
+    /// Groups that are one cluster (links shorter than `ℓ`, SPEC §3; `cohesive` when this is
+    /// every group), when the verdict needed it (no mixed pair); `None` otherwise —
+    /// [`Frame::cohesive_groups`] has it at any step.
+    pub cohesive_groups: Option<usize>,
     /// `M ≤ 1e-9`, `mixed_pairs = 0` and every group one cluster.
     pub segregated: bool,
     /// Every robot's rank equals its group's hierarchy position.
@@ -62,9 +64,33 @@ pub struct Frame<'a, const D: usize> {
     pub measures: StepMeasures,
     /// What the backend saw during the step.
     pub report: StepReport,
+    /// The segregation error, once known (from the measures, or computed by the first observer
+    /// that asks).
+    pub error: std::cell::OnceCell<f64>,
+    /// The number of cohesive groups, likewise.
+    pub cohesion: std::cell::OnceCell<usize>,
 }
 
 impl<const D: usize> Frame<'_, D> {
+    /// How many groups are one cluster now (SPEC §3), computed on first use at a step where
+    /// the run loop did not need it.
+    pub fn cohesive_groups(&self) -> usize {
+        *self
+            .cohesion
+            .get_or_init(|| cohesion(self.pass, self.group, self.scene.groups().len()))
+    }
+
+    /// `M = Σ_{k≠l} |CH_k ∩ CH_l|` now (SPEC §3), computed on first use at a step where the
+    /// run loop did not need it.
+    pub fn segregation_error(&self) -> f64
+    where
+        Dim<D>: Space<D>,
+    {
+        *self.error.get_or_init(|| {
+            segregation_error(self.positions, self.group, self.scene.groups().len())
+        })
+    }
+
     /// The largest distance `d_i = r_i b_i` a robot travels along the curve: the range of `d`
     /// in use.
     pub fn d_max(&self) -> f64 {
@@ -98,6 +124,13 @@ impl<const D: usize> Frame<'_, D> {
             })
             .collect()
     }
+}
+
+/// SPEC §3's cohesion from a pass: groups connected by links shorter than `ℓ` (the pairs within
+/// `c`, and in 3D those in `[c, ℓ)`).
+pub fn cohesion(pass: &ProximityPass, group: &[u32], groups: usize) -> usize {
+    let links = pass.comm.pairs().chain(pass.links.pairs());
+    cohesive_groups(group, groups, links)
 }
 
 /// A reporter plugged into the run loop.

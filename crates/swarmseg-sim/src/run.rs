@@ -17,17 +17,20 @@ use crate::backend::rapier::{Physics, RapierBackend};
 use crate::backend::{Actuator, Backend, StepReport};
 use crate::dim::{dispatch, InDimension, SimDim};
 use crate::faults::Faults;
-use crate::observer::{Frame, NoObserver, Observer, ObserverError, StepMeasures};
+use crate::observer::{cohesion, Frame, NoObserver, Observer, ObserverError, StepMeasures};
 use crate::scene::{BackendKind, Scene, SceneError, SeedPurpose};
 use crate::summary::Summary;
+use crate::threads::Threads;
 use std::fmt;
 use std::time::Instant;
-use swarmseg_core::controller::{control_perceived, desired_points, update_estimates_heard};
+use swarmseg_core::controller::{
+    control_perceived, desired_points, desired_points_with, update_estimates_heard,
+};
 use swarmseg_core::{ControllerState, Dim, Exact, Model, NeighborLists, Vector};
 use swarmseg_geometry::neighbors::closest_pair_distance;
 use swarmseg_geometry::{
-    cohesion_length, cohesive_groups, mixed_pairs, segregation_error, BvhMode, NeighborSearch,
-    ProximityPass,
+    cohesion_length, mixed_pairs, segregation_error, NeighborSearch, ProximityPass, Radii,
+    SearchMethod,
 };
 
 /// Why a run stopped.
@@ -103,6 +106,8 @@ where
     command: Vec<Vector<D>>,
     group: Vec<u32>,
     overlaps: OverlapWatch<D>,
+    /// How the per-robot loops run (threads for large swarms).
+    threads: Threads,
     step: u64,
     measures: StepMeasures,
     report: StepReport,
@@ -143,7 +148,7 @@ where
             current: Vec::new(),
             scratch: Vec::new(),
             start: Vec::new(),
-            search: NeighborSearch::new(BvhMode::Rebuild),
+            search: NeighborSearch::new(SearchMethod::Grid),
         }
     }
 
@@ -222,13 +227,16 @@ where
             state: ControllerState::new(n, scene.seed_for(SeedPurpose::Controller)),
             scene: scene.clone(),
             backend,
-            search: NeighborSearch::new(BvhMode::Refit),
+            search: NeighborSearch::new(scene.neighbors().method)
+                .skin(scene.neighbors().skin)
+                .parallel(true),
             pass: ProximityPass::default(),
             link: cohesion_length(model.params.c, D),
             desired: Vec::with_capacity(n),
             command: vec![Vector::<D>::zeros(); n],
             group: scene.robot_groups(),
             overlaps: OverlapWatch::new(2.0 * scene.robot().radius, model.params.c_out),
+            threads: Threads::for_swarm(n),
             model,
             step: 0,
             measures: StepMeasures::default(),
@@ -286,6 +294,14 @@ where
             pass: &self.pass,
             measures: self.measures,
             report: self.report,
+            error: self
+                .measures
+                .segregation_error
+                .map_or_else(std::cell::OnceCell::new, std::cell::OnceCell::from),
+            cohesion: self
+                .measures
+                .cohesive_groups
+                .map_or_else(std::cell::OnceCell::new, std::cell::OnceCell::from),
         }
     }
 
@@ -312,16 +328,24 @@ where
                 &self.pass.avoid,
             ),
         };
-        update_estimates_heard(&self.model, &mut self.state, comm, links, self.scene.dt());
-        desired_points(&self.model, &self.state, &mut self.desired);
+        let robots = self.threads;
+        update_estimates_heard(
+            &self.model,
+            &mut self.state,
+            comm,
+            links,
+            self.scene.dt(),
+            &robots,
+        );
+        desired_points_with(&self.model, &self.state, &mut self.desired, &robots);
         // The controller runs once per control step (SPEC §1), at the step's start.
         let (model, desired, u) = (&self.model, &self.desired, &mut self.command);
         let (q, v) = (self.backend.positions(), self.backend.velocities());
         if noisy {
             let eyes = faults.perception(step);
-            control_perceived(model, desired, q, v, links, avoid, &eyes, u);
+            control_perceived(model, desired, q, v, links, avoid, &eyes, u, &robots);
         } else {
-            control_perceived(model, desired, q, v, links, avoid, &Exact, u);
+            control_perceived(model, desired, q, v, links, avoid, &Exact, u, &robots);
         }
         if faults.active() {
             // A failed robot brakes: `−v/dt` held for the control period stops it.
@@ -386,17 +410,21 @@ where
     fn observe(&mut self, report: StepReport, collisions: usize) {
         let p = &self.scene.controller();
         let q = self.backend.positions();
-        self.pass = self.search.pass_linked(q, p.c, p.c_out, self.link);
+        let radii = Radii {
+            c: p.c,
+            c_out: p.c_out,
+            link: self.link,
+        };
+        self.search.pass_into(q, radii, &mut self.pass);
         let groups = self.scene.groups().len();
-        let err = segregation_error(q, &self.group, groups);
+        // The verdict's tests from the cheapest on: a mixed pair decides it (not segregated),
+        // then cohesion, then the hulls. What the verdict did not need stays `None`; observers
+        // that show it compute it through `Frame::cohesive_groups` and
+        // `Frame::segregation_error`.
         let mixed = mixed_pairs(&self.pass.comm, &self.group);
-        let links = self
-            .pass
-            .comm
-            .pairs()
-            .chain(self.pass.links.iter().copied());
-        let cohesive = cohesive_groups(&self.group, groups, links);
-        let segregated = err <= SEGREGATION_TOLERANCE && mixed == 0 && cohesive == groups;
+        let cohesive = (mixed == 0).then(|| cohesion(&self.pass, &self.group, groups));
+        let err = (cohesive == Some(groups)).then(|| segregation_error(q, &self.group, groups));
+        let segregated = err.is_some_and(|e| e <= SEGREGATION_TOLERANCE);
         let b = &self.state.distance;
         let (lo, hi, sum) = b.iter().fold(
             (f64::INFINITY, f64::NEG_INFINITY, 0.0),
@@ -444,6 +472,8 @@ where
             .min_distance
             .or_else(|| closest_pair_distance(self.backend.positions(), self.scene.controller().c));
         let m = &self.measures;
+        let frame = self.frame();
+        let segregation_error = frame.segregation_error();
         Summary {
             scene: self.scene.name().to_string(),
             backend: self.backend.name().to_string(),
@@ -453,9 +483,9 @@ where
             steps: self.step,
             dt: self.scene.dt(),
             segregated: m.segregated,
-            cohesive: m.cohesive_groups == self.scene.groups().len(),
+            cohesive: frame.cohesive_groups() == self.scene.groups().len(),
             steps_to_segregation: t.segregated_since,
-            segregation_error: m.segregation_error,
+            segregation_error,
             mixed_pairs: m.mixed_pairs,
             ranks_correct: m.ranks_correct,
             b_mean: m.b_mean,

@@ -8,6 +8,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use swarmseg_core::Dim;
+use swarmseg_geometry::Space;
 use swarmseg_sim::{dispatch, Frame, InDimension, Observer, ObserverError, SimDim, Simulation};
 
 /// Which runs a sweep folder holds.
@@ -30,19 +31,25 @@ struct SeriesRecorder {
 }
 
 impl SeriesRecorder {
-    fn record<const D: usize>(&mut self, f: &Frame<'_, D>) {
+    fn record<const D: usize>(&mut self, f: &Frame<'_, D>)
+    where
+        Dim<D>: Space<D>,
+    {
         let m = &f.measures;
         self.rows.push(SeriesRow {
             run: self.run,
             step: f.step,
-            segregation_error: m.segregation_error,
+            segregation_error: f.segregation_error(),
             mixed_pairs: m.mixed_pairs,
-            cohesive_groups: m.cohesive_groups,
+            cohesive_groups: f.cohesive_groups(),
         });
     }
 }
 
-impl<const D: usize> Observer<D> for SeriesRecorder {
+impl<const D: usize> Observer<D> for SeriesRecorder
+where
+    Dim<D>: Space<D>,
+{
     fn start(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
         self.record(f);
         Ok(())

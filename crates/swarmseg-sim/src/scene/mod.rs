@@ -26,8 +26,8 @@ use crate::faults::FaultSpec;
 use rand::rngs::SmallRng;
 use rand::SeedableRng;
 pub use raw::{
-    RawController, RawCurve, RawFailure, RawFaults, RawGroups, RawInit, RawPhysics, RawRobot,
-    RawScene, RawTopology,
+    RawController, RawCurve, RawFailure, RawFaults, RawGroups, RawInit, RawNeighbors, RawPhysics,
+    RawRobot, RawScene, RawTopology,
 };
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -35,6 +35,7 @@ use std::path::Path;
 use swarmseg_core::{
     ControllerParams, Dimension, NamedCurve, Topology, TopologyError, TopologyKind,
 };
+use swarmseg_geometry::SearchMethod;
 pub use validate::MAX_ROBOTS;
 
 /// A scene that could not be used, with the key (`controller.c_in`, `groups.sizes[2]`, …) or
@@ -186,6 +187,20 @@ pub struct PhysicsSpec {
     pub solver_iterations: u32,
 }
 
+/// How the run loop finds neighbours (`[neighbors]`): a method and a Verlet skin. The pairs
+/// are exactly the brute force's whatever they are; they only change the speed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NeighborsSpec {
+    /// `auto` (the default: a cell list, or parry's BVH where it is faster), `grid` or `bvh`.
+    pub method: SearchMethod,
+    /// The Verlet skin, m: candidate pairs within `r + skin` are kept until some robot has
+    /// moved `skin / 2` (0: search afresh every step).
+    pub skin: f64,
+}
+
+/// The default Verlet skin as a fraction of `c` (docs/benchmarks.md: measured).
+pub const DEFAULT_SKIN_OF_C: f64 = 0.3;
+
 /// A validated scene with every default filled in: the immutable model of a run (MuJoCo's
 /// compiled `mjModel`). Only [`Scene::compile`] makes one, so every `Scene` is valid: its fields
 /// are private, read through accessors, and every change ([`Scene::with_steps`],
@@ -207,6 +222,7 @@ pub struct Scene {
     robot: RobotSpec,
     physics: PhysicsSpec,
     faults: FaultSpec,
+    neighbors: NeighborsSpec,
     warnings: Vec<String>,
 }
 
@@ -374,6 +390,11 @@ impl Scene {
         &self.faults
     }
 
+    /// How the run loop finds neighbours.
+    pub fn neighbors(&self) -> &NeighborsSpec {
+        &self.neighbors
+    }
+
     /// Things that do not stop the run but void an assumption (printed by the CLI).
     pub fn warnings(&self) -> &[String] {
         &self.warnings
@@ -497,6 +518,10 @@ impl Scene {
                 solver_iterations: Some(self.physics.solver_iterations),
             },
             faults: self.faults.to_raw(),
+            neighbors: RawNeighbors {
+                method: Some(self.neighbors.method.name().into()),
+                skin: Some(self.neighbors.skin),
+            },
         }
     }
 }

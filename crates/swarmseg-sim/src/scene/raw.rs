@@ -34,6 +34,8 @@ pub struct RawScene {
     pub physics: RawPhysics,
     #[serde(default)]
     pub faults: RawFaults,
+    #[serde(default)]
+    pub neighbors: RawNeighbors,
 }
 
 /// `[curve]`.
@@ -140,4 +142,12 @@ pub struct RawFaults {
 pub struct RawFailure {
     pub robot: i64,
     pub step: i64,
+}
+
+/// `[neighbors]`: how `C_i` and `K_i` are found (results never depend on it).
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawNeighbors {
+    pub method: Option<String>,
+    pub skin: Option<f64>,
 }

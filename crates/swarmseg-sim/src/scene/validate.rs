@@ -1,14 +1,15 @@
 //! SPEC §5's rules: every value checked, every default resolved, errors naming the key.
 
 use super::{
-    derive_seed, placement, BackendKind, CurveSpec, Group, InitSpec, PhysicsSpec, RawController,
-    RawCurve, RawGroups, RawPhysics, RawRobot, RawScene, RawTopology, RobotSpec, Scene, SceneError,
-    SeedPurpose,
+    derive_seed, placement, BackendKind, CurveSpec, Group, InitSpec, NeighborsSpec, PhysicsSpec,
+    RawController, RawCurve, RawGroups, RawNeighbors, RawPhysics, RawRobot, RawScene, RawTopology,
+    RobotSpec, Scene, SceneError, SeedPurpose, DEFAULT_SKIN_OF_C,
 };
 use crate::expr_curve::ExprCurve;
 use crate::faults::FaultSpec;
 use std::collections::HashMap;
 use swarmseg_core::{ControllerParams, Dimension, NamedCurve, TopologyKind};
+use swarmseg_geometry::SearchMethod;
 
 pub(crate) fn finite(key: &str, v: f64) -> Result<f64, SceneError> {
     if v.is_finite() {
@@ -98,6 +99,7 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
     let n: usize = groups.iter().map(|g| g.size).sum();
     let faults = FaultSpec::resolve(raw.faults, n, derive_seed(seed, SeedPurpose::Faults as u64))?;
     let topology = resolve_topology(raw.topology, n)?;
+    let neighbors = resolve_neighbors(raw.neighbors, &controller)?;
     let init = placement::resolve_init(raw.init, dim, n, &controller)?;
 
     // Lay the groups out in hierarchy order (a stable sort by key), permuting explicit
@@ -142,6 +144,7 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
         robot,
         physics,
         faults,
+        neighbors,
         warnings: Vec::new(),
     };
 
@@ -396,6 +399,33 @@ fn resolve_physics(raw: RawPhysics) -> Result<PhysicsSpec, SceneError> {
         friction: non_negative("physics.friction", raw.friction.unwrap_or(0.5))?,
         solver_iterations,
     })
+}
+
+fn resolve_neighbors(raw: RawNeighbors, c: &ControllerParams) -> Result<NeighborsSpec, SceneError> {
+    let method = match raw.method.as_deref() {
+        None => SearchMethod::Auto,
+        Some(m) => SearchMethod::from_name(m).ok_or_else(|| {
+            SceneError::at(
+                "neighbors.method",
+                format!("unknown method {m:?} (expected \"auto\", \"grid\" or \"bvh\")"),
+            )
+        })?,
+    };
+    let skin = non_negative(
+        "neighbors.skin",
+        raw.skin.unwrap_or(DEFAULT_SKIN_OF_C * c.c),
+    )?;
+    if skin > 10.0 * c.c {
+        return Err(SceneError::at(
+            "neighbors.skin",
+            format!(
+                "a skin of {skin} m is more than 10·c = {}: the list would hold far more pairs \
+                 than it saves",
+                10.0 * c.c
+            ),
+        ));
+    }
+    Ok(NeighborsSpec { method, skin })
 }
 
 /// Assumption (v) of Theorem 1: every group must fit in the offset box (side `2·W_max`) with

@@ -1,0 +1,316 @@
+//! A Verlet neighbour list (the "skin" of molecular dynamics codes, LAMMPS and GROMACS): the
+//! pairs within `r + skin` at some positions, kept while every robot has moved less than
+//! `skin / 2` since, and only re-tested exactly at each query.
+//!
+//! Why it is exact: if `‖q_i − q_j‖ < r` now and each robot moved at most `skin/2` since the
+//! list was built, the pair was closer than `r + skin` then, so it is in the list. The list is
+//! stored as symmetric neighbour rows, sorted, so a query filters each row in order and its
+//! result rows come out sorted with no sort or scatter (results do not depend on the order a
+//! method found the pairs in).
+
+use super::ProximityPass;
+use rayon::prelude::*;
+use swarmseg_core::{NeighborLists, Vector};
+
+/// The radii of one pass (SPEC §1 `C_i`, `K_i`; SPEC §3 cohesion links).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Radii {
+    /// Communication radius `c`: `C_i`.
+    pub c: f64,
+    /// Collision-avoidance radius `c_out ≤ c`: `K_i`.
+    pub c_out: f64,
+    /// Cohesion link length `ℓ ≥ c` (pairs in `[c, ℓ)` go to [`ProximityPass::links`]).
+    pub link: f64,
+}
+
+impl Radii {
+    /// The largest radius a pass reports pairs for.
+    pub fn max(&self) -> f64 {
+        self.c.max(self.link)
+    }
+}
+
+/// Candidate pairs within `radius` of `anchor`, as sorted symmetric rows.
+#[derive(Default)]
+pub(crate) struct VerletList<const D: usize> {
+    /// The radius the list was built for (query radius + skin).
+    radius: f64,
+    /// The largest query radius it serves.
+    serves: f64,
+    anchor: Vec<Vector<D>>,
+    rows: NeighborLists,
+    /// Per-chunk output buffers of the parallel filter, kept between passes.
+    chunks: Vec<Chunk>,
+}
+
+/// One chunk of rows of a parallel pass.
+#[derive(Default)]
+struct Chunk {
+    comm: Rows,
+    avoid: Rows,
+    links: Rows,
+    min_sq: f64,
+}
+
+/// Rows being filled: row lengths and entries.
+#[derive(Default)]
+struct Rows {
+    lens: Vec<u32>,
+    entries: Vec<u32>,
+}
+
+impl Rows {
+    fn clear(&mut self) {
+        self.lens.clear();
+        self.entries.clear();
+    }
+}
+
+impl<const D: usize> VerletList<D> {
+    /// Whether the list answers a query of radius `r` at `points`: same swarm, `r` no larger
+    /// than it was built for, and no robot moved more than half the skin since (with a hair of
+    /// margin for the rounding of the distances).
+    pub(crate) fn serves(&self, points: &[Vector<D>], r: f64) -> bool {
+        if points.len() != self.anchor.len() || r > self.serves || self.anchor.is_empty() {
+            return false;
+        }
+        let half_skin = 0.5 * (self.radius - self.serves);
+        let limit = (half_skin - 1e-9 * self.radius).max(0.0);
+        let limit2 = limit * limit;
+        points
+            .iter()
+            .zip(&self.anchor)
+            .all(|(p, a)| (p - a).norm_squared() <= limit2)
+    }
+
+    /// Moves the anchor to `points`.
+    pub(crate) fn anchor_at(&mut self, points: &[Vector<D>]) {
+        self.anchor.clear();
+        self.anchor.extend_from_slice(points);
+    }
+
+    /// The largest distance a robot moved since the list was built (∞ for another swarm or
+    /// none yet).
+    pub(crate) fn moved(&self, points: &[Vector<D>]) -> f64 {
+        if points.len() != self.anchor.len() || self.anchor.is_empty() {
+            return f64::INFINITY;
+        }
+        points
+            .iter()
+            .zip(&self.anchor)
+            .map(|(p, a)| (p - a).norm_squared())
+            .fold(0.0, f64::max)
+            .sqrt()
+    }
+
+    /// Rebuilds the list from `pairs` (every pair within `radius` of `points`, `i < j`), to
+    /// serve queries up to `serves ≤ radius`.
+    pub(crate) fn rebuild(
+        &mut self,
+        points: &[Vector<D>],
+        pairs: &[(u32, u32)],
+        serves: f64,
+        radius: f64,
+        parallel: bool,
+    ) {
+        self.radius = radius;
+        self.serves = serves;
+        self.anchor_at(points);
+        self.rows = lists_from_parts(points.len(), &[pairs], parallel);
+    }
+
+    /// Every listed pair `(i, j)`, `i < j`, closer than `r` at `points`, in row order.
+    pub(crate) fn pairs(&self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+        let r2 = r * r;
+        self.rows
+            .pairs()
+            .filter(|&(i, j)| (points[i as usize] - points[j as usize]).norm_squared() < r2)
+            .collect()
+    }
+
+    /// The pass at `points` (which the list [`Self::serves`] at `radii.max()`) into `out`.
+    pub(crate) fn pass(
+        &mut self,
+        points: &[Vector<D>],
+        radii: Radii,
+        out: &mut ProximityPass,
+        parallel: bool,
+    ) {
+        let n = points.len();
+        let rows = &self.rows;
+        let chunk_len = if parallel {
+            (n / (rayon::current_num_threads() * 8)).max(1024)
+        } else {
+            n.max(1)
+        };
+        let chunks = n.div_ceil(chunk_len).max(1);
+        self.chunks.resize_with(chunks, Chunk::default);
+        let filter = |k: usize, chunk: &mut Chunk| {
+            let (c2, c_out2, link2) = (
+                radii.c * radii.c,
+                radii.c_out * radii.c_out,
+                radii.link * radii.link,
+            );
+            chunk.comm.clear();
+            chunk.avoid.clear();
+            chunk.links.clear();
+            chunk.min_sq = f64::INFINITY;
+            for i in k * chunk_len..((k + 1) * chunk_len).min(n) {
+                let qi = points[i];
+                let (mut nc, mut na, mut nl) = (0u32, 0u32, 0u32);
+                for &j in rows.of(i) {
+                    let d2 = (qi - points[j as usize]).norm_squared();
+                    if d2 < c2 {
+                        chunk.comm.entries.push(j);
+                        nc += 1;
+                        chunk.min_sq = chunk.min_sq.min(d2);
+                        if d2 < c_out2 {
+                            chunk.avoid.entries.push(j);
+                            na += 1;
+                        }
+                    } else if d2 < link2 {
+                        chunk.links.entries.push(j);
+                        nl += 1;
+                    }
+                }
+                chunk.comm.lens.push(nc);
+                chunk.avoid.lens.push(na);
+                chunk.links.lens.push(nl);
+            }
+        };
+        if parallel && chunks > 1 {
+            self.chunks
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(k, c)| filter(k, c));
+        } else {
+            for (k, c) in self.chunks.iter_mut().enumerate() {
+                filter(k, c);
+            }
+        }
+        let chunks = &self.chunks;
+        out.comm
+            .assign_rows(n, chunks.iter().map(|c| (&c.comm.lens, &c.comm.entries)));
+        out.avoid
+            .assign_rows(n, chunks.iter().map(|c| (&c.avoid.lens, &c.avoid.entries)));
+        out.links
+            .assign_rows(n, chunks.iter().map(|c| (&c.links.lens, &c.links.entries)));
+        let min_sq = chunks
+            .iter()
+            .map(|c| c.min_sq)
+            .fold(f64::INFINITY, f64::min);
+        out.min_distance = min_sq.is_finite().then(|| min_sq.sqrt());
+    }
+}
+
+/// Pairs sorted into `C_i`, `K_i` and the links by their distance (one chunk of a search).
+pub(crate) struct Classified {
+    comm: Vec<(u32, u32)>,
+    avoid: Vec<(u32, u32)>,
+    links: Vec<(u32, u32)>,
+    /// The smallest squared distance in `comm` (∞ while empty).
+    min_sq: f64,
+}
+
+impl Default for Classified {
+    fn default() -> Self {
+        Self {
+            comm: Vec::new(),
+            avoid: Vec::new(),
+            links: Vec::new(),
+            min_sq: f64::INFINITY,
+        }
+    }
+}
+
+impl Classified {
+    /// Files the pair `(i, j)` at squared distance `d2` (below `radii.max()²`).
+    #[inline]
+    pub(crate) fn push(&mut self, radii: &Radii, i: u32, j: u32, d2: f64) {
+        if d2 < radii.c * radii.c {
+            self.comm.push((i, j));
+            self.min_sq = self.min_sq.min(d2);
+            if d2 < radii.c_out * radii.c_out {
+                self.avoid.push((i, j));
+            }
+        } else if d2 < radii.link * radii.link {
+            self.links.push((i, j));
+        }
+    }
+}
+
+/// The pass from `pairs` (every pair within `radii.max()`, `i < j`): each pair into `C_i`,
+/// `K_i` or the links by its distance, the rows built from them.
+pub(crate) fn classify<const D: usize>(
+    points: &[Vector<D>],
+    pairs: &[(u32, u32)],
+    radii: Radii,
+    out: &mut ProximityPass,
+    parallel: bool,
+) {
+    let mut c = Classified::default();
+    for &(i, j) in pairs {
+        let d2 = (points[i as usize] - points[j as usize]).norm_squared();
+        c.push(&radii, i, j, d2);
+    }
+    assemble(points.len(), vec![c], out, parallel);
+}
+
+/// The pass of classified chunks (in order): its rows, sorted.
+pub(crate) fn assemble(n: usize, parts: Vec<Classified>, out: &mut ProximityPass, parallel: bool) {
+    let min_sq = parts.iter().map(|c| c.min_sq).fold(f64::INFINITY, f64::min);
+    let comm: Vec<&[(u32, u32)]> = parts.iter().map(|c| c.comm.as_slice()).collect();
+    let avoid: Vec<&[(u32, u32)]> = parts.iter().map(|c| c.avoid.as_slice()).collect();
+    let links: Vec<&[(u32, u32)]> = parts.iter().map(|c| c.links.as_slice()).collect();
+    out.comm = lists_from_parts(n, &comm, parallel);
+    out.avoid = lists_from_parts(n, &avoid, false);
+    out.links = lists_from_parts(n, &links, false);
+    out.min_distance = min_sq.is_finite().then(|| min_sq.sqrt());
+}
+
+/// [`NeighborLists::from_pairs`] of the pairs of `parts` together; on rayon's threads with
+/// `parallel` (the same lists): rows counted and filled with atomic counters, then each row
+/// sorted.
+fn lists_from_parts(n: usize, parts: &[&[(u32, u32)]], parallel: bool) -> NeighborLists {
+    use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
+    if !parallel {
+        if let [pairs] = parts {
+            return NeighborLists::from_pairs(n, pairs);
+        }
+        return NeighborLists::from_pairs(n, &parts.concat());
+    }
+    let total: usize = parts.iter().map(|p| p.len()).sum();
+    let counts: Vec<AtomicU32> = (0..n + 1).map(|_| AtomicU32::new(0)).collect();
+    parts.par_iter().for_each(|part| {
+        for &(i, j) in part.iter() {
+            counts[i as usize + 1].fetch_add(1, Relaxed);
+            counts[j as usize + 1].fetch_add(1, Relaxed);
+        }
+    });
+    let mut offsets: Vec<u32> = counts.into_iter().map(AtomicU32::into_inner).collect();
+    for k in 1..=n {
+        offsets[k] += offsets[k - 1];
+    }
+    let fill: Vec<AtomicU32> = offsets[..n].iter().map(|&o| AtomicU32::new(o)).collect();
+    let indices: Vec<AtomicU32> = (0..total * 2).map(|_| AtomicU32::new(0)).collect();
+    parts.par_iter().for_each(|part| {
+        for &(i, j) in part.iter() {
+            indices[fill[i as usize].fetch_add(1, Relaxed) as usize].store(j, Relaxed);
+            indices[fill[j as usize].fetch_add(1, Relaxed) as usize].store(i, Relaxed);
+        }
+    });
+    let mut indices: Vec<u32> = indices.into_iter().map(AtomicU32::into_inner).collect();
+    // The fill order depends on the threads; sorting the rows makes the lists canonical.
+    let mut rows: Vec<&mut [u32]> = Vec::with_capacity(n);
+    let mut rest = indices.as_mut_slice();
+    for k in 0..n {
+        let (row, tail) = rest.split_at_mut((offsets[k + 1] - offsets[k]) as usize);
+        rows.push(row);
+        rest = tail;
+    }
+    rows.par_iter_mut()
+        .with_min_len(1024)
+        .for_each(|r| r.sort_unstable());
+    drop(rows);
+    NeighborLists::from_csr(offsets, indices)
+}
