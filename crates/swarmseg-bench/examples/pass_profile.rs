@@ -5,7 +5,7 @@
 use std::time::Instant;
 use swarmseg_bench::step_scene;
 use swarmseg_core::Dim;
-use swarmseg_geometry::{cohesion_length, NeighborSearch, ProximityPass, Radii};
+use swarmseg_geometry::{NeighborSearch, ProximityPass, Radii};
 use swarmseg_sim::{BackendKind, SimDim, Simulation};
 
 fn run<const D: usize>(n: usize, skin: f64)
@@ -20,7 +20,7 @@ where
     let radii = Radii {
         c: c.c,
         c_out: c.c_out,
-        link: cohesion_length(c.c, D),
+        link: c.c,
     };
     let mut search = NeighborSearch::<D>::new(scene.neighbors().method).skin(skin);
     let mut pass = ProximityPass::default();

@@ -23,7 +23,13 @@ where
 {
     fn default() -> Self {
         Self {
-            world: <Dim<D>>::world(0.01, 4),
+            world: <Dim<D>>::world(
+                0.01,
+                &swarmseg_sim::backend::rapier::WorldSettings {
+                    solver_iterations: 4,
+                    contact_frequency: 30.0,
+                },
+            ),
             colliders: Vec::new(),
             radius: 0.0,
         }

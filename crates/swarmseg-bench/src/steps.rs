@@ -5,9 +5,7 @@
 use crate::workload::step_scene;
 use std::time::{Duration, Instant};
 use swarmseg_core::{Dim, Vector};
-use swarmseg_geometry::{
-    cohesion_length, BvhMode, NeighborSearch, ProximityPass, Radii, SearchMethod,
-};
+use swarmseg_geometry::{BvhMode, NeighborSearch, ProximityPass, Radii, SearchMethod};
 use swarmseg_sim::backend::rapier::RapierBackend;
 use swarmseg_sim::backend::{Actuator, Backend};
 use swarmseg_sim::{BackendKind, SimDim, Simulation};
@@ -29,6 +27,9 @@ pub enum StepKind {
     IdealOneThread,
     /// The same control step on the rapier backend.
     Rapier,
+    /// The part of [`StepKind::Rapier`] spent inside rapier's own step: the physics along
+    /// the controlled trajectory itself (the rest of the step is ours).
+    RapierPhysics,
     /// One rapier step of the same bodies with zero control, put each step where the controlled
     /// rapier run's bodies are: the physics alone, along the same trajectory.
     RapierBare,
@@ -36,12 +37,13 @@ pub enum StepKind {
 
 impl StepKind {
     /// Every workload.
-    pub const ALL: [StepKind; 6] = [
+    pub const ALL: [StepKind; 7] = [
         StepKind::Query,
         StepKind::BvhRebuildQuery,
         StepKind::Ideal,
         StepKind::IdealOneThread,
         StepKind::Rapier,
+        StepKind::RapierPhysics,
         StepKind::RapierBare,
     ];
 
@@ -53,6 +55,7 @@ impl StepKind {
             StepKind::Ideal => "ideal-step",
             StepKind::IdealOneThread => "ideal-step-1t",
             StepKind::Rapier => "rapier-step",
+            StepKind::RapierPhysics => "rapier-physics",
             StepKind::RapierBare => "rapier-bare-step",
         }
     }
@@ -88,7 +91,9 @@ where
     /// Sets the workload up (placement and topology of `n` robots: not timed).
     pub fn new(kind: StepKind, n: usize) -> Self {
         let backend = match kind {
-            StepKind::Rapier | StepKind::RapierBare => BackendKind::Rapier,
+            StepKind::Rapier | StepKind::RapierPhysics | StepKind::RapierBare => {
+                BackendKind::Rapier
+            }
             _ => BackendKind::Ideal,
         };
         let scene = step_scene(n, D, backend);
@@ -102,10 +107,11 @@ where
             RapierBackend::new(sim.positions(), &scene, actuator)
         });
         let c = scene.controller();
+        // The run loop's pass: C_i and K_i (cohesion's longer links only when asked for).
         let radii = Radii {
             c: c.c,
             c_out: c.c_out,
-            link: cohesion_length(c.c, D),
+            link: c.c,
         };
         let search = match kind {
             StepKind::BvhRebuildQuery => NeighborSearch::new(SearchMethod::Bvh(BvhMode::Rebuild)),
@@ -162,6 +168,11 @@ where
                     sim.step().expect("a bench step stays finite");
                     start.elapsed()
                 })
+            }
+            StepKind::RapierPhysics => {
+                let before = self.sim.physics_time();
+                self.sim.step().expect("a bench step stays finite");
+                self.sim.physics_time() - before
             }
             StepKind::Ideal | StepKind::Rapier => {
                 let start = Instant::now();

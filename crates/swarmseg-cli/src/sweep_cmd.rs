@@ -64,11 +64,24 @@ pub(crate) fn sweep(
     let mine = sweep.runs.iter().filter(|r| shard.owns(r.index)).count();
     let bar = ProgressBar::with_draw_target(Some(mine as u64), ProgressDrawTarget::stderr());
     bar.set_style(
-        ProgressStyle::with_template("{bar:40.cyan/blue} {pos}/{len} runs  {elapsed} eta {eta}")
-            .expect("template"),
+        ProgressStyle::with_template(
+            "{bar:30.cyan/blue} {pos}/{len} runs  {elapsed} eta {eta}  {msg}",
+        )
+        .expect("template"),
     );
     let start = std::time::Instant::now();
-    let tick = || bar.inc(1);
+    // robots × steps of the finished runs, for the throughput shown on the bar
+    let done = std::sync::atomic::AtomicU64::new(0);
+    let tick = |run: &swarmseg_study::PlannedRun| {
+        let work = (run.scene.robot_count() as u64).saturating_mul(run.scene.steps());
+        let total = done.fetch_add(work, std::sync::atomic::Ordering::Relaxed) + work;
+        bar.set_message(crate::progress::robot_steps_rate(
+            1,
+            total,
+            start.elapsed().as_secs_f64(),
+        ));
+        bar.inc(1);
+    };
     execute(&sweep, shard, &args.out, &tick).map_err(|e| fail(1, e))?;
     bar.finish_and_clear();
     let title = args

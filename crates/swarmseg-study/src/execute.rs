@@ -89,6 +89,7 @@ impl InDimension for Run<'_> {
             run: run.index,
             cell: &run.cell,
             seed: run.seed,
+            case: sweep.has_cases.then_some(run.case.as_str()),
             axis: sweep
                 .has_axes
                 .then(|| run.axis.as_ref().map_or("", |a| a.0.as_str())),
@@ -100,19 +101,19 @@ impl InDimension for Run<'_> {
 }
 
 /// Runs the shard's part of the sweep in parallel and writes `runs.csv`, `series.csv` and
-/// `manifest.json` into `out`; `progress` is called after each finished run.
+/// `manifest.json` into `out`; `progress` is called with each run as it finishes.
 pub fn execute(
     sweep: &Sweep,
     shard: Shard,
     out: &Path,
-    progress: &(dyn Fn() + Sync),
+    progress: &(dyn Fn(&PlannedRun) + Sync),
 ) -> Result<(), String> {
     let mine: Vec<&PlannedRun> = sweep.runs.iter().filter(|r| shard.owns(r.index)).collect();
     let results: Vec<Result<_, String>> = mine
         .par_iter()
         .map(|run| {
             let result = dispatch(run.scene.dimension(), Run { sweep, run });
-            progress();
+            progress(run);
             result
         })
         .collect();
@@ -130,7 +131,10 @@ pub fn execute(
     };
     write_folder(
         out,
-        &csv_text(&runs_header(&sweep.params, sweep.has_axes), &records),
+        &csv_text(
+            &runs_header(&sweep.params, sweep.has_axes, sweep.has_cases),
+            &records,
+        ),
         &rows_text(&series),
         &manifest,
     )

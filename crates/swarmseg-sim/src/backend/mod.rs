@@ -44,6 +44,11 @@ pub trait Backend<const D: usize>: Send {
     fn step(&mut self, u: &[Vector<D>], after_substep: &mut SubstepFn<'_, D>) -> StepReport;
     /// The backend's name in summaries.
     fn name(&self) -> &'static str;
+    /// Time spent so far inside a physics engine's own step (rapier's; zero for `ideal`), so
+    /// the benchmarks can split a control step into the engine's part and ours.
+    fn physics_time(&self) -> std::time::Duration {
+        std::time::Duration::ZERO
+    }
 }
 
 /// Actuator limits shared by both backends (SPEC §5 `[robot]`).

@@ -11,7 +11,6 @@
 
 use super::{Actuator, Backend, StepReport, SubstepFn};
 use crate::scene::Scene;
-use std::collections::HashSet;
 use swarmseg_core::{Dim, Vector};
 use swarmseg_geometry::Space;
 
@@ -25,8 +24,8 @@ pub trait Physics<const D: usize>: Space<D> {
     /// rapier's `RigidBodyHandle`.
     type Body: Copy + Send;
 
-    /// An empty world without gravity, stepping `h` seconds with `solver_iterations`.
-    fn world(h: f64, solver_iterations: u32) -> Self::World;
+    /// An empty world without gravity stepping `h` seconds (see [`WorldSettings`]).
+    fn world(h: f64, settings: &WorldSettings) -> Self::World;
     /// Inserts robot `index`: a dynamic ball at `at`, rotations locked, no damping, never
     /// sleeping; `index` is the collider's user data.
     fn add_ball(world: &mut Self::World, at: &Vector<D>, ball: &Ball, index: u32) -> Self::Body;
@@ -45,6 +44,10 @@ pub trait Physics<const D: usize>: Space<D> {
     /// The body's position and velocity.
     fn read(world: &Self::World, body: Self::Body) -> (Vector<D>, Vector<D>);
 
+    /// Starts rapier's broad phase afresh: its BVH is built anew at the next step (every
+    /// collider marked moved, so none is left out).
+    fn rebuild_broad_phase(world: &mut Self::World, bodies: &[Self::Body]);
+
     /// rapier's `ColliderHandle`.
     type Collider: Copy;
     /// Inserts a standalone ball collider (no body) of `radius` at `at`: rapier as a pure
@@ -57,6 +60,15 @@ pub trait Physics<const D: usize>: Space<D> {
     /// Calls `f(k)` for every collider (`k`: its insertion index) that a ball of `radius` at
     /// `at` intersects, through the broad phase's query pipeline.
     fn intersect_ball(world: &Self::World, at: &Vector<D>, radius: f64, f: &mut impl FnMut(usize));
+}
+
+/// How a rapier world solves (the `[physics]` table, and the choices of the module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldSettings {
+    /// rapier's solver iterations per step.
+    pub solver_iterations: u32,
+    /// The natural frequency of the soft contacts, Hz.
+    pub contact_frequency: f64,
 }
 
 /// A robot's body and material.
@@ -78,15 +90,17 @@ macro_rules! rapier_physics {
             type World = $rapier::prelude::PhysicsWorld;
             type Body = $rapier::prelude::RigidBodyHandle;
 
-            fn world(h: f64, solver_iterations: u32) -> Self::World {
+            fn world(h: f64, settings: &WorldSettings) -> Self::World {
                 use $rapier::prelude::*;
+                let mut p = IntegrationParameters {
+                    dt: h as f32,
+                    num_solver_iterations: settings.solver_iterations as usize,
+                    ..Default::default()
+                };
+                p.contact_softness.natural_frequency = settings.contact_frequency as f32;
                 PhysicsWorld {
                     gravity: Vector::ZERO,
-                    integration_parameters: IntegrationParameters {
-                        dt: h as f32,
-                        num_solver_iterations: solver_iterations as usize,
-                        ..Default::default()
-                    },
+                    integration_parameters: p,
                     ..Default::default()
                 }
             }
@@ -152,6 +166,15 @@ macro_rules! rapier_physics {
                 )
             }
 
+            fn rebuild_broad_phase(world: &mut Self::World, bodies: &[Self::Body]) {
+                world.broad_phase = $rapier::prelude::BroadPhaseBvh::new();
+                for &b in bodies {
+                    let body = &mut world.bodies[b];
+                    let t = body.translation();
+                    body.set_translation(t, false);
+                }
+            }
+
             type Collider = $rapier::prelude::ColliderHandle;
             fn add_collider(
                 world: &mut Self::World,
@@ -209,6 +232,10 @@ macro_rules! to_rapier {
 rapier_physics!(rapier2d, 2);
 rapier_physics!(rapier3d, 3);
 
+/// rapier's broad phase is rebuilt once the bodies have moved this many body radii on average
+/// since it was last built (module docs: measured).
+pub const BROAD_PHASE_DRIFT_RADII: f64 = 10.0;
+
 /// Robots as rapier rigid bodies.
 pub struct RapierBackend<const D: usize>
 where
@@ -222,11 +249,16 @@ where
     substeps: u32,
     h: f64,
     actuator: Actuator,
-    /// Contact pairs touching after the last rapier step, and the scratch set of this one.
-    touching: HashSet<(u32, u32)>,
-    scratch: HashSet<(u32, u32)>,
+    /// Contact pairs touching after the last rapier step (sorted), and this step's.
+    touching: Vec<(u32, u32)>,
+    scratch: Vec<(u32, u32)>,
+    /// Time spent inside rapier's own step (for the benchmarks' split).
+    physics_time: std::time::Duration,
     /// rapier rests bodies a few µm apart: a contact point this close counts as touching.
     touch_tolerance: f64,
+    /// Positions when rapier's broad phase was last built, and the mean drift that rebuilds it.
+    built_at: Vec<Vector<D>>,
+    rebuild_drift: f64,
 }
 
 impl<const D: usize> RapierBackend<D>
@@ -236,7 +268,11 @@ where
     /// Bodies at rest at `positions`, with the scene's robot and physics parameters.
     pub fn new(positions: &[Vector<D>], scene: &Scene, actuator: Actuator) -> Self {
         let h = scene.dt() / scene.substeps() as f64;
-        let mut world = <Dim<D>>::world(h, scene.physics().solver_iterations);
+        let settings = WorldSettings {
+            solver_iterations: scene.physics().solver_iterations,
+            contact_frequency: scene.physics().contact_frequency,
+        };
+        let mut world = <Dim<D>>::world(h, &settings);
         let ball = Ball {
             radius: scene.robot().radius,
             mass: scene.robot().mass,
@@ -258,9 +294,12 @@ where
             substeps: scene.substeps(),
             h,
             actuator,
-            touching: HashSet::new(),
-            scratch: HashSet::new(),
+            touching: Vec::new(),
+            scratch: Vec::new(),
+            physics_time: std::time::Duration::ZERO,
             touch_tolerance: 1e-3 * ball.radius,
+            built_at: positions.to_vec(),
+            rebuild_drift: BROAD_PHASE_DRIFT_RADII * ball.radius,
         };
         backend.read_back();
         backend
@@ -276,31 +315,55 @@ where
         self.read_back();
     }
 
+    /// Rebuilds rapier's broad phase once the bodies have moved, on average, `rebuild_drift`
+    /// since it was last built: its BVH follows moving bodies by refitting, and its traversal
+    /// degrades as they drift.
+    fn maybe_rebuild_broad_phase(&mut self) {
+        let n = self.q.len().max(1) as f64;
+        let drift = self
+            .q
+            .iter()
+            .zip(&self.built_at)
+            .map(|(a, b)| (a - b).norm())
+            .sum::<f64>()
+            / n;
+        if drift > self.rebuild_drift {
+            <Dim<D>>::rebuild_broad_phase(&mut self.world, &self.bodies);
+            self.built_at.clone_from(&self.q);
+        }
+    }
+
     fn read_back(&mut self) {
         for ((b, q), v) in self.bodies.iter().zip(&mut self.q).zip(&mut self.v) {
             (*q, *v) = <Dim<D>>::read(&self.world, *b);
         }
     }
 
-    /// One rapier step of `h`, then the contact bookkeeping into `report`.
+    /// One rapier step of `h`, then the contact bookkeeping into `report`: the touching pairs
+    /// collected and sorted, onsets found against the previous step's by binary search (no
+    /// hashing).
     fn rapier_step(&mut self, report: &mut StepReport) {
+        let start = std::time::Instant::now();
         <Dim<D>>::step(&mut self.world);
+        self.physics_time += start.elapsed();
         self.scratch.clear();
         let (h, tol) = (self.h, self.touch_tolerance);
-        let (touching, scratch) = (&self.touching, &mut self.scratch);
+        let scratch = &mut self.scratch;
         <Dim<D>>::contact_pairs(&self.world, &mut |a, b, impulse, closest| {
             // Touching: the solver pushed the pair apart this step, or a contact point is at
             // (or within a hair of) zero distance.
             report.contact_impulse += impulse;
             report.max_contact_force = report.max_contact_force.max(impulse / h);
             if impulse > 0.0 || closest <= tol {
-                let key = (a.min(b), a.max(b));
-                scratch.insert(key);
-                if !touching.contains(&key) {
-                    report.contacts_started += 1;
-                }
+                scratch.push((a.min(b), a.max(b)));
             }
         });
+        self.scratch.sort_unstable();
+        report.contacts_started += self
+            .scratch
+            .iter()
+            .filter(|p| self.touching.binary_search(p).is_err())
+            .count();
         report.contacts_active = self.scratch.len();
         std::mem::swap(&mut self.touching, &mut self.scratch);
     }
@@ -319,6 +382,7 @@ where
     }
 
     fn step(&mut self, u: &[Vector<D>], after_substep: &mut SubstepFn<'_, D>) -> StepReport {
+        self.maybe_rebuild_broad_phase();
         let mut report = StepReport::default();
         for ((f, u), b) in self.forces.iter_mut().zip(u).zip(&self.bodies) {
             let (force, norm) = self.actuator.force(u);
@@ -341,6 +405,10 @@ where
 
     fn name(&self) -> &'static str {
         "rapier"
+    }
+
+    fn physics_time(&self) -> std::time::Duration {
+        self.physics_time
     }
 }
 
