@@ -105,7 +105,7 @@ fn help_on_every_command() {
 }
 
 #[test]
-fn divergence_stops_with_the_robot_and_step_named() {
+fn a_curve_that_turns_nan_later_stops_the_run_naming_robot_step_and_d() {
     // sqrt(0.001 − d) is finite at d = 0 (so the scene is valid) and NaN once r·b > 0.001.
     let dir = std::env::temp_dir().join(format!("swarmseg-nan-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -120,7 +120,10 @@ fn divergence_stops_with_the_robot_and_step_named() {
     assert_eq!(code, 1, "{err}");
     assert!(out.is_empty(), "no garbage summary: {out}");
     assert!(
-        err.contains("robot") && err.contains("not finite at step"),
+        err.contains("the curve s(d) is not finite at d = ")
+            && err.contains("robot")
+            && err.contains("step")
+            && err.contains("curve.y"),
         "{err}"
     );
 }

@@ -4,9 +4,12 @@
 use crate::backend::StepReport;
 use crate::scene::Scene;
 use crate::summary::Summary;
+use swarmseg_core::NeighborLists;
 use swarmseg_core::{ControllerState, Dim, Model, Vector};
-use swarmseg_geometry::measures::{centroid, cohesive_groups, group_hulls, segregation_error};
-use swarmseg_geometry::{ProximityPass, Space};
+use swarmseg_geometry::measures::{
+    centroid, cohesion_length, cohesive_groups, group_hulls, segregation_error,
+};
+use swarmseg_geometry::{NeighborSearch, ProximityPass, SearchMethod, Space};
 
 /// An observer's failure (it stops the run).
 pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
@@ -74,10 +77,15 @@ pub struct Frame<'a, const D: usize> {
 impl<const D: usize> Frame<'_, D> {
     /// How many groups are one cluster now (SPEC §3), computed on first use at a step where
     /// the run loop did not need it.
-    pub fn cohesive_groups(&self) -> usize {
-        *self
-            .cohesion
-            .get_or_init(|| cohesion(self.pass, self.group, self.scene.groups().len()))
+    pub fn cohesive_groups(&self) -> usize
+    where
+        Dim<D>: Space<D>,
+    {
+        *self.cohesion.get_or_init(|| {
+            let c = self.model.params.c;
+            let mut search = NeighborSearch::new(SearchMethod::Grid);
+            cohesion(self.positions, &self.pass.comm, self.group, c, &mut search)
+        })
     }
 
     /// `M = Σ_{k≠l} |CH_k ∩ CH_l|` now (SPEC §3), computed on first use at a step where the
@@ -126,11 +134,27 @@ impl<const D: usize> Frame<'_, D> {
     }
 }
 
-/// SPEC §3's cohesion from a pass: groups connected by links shorter than `ℓ` (the pairs within
-/// `c`, and in 3D those in `[c, ℓ)`).
-pub fn cohesion(pass: &ProximityPass, group: &[u32], groups: usize) -> usize {
-    let links = pass.comm.pairs().chain(pass.links.pairs());
-    cohesive_groups(group, groups, links)
+/// SPEC §3's cohesion at `positions`: how many groups are connected by links shorter than
+/// `ℓ = cohesion_length(c, D)`. In 2D `ℓ = c` and the links are `comm`, the pass's `C_i`; in 3D
+/// `ℓ > c` and `search` finds the pairs within `ℓ` (only when cohesion is asked for: the run
+/// loop's pass stays at `c`).
+pub fn cohesion<const D: usize>(
+    positions: &[Vector<D>],
+    comm: &NeighborLists,
+    group: &[u32],
+    c: f64,
+    search: &mut NeighborSearch<D>,
+) -> usize
+where
+    Dim<D>: Space<D>,
+{
+    let groups = group.iter().map(|&g| g as usize + 1).max().unwrap_or(0);
+    let link = cohesion_length(c, D);
+    if link <= c {
+        cohesive_groups(group, groups, comm.pairs())
+    } else {
+        cohesive_groups(group, groups, search.pairs_unsorted(positions, link))
+    }
 }
 
 /// A reporter plugged into the run loop.

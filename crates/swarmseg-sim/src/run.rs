@@ -29,8 +29,7 @@ use swarmseg_core::controller::{
 use swarmseg_core::{ControllerState, Dim, Exact, Model, NeighborLists, Vector};
 use swarmseg_geometry::neighbors::closest_pair_distance;
 use swarmseg_geometry::{
-    cohesion_length, mixed_pairs, segregation_error, NeighborSearch, ProximityPass, Radii,
-    SearchMethod,
+    mixed_pairs, segregation_error, NeighborSearch, ProximityPass, Radii, SearchMethod,
 };
 
 /// Why a run stopped.
@@ -49,6 +48,22 @@ pub enum SimError {
     },
     /// An observer failed (e.g. could not write its file).
     Observer(ObserverError),
+    /// The curve `s(d)` is not finite at a robot's `d_i = r_i b_i`.
+    CurveNotFinite {
+        /// Step at whose start it was found.
+        step: u64,
+        /// The robot whose desired point it is.
+        robot: usize,
+        /// Its `d_i`.
+        d: f64,
+    },
+    /// The swarm crowded so much that its neighbour lists would exceed the memory bound.
+    TooDense {
+        /// Step at whose end it was found.
+        step: u64,
+        /// The bound on pairs.
+        pairs: usize,
+    },
 }
 
 impl fmt::Display for SimError {
@@ -61,6 +76,18 @@ impl fmt::Display for SimError {
                  (try more substeps, a smaller dt, or actuator limits)"
             ),
             SimError::Observer(e) => write!(f, "observer failed: {e}"),
+            SimError::CurveNotFinite { step, robot, d } => write!(
+                f,
+                "the curve s(d) is not finite at d = {d} (robot {robot}'s desired point, step \
+                 {step}): its expressions must be finite wherever the swarm goes (curve.x, \
+                 curve.y, curve.z)"
+            ),
+            SimError::TooDense { step, pairs } => write!(
+                f,
+                "at step {step} more than {pairs} pairs of robots are within c of each other: \
+                 the neighbour lists would exceed the memory bound (is c too large for the \
+                 swarm's density?)"
+            ),
         }
     }
 }
@@ -99,8 +126,8 @@ where
     backend: Box<dyn Backend<D>>,
     search: NeighborSearch<D>,
     pass: ProximityPass,
-    /// `ℓ` of SPEC §3's cohesion.
-    link: f64,
+    /// The pairs within `ℓ` of SPEC §3's cohesion, where `ℓ > c` (3D).
+    link_search: NeighborSearch<D>,
     desired: Vec<Vector<D>>,
     /// The command `u_i` of the current step.
     command: Vec<Vector<D>>,
@@ -135,6 +162,8 @@ where
     /// Positions at the start of the step (kept only with `substeps > 1`).
     start: Vec<Vector<D>>,
     search: NeighborSearch<D>,
+    /// The smallest squared centre distance of an overlapping pair seen at any check.
+    closest_sq: f64,
 }
 
 impl<const D: usize> OverlapWatch<D>
@@ -149,6 +178,7 @@ where
             scratch: Vec::new(),
             start: Vec::new(),
             search: NeighborSearch::new(SearchMethod::Grid),
+            closest_sq: f64::INFINITY,
         }
     }
 
@@ -231,7 +261,9 @@ where
                 .skin(scene.neighbors().skin)
                 .parallel(true),
             pass: ProximityPass::default(),
-            link: cohesion_length(model.params.c, D),
+            link_search: NeighborSearch::new(scene.neighbors().method)
+                .skin(scene.neighbors().skin)
+                .parallel(true),
             desired: Vec::with_capacity(n),
             command: vec![Vector::<D>::zeros(); n],
             group: scene.robot_groups(),
@@ -272,6 +304,11 @@ where
     /// Velocities now.
     pub fn velocities(&self) -> &[Vector<D>] {
         self.backend.velocities()
+    }
+
+    /// Time spent so far inside the physics engine's own steps (rapier; zero on `ideal`).
+    pub fn physics_time(&self) -> std::time::Duration {
+        self.backend.physics_time()
     }
 
     /// The measures of the current positions.
@@ -338,6 +375,18 @@ where
             &robots,
         );
         desired_points_with(&self.model, &self.state, &mut self.desired, &robots);
+        if let Some(robot) = self
+            .desired
+            .iter()
+            .position(|p| !p.iter().all(|c| c.is_finite()))
+        {
+            // The curve (a user expression) is not finite where this robot's `d_i` is.
+            return Err(SimError::CurveNotFinite {
+                step,
+                robot,
+                d: self.state.distance_travelled(robot),
+            });
+        }
         // The controller runs once per control step (SPEC §1), at the step's start.
         let (model, desired, u) = (&self.model, &self.desired, &mut self.command);
         let (q, v) = (self.backend.positions(), self.backend.velocities());
@@ -383,6 +432,9 @@ where
         self.step = step;
         self.check_finite()?;
         self.observe(report, collisions);
+        if let Some(pairs) = self.search.overflowed() {
+            return Err(SimError::TooDense { step, pairs });
+        }
         Ok(())
     }
 
@@ -413,7 +465,7 @@ where
         let radii = Radii {
             c: p.c,
             c_out: p.c_out,
-            link: self.link,
+            link: p.c,
         };
         self.search.pass_into(q, radii, &mut self.pass);
         let groups = self.scene.groups().len();
@@ -422,7 +474,8 @@ where
         // that show it compute it through `Frame::cohesive_groups` and
         // `Frame::segregation_error`.
         let mixed = mixed_pairs(&self.pass.comm, &self.group);
-        let cohesive = (mixed == 0).then(|| cohesion(&self.pass, &self.group, groups));
+        let cohesive = (mixed == 0)
+            .then(|| cohesion(q, &self.pass.comm, &self.group, p.c, &mut self.link_search));
         let err = (cohesive == Some(groups)).then(|| segregation_error(q, &self.group, groups));
         let segregated = err.is_some_and(|e| e <= SEGREGATION_TOLERANCE);
         let b = &self.state.distance;
@@ -467,10 +520,13 @@ where
     /// The summary of the run so far.
     pub fn summary(&self, wall_s: f64) -> Summary {
         let t = &self.totals;
-        // No pair ever came within `c`: fall back to the closest pair now.
-        let min_distance = t
-            .min_distance
-            .or_else(|| closest_pair_distance(self.backend.positions(), self.scene.controller().c));
+        // The closest pair at the ends of steps (within `c`) and between sub-steps (the
+        // overlap checks); if no pair ever came within `c`, the closest pair now.
+        let between = self.overlaps.closest_sq.sqrt();
+        let min_distance = match t.min_distance {
+            Some(d) => Some(d.min(between)),
+            None => closest_pair_distance(self.backend.positions(), self.scene.controller().c),
+        };
         let m = &self.measures;
         let frame = self.frame();
         let segregation_error = frame.segregation_error();

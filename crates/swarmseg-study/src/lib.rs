@@ -18,6 +18,7 @@
 pub mod execute;
 pub mod merge;
 pub mod plan;
+pub mod replay;
 pub mod report;
 pub mod table;
 

@@ -17,6 +17,13 @@ use std::path::{Path, PathBuf};
 use swarmseg_sim::scene::{derive_seed, RawScene, MAX_ROBOTS};
 use swarmseg_sim::{Scene, SceneError};
 
+/// The most runs one sweep file may plan (each run's scene is compiled before anything runs).
+pub const MAX_RUNS: usize = 100_000;
+
+/// The most robots all of a sweep's runs may hold together (each is placed once to check its
+/// scene before anything runs).
+pub const MAX_PLANNED_ROBOTS: usize = 100_000_000;
+
 /// A sweep file.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -31,6 +38,22 @@ struct RawSweep {
     vary: BTreeMap<String, Vec<toml::Value>>,
     #[serde(default)]
     axes: BTreeMap<String, Vec<toml::Value>>,
+    #[serde(default)]
+    set: BTreeMap<String, toml::Value>,
+    /// Every run's seed from its replicate number alone (the same swarms in every cell).
+    #[serde(default)]
+    paired: bool,
+    #[serde(default)]
+    cases: Vec<RawCase>,
+}
+
+/// A `[[cases]]` entry: a named set of edits with its own number of runs, crossed with the
+/// `[vary]` grid and `[axes]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCase {
+    label: String,
+    runs: Option<i64>,
     #[serde(default)]
     set: BTreeMap<String, toml::Value>,
 }
@@ -56,6 +79,8 @@ pub struct PlannedRun {
     pub values: Vec<String>,
     /// The axis this run varies (`[axes]` sweeps), with its value.
     pub axis: Option<(String, String)>,
+    /// The `[[cases]]` label of this run (empty without cases).
+    pub case: String,
     /// The scene to run.
     pub scene: Scene,
 }
@@ -67,6 +92,8 @@ pub struct Sweep {
     pub params: Vec<String>,
     /// Whether the sweep has `[axes]` (then `runs.csv` has an `axis` column).
     pub has_axes: bool,
+    /// Whether the sweep has `[[cases]]` (then `runs.csv` has a `case` column).
+    pub has_cases: bool,
     /// Every run, in index order.
     pub runs: Vec<PlannedRun>,
     /// Series granularity in steps.
@@ -232,13 +259,15 @@ impl Draws {
 }
 
 /// Which table of the sweep file a parameter path comes from.
-fn table_of(raw: &RawSweep, p: &str) -> &'static str {
+fn table_of(raw: &RawSweep, p: &str) -> String {
     if raw.axes.contains_key(p) {
-        "axes"
+        "axes".into()
     } else if raw.set.contains_key(p) {
-        "set"
+        "set".into()
+    } else if let Some(k) = raw.cases.iter().position(|c| c.set.contains_key(p)) {
+        format!("cases[{k}].set")
     } else {
-        "vary"
+        "vary".into()
     }
 }
 
@@ -282,17 +311,51 @@ impl Sweep {
     /// Reads and plans a sweep file; `base` is resolved relative to the file.
     pub fn load(path: &Path) -> Result<Self, SceneError> {
         let text = swarmseg_sim::scene::read_text(path)?;
-        let raw: RawSweep = toml::from_str(&text).map_err(|e| SceneError {
-            key: None,
-            message: format!("invalid sweep TOML in {}: {e}", path.display()),
-        })?;
         let dir = path.parent().unwrap_or(Path::new("."));
+        Self::from_toml_str(&text, dir).map_err(|mut e| {
+            if e.key.is_none() {
+                e.message = format!("{}: {}", path.display(), e.message);
+            }
+            e
+        })
+    }
+
+    /// Plans a sweep from its text; `base` is resolved relative to `dir`.
+    pub fn from_toml_str(text: &str, dir: &Path) -> Result<Self, SceneError> {
+        let raw: RawSweep = toml::from_str(text).map_err(|e| SceneError {
+            key: None,
+            message: format!("invalid sweep TOML: {e}"),
+        })?;
         Self::plan(raw, dir)
     }
 
     fn plan(raw: RawSweep, dir: &Path) -> Result<Self, SceneError> {
         if raw.runs <= 0 {
             return Err(bad("runs", format!("must be at least 1, got {}", raw.runs)));
+        }
+        for (k, case) in raw.cases.iter().enumerate() {
+            if let Some(r) = case.runs.filter(|&r| r <= 0) {
+                return Err(bad(
+                    format!("cases[{k}].runs"),
+                    format!("must be at least 1, got {r}"),
+                ));
+            }
+            if let Some(p) = case
+                .set
+                .keys()
+                .find(|p| raw.vary.contains_key(*p) || raw.axes.contains_key(*p) || *p == "seed")
+            {
+                return Err(bad(
+                    format!("cases[{k}].set.\"{p}\""),
+                    "is also varied ([vary] or [axes]) or is the seed",
+                ));
+            }
+            if raw.cases[..k].iter().any(|c| c.label == case.label) {
+                return Err(bad(
+                    format!("cases[{k}].label"),
+                    format!("{:?} is used by an earlier case", case.label),
+                ));
+            }
         }
         let base_path: PathBuf = dir.join(&raw.base);
         let base = Scene::load(&base_path)
@@ -311,6 +374,24 @@ impl Sweep {
             return Err(bad(
                 format!("axes.\"{p}\""),
                 "is also in [vary]: a parameter is either crossed (vary) or varied alone (axes)",
+            ));
+        }
+        // Resource limits, decided before any scene is built.
+        let grid: u128 = raw.vary.values().map(|v| v.len() as u128).product();
+        let axes: u128 = raw.axes.values().map(|v| v.len() as u128).sum::<u128>().max(1);
+        let per_case = |runs: Option<i64>| runs.unwrap_or(raw.runs) as u128 * grid * axes;
+        let total: u128 = if raw.cases.is_empty() {
+            per_case(None)
+        } else {
+            raw.cases.iter().map(|c| per_case(c.runs)).sum()
+        };
+        if total > MAX_RUNS as u128 {
+            return Err(bad(
+                "runs",
+                format!(
+                    "the sweep has {total} runs (runs × cells); at most {MAX_RUNS} are planned at \
+                     once: split it into several sweep files or shards of smaller ones"
+                ),
             ));
         }
         let cells = cells(&raw);
@@ -337,57 +418,101 @@ impl Sweep {
         };
         let mut runs = Vec::new();
         let mut fingerprint = String::new();
-        for (c, (values, axis)) in cells.iter().enumerate() {
-            let cell = if params.is_empty() {
-                "all".to_string()
-            } else {
-                params
+        // No `[[cases]]` is one case with no edits.
+        let plain = [RawCase {
+            label: String::new(),
+            runs: None,
+            set: BTreeMap::new(),
+        }];
+        let cases = if raw.cases.is_empty() {
+            &plain[..]
+        } else {
+            &raw.cases[..]
+        };
+        let mut index = 0;
+        let mut planned_robots = 0usize;
+        for case in cases {
+            for (values, axis) in &cells {
+                let vary = params
                     .iter()
                     .zip(values)
-                    .filter_map(|(p, v)| v.as_ref().map(|v| format!("{p}={}", value_label(v))))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            };
-            let labels: Vec<String> = params
-                .iter()
-                .zip(values)
-                .map(|(p, v)| v.as_ref().map_or_else(|| base_label(p), value_label))
-                .collect();
-            for r in 0..raw.runs as usize {
-                let index = c * raw.runs as usize + r;
-                // TOML integers are i64: keep seeds in that range so the scene and runs.csv agree.
-                let seed = derive_seed(master, index as u64) & i64::MAX as u64;
-                let mut v = base_value.clone();
-                for (p, value) in params.iter().zip(values) {
-                    if let Some(value) = value {
+                    .filter_map(|(p, v)| v.as_ref().map(|v| format!("{p}={}", value_label(v))));
+                let parts: Vec<String> = (!case.label.is_empty())
+                    .then(|| case.label.clone())
+                    .into_iter()
+                    .chain(vary)
+                    .collect();
+                let cell = if parts.is_empty() {
+                    "all".to_string()
+                } else {
+                    parts.join(", ")
+                };
+                let labels: Vec<String> = params
+                    .iter()
+                    .zip(values)
+                    .map(|(p, v)| v.as_ref().map_or_else(|| base_label(p), value_label))
+                    .collect();
+                for r in 0..case.runs.unwrap_or(raw.runs) as usize {
+                    // TOML integers are i64: keep seeds in that range so the scene and
+                    // runs.csv agree. Paired sweeps give replicate r the same seed everywhere.
+                    let key = if raw.paired { r } else { index };
+                    let seed = derive_seed(master, key as u64) & i64::MAX as u64;
+                    let mut v = base_value.clone();
+                    for (p, value) in params.iter().zip(values) {
+                        if let Some(value) = value {
+                            set_path(&mut v, p, value.clone())
+                                .map_err(|m| bad(format!("{}.\"{p}\"", table_of(&raw, p)), m))?;
+                        }
+                    }
+                    set_path(&mut v, "seed", toml::Value::Integer(seed as i64)).expect("top level");
+                    set_path(&mut v, "steps", toml::Value::Integer(steps as i64))
+                        .expect("top level");
+                    for (p, value) in &case.set {
                         set_path(&mut v, p, value.clone())
                             .map_err(|m| bad(format!("{}.\"{p}\"", table_of(&raw, p)), m))?;
                     }
+                    if draws.any() {
+                        draws
+                            .apply(&mut v, &current, seed)
+                            .map_err(|m| bad("draw", m))?;
+                    }
+                    let scene = compile_run(&raw, &params, v)
+                        .map_err(|e| e.unwrap_or_else(|e| in_run(e, index, &cell)))?;
+                    planned_robots += scene.robot_count();
+                    if planned_robots > MAX_PLANNED_ROBOTS {
+                        return Err(bad(
+                            format!("run {index} ({cell})"),
+                            format!(
+                                "the runs planned so far hold more than {MAX_PLANNED_ROBOTS} robots \
+                                 together: split the sweep into several files"
+                            ),
+                        ));
+                    }
+                    let _ = writeln!(fingerprint, "{index}|{cell}|{seed}|{}", scene.robot_count());
+                    runs.push(PlannedRun {
+                        index,
+                        cell: cell.clone(),
+                        seed,
+                        values: labels.clone(),
+                        axis: axis.map(|a| (params[a].clone(), labels[a].clone())),
+                        case: case.label.clone(),
+                        scene,
+                    });
+                    index += 1;
                 }
-                set_path(&mut v, "seed", toml::Value::Integer(seed as i64)).expect("top level");
-                set_path(&mut v, "steps", toml::Value::Integer(steps as i64)).expect("top level");
-                if draws.any() {
-                    draws
-                        .apply(&mut v, &current, seed)
-                        .map_err(|m| bad("draw", m))?;
-                }
-                let scene = compile_run(&raw, &params, v)
-                    .map_err(|e| e.unwrap_or_else(|e| in_run(e, index, &cell)))?;
-                let _ = writeln!(fingerprint, "{index}|{cell}|{seed}|{}", scene.robot_count());
-                runs.push(PlannedRun {
-                    index,
-                    cell: cell.clone(),
-                    seed,
-                    values: labels.clone(),
-                    axis: axis.map(|a| (params[a].clone(), labels[a].clone())),
-                    scene,
-                });
             }
         }
         let record_every = raw.record_every.unwrap_or((steps / 400).max(1)).max(1);
         let fingerprint = format!("{:016x}", fnv1a(fingerprint.as_bytes()));
+        if let Some(other) = runs.iter().find(|r| r.scene.dim() != runs[0].scene.dim()) {
+            return Err(bad(
+                format!("run {} ({})", other.index, other.cell),
+                "is in another dimension than run 0: a sweep's runs share one dimension",
+            ));
+        }
         Ok(Self {
             has_axes: !raw.axes.is_empty(),
+            has_cases: !raw.cases.is_empty(),
             params,
             runs,
             record_every,
@@ -411,6 +536,7 @@ fn compile_run(
         let p = params
             .iter()
             .chain(raw.set.keys())
+            .chain(raw.cases.iter().flat_map(|c| c.set.keys()))
             .find(|p| message.contains(&format!("`{}`", p.rsplit('.').next().unwrap())))
             .cloned()
             .unwrap_or_default();

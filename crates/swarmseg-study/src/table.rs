@@ -56,8 +56,11 @@ pub fn summary_columns() -> impl Iterator<Item = &'static str> {
 }
 
 /// The header of `runs.csv` for a sweep with these parameter columns.
-pub fn runs_header(params: &[String], has_axes: bool) -> Vec<String> {
+pub fn runs_header(params: &[String], has_axes: bool, has_cases: bool) -> Vec<String> {
     let mut h: Vec<String> = ["run", "cell", "seed"].map(String::from).into();
+    if has_cases {
+        h.push("case".into());
+    }
     if has_axes {
         h.push("axis".into());
     }
@@ -75,6 +78,8 @@ pub struct RunKey<'a> {
     pub cell: &'a str,
     /// Its seed.
     pub seed: u64,
+    /// `Some(case)` in a `[[cases]]` sweep.
+    pub case: Option<&'a str>,
     /// `Some(axis)` in an `[axes]` sweep (empty for none).
     pub axis: Option<&'a str>,
     /// The parameter values.
@@ -102,6 +107,9 @@ pub fn run_record(key: &RunKey<'_>, summary: &Summary) -> csv::StringRecord {
     record.push_field(&key.run.to_string());
     record.push_field(key.cell);
     record.push_field(&key.seed.to_string());
+    if let Some(case) = key.case {
+        record.push_field(case);
+    }
     if let Some(axis) = key.axis {
         record.push_field(axis);
     }

@@ -45,6 +45,9 @@ pub(crate) struct Grid<const D: usize> {
     forward: Vec<[i64; D]>,
     keys: Vec<(u64, u32)>,
     scratch: Vec<(u64, u32)>,
+    /// The most pairs a search may find (beyond, it stops: [`Self::overflowed`]).
+    limit: usize,
+    overflowed: bool,
 }
 
 impl<const D: usize> Default for Grid<D> {
@@ -73,6 +76,8 @@ impl<const D: usize> Default for Grid<D> {
             forward,
             keys: Vec::new(),
             scratch: Vec::new(),
+            limit: super::MAX_PAIRS,
+            overflowed: false,
         }
     }
 }
@@ -275,19 +280,34 @@ impl<const D: usize> Grid<D> {
         }
     }
 
-    /// Calls `emit(i, j, d²)` for the pairs closer than `r` of the cells `cells`.
+    /// Calls `emit(i, j, d²)` for the pairs closer than `r` of the cells `cells`, stopping
+    /// once `found` (shared by all chunks) passes the limit.
     fn range_pairs(
         &self,
         cells: std::ops::Range<usize>,
         r2: f64,
+        found: &std::sync::atomic::AtomicUsize,
         emit: &mut impl FnMut(u32, u32, f64),
     ) {
+        use std::sync::atomic::Ordering::Relaxed;
         // A forward offset always lands on a larger key (3 or more cells per axis), so every
         // pointer may start at the range's first cell.
         let mut pointers = vec![cells.start; self.forward.len()];
         for c in cells {
-            self.cell_pairs(c, r2, &mut pointers, emit);
+            let mut here = 0;
+            self.cell_pairs(c, r2, &mut pointers, &mut |i, j, d2| {
+                here += 1;
+                emit(i, j, d2)
+            });
+            if found.fetch_add(here, Relaxed) + here > self.limit {
+                return;
+            }
         }
+    }
+
+    /// Whether the last search stopped at the pair limit (its result is then incomplete).
+    pub(crate) fn overflowed(&self) -> bool {
+        self.overflowed
     }
 
     /// Bins `points` (cells of side at least `r`) and visits every pair closer than `r`:
@@ -306,21 +326,25 @@ impl<const D: usize> Grid<D> {
         self.build(points, r, parallel);
         let r2 = r * r;
         let cells = self.cell_count();
-        if !parallel {
+        let found = std::sync::atomic::AtomicUsize::new(0);
+        let parts = if !parallel {
             let mut out = T::default();
-            self.range_pairs(0..cells, r2, &mut |i, j, d2| visit(&mut out, i, j, d2));
-            return vec![out];
-        }
-        let chunk = (cells / (rayon::current_num_threads() * 16)).max(256);
-        (0..cells.div_ceil(chunk))
-            .into_par_iter()
-            .map(|k| {
-                let mut out = T::default();
-                let range = k * chunk..((k + 1) * chunk).min(cells);
-                self.range_pairs(range, r2, &mut |i, j, d2| visit(&mut out, i, j, d2));
-                out
-            })
-            .collect()
+            self.range_pairs(0..cells, r2, &found, &mut |i, j, d2| visit(&mut out, i, j, d2));
+            vec![out]
+        } else {
+            let chunk = (cells / (rayon::current_num_threads() * 16)).max(256);
+            (0..cells.div_ceil(chunk))
+                .into_par_iter()
+                .map(|k| {
+                    let mut out = T::default();
+                    let range = k * chunk..((k + 1) * chunk).min(cells);
+                    self.range_pairs(range, r2, &found, &mut |i, j, d2| visit(&mut out, i, j, d2));
+                    out
+                })
+                .collect()
+        };
+        self.overflowed = found.into_inner() > self.limit;
+        parts
     }
 
     /// Every pair closer than `r`, `(i, j)` with `i < j`; `parallel` spreads the cells over

@@ -67,6 +67,11 @@ pub enum Picked {
     Bvh,
 }
 
+/// The most pairs one search may find (their lists hold about 24 bytes a pair: 12 GB). A
+/// search that would find more stops, and [`NeighborSearch::overflowed`] says so: a swarm that
+/// dense has every robot within `c` of thousands of others.
+pub const MAX_PAIRS: usize = 500_000_000;
+
 /// Swarms at least this large are searched on rayon's threads by a search with
 /// [`NeighborSearch::parallel`] (below it, the threads cost more than they save).
 pub const PARALLEL_MIN: usize = 20_000;
@@ -176,6 +181,12 @@ where
     /// What found the candidates at the last rebuild.
     pub fn picked(&self) -> Option<Picked> {
         self.picked
+    }
+
+    /// How many pairs the last search would have found when it stopped at [`MAX_PAIRS`] (its
+    /// result is then incomplete and must not be used), or `None`.
+    pub fn overflowed(&self) -> Option<usize> {
+        self.grid.overflowed().then_some(MAX_PAIRS)
     }
 
     fn threads(&self, n: usize) -> bool {

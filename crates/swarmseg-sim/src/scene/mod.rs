@@ -12,6 +12,7 @@
 //! A compiled scene prints back as complete TOML with [`Scene::to_toml`] (what `swarmseg
 //! check` shows) and as its raw form with [`Scene::to_raw`]; both compile to the same scene.
 
+pub mod memory;
 mod placement;
 pub mod raw;
 mod validate;
@@ -36,7 +37,7 @@ use swarmseg_core::{
     ControllerParams, Dimension, NamedCurve, Topology, TopologyError, TopologyKind,
 };
 use swarmseg_geometry::SearchMethod;
-pub use validate::MAX_ROBOTS;
+pub use validate::{MAX_ROBOTS, MAX_TOPOLOGY_EDGES};
 
 /// A scene that could not be used, with the key (`controller.c_in`, `groups.sizes[2]`, …) or
 /// line it is about.
@@ -185,6 +186,9 @@ pub struct PhysicsSpec {
     /// step in this many sub-steps; 1 makes its integration plain semi-implicit Euler, the same
     /// as the ideal backend's.
     pub solver_iterations: u32,
+    /// The natural frequency of rapier's soft contacts, Hz (rapier's default 30): higher is
+    /// stiffer, letting bodies sink less into each other under large forces.
+    pub contact_frequency: f64,
 }
 
 /// How the run loop finds neighbours (`[neighbors]`): a method and a Verlet skin. The pairs
@@ -390,6 +394,11 @@ impl Scene {
         &self.faults
     }
 
+    /// What a run of this scene will hold in memory (estimated; [`memory`]).
+    pub fn memory_estimate(&self) -> memory::MemoryEstimate {
+        memory::estimate(self)
+    }
+
     /// How the run loop finds neighbours.
     pub fn neighbors(&self) -> &NeighborsSpec {
         &self.neighbors
@@ -516,6 +525,7 @@ impl Scene {
                 restitution: Some(self.physics.restitution),
                 friction: Some(self.physics.friction),
                 solver_iterations: Some(self.physics.solver_iterations),
+                contact_frequency: Some(self.physics.contact_frequency),
             },
             faults: self.faults.to_raw(),
             neighbors: RawNeighbors {

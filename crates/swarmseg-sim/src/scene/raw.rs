@@ -121,6 +121,7 @@ pub struct RawPhysics {
     pub restitution: Option<f64>,
     pub friction: Option<f64>,
     pub solver_iterations: Option<u32>,
+    pub contact_frequency: Option<f64>,
 }
 
 /// `[faults]`.

@@ -148,6 +148,33 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
         warnings: Vec::new(),
     };
 
+    // Resource limits, decided before anything large is allocated.
+    let edges = topology_edges(scene.topology, n);
+    if edges > MAX_TOPOLOGY_EDGES as u128 {
+        let key = match scene.topology {
+            TopologyKind::RandomTree { .. } => "topology.extra_edges",
+            _ => "topology.kind",
+        };
+        return Err(SceneError::at(
+            key,
+            format!(
+                "the topology of {n} robots would have {edges} edges; at most {MAX_TOPOLOGY_EDGES} \
+                 are supported (a complete topology is for small swarms: use \"random-tree\")"
+            ),
+        ));
+    }
+    let estimate = super::memory::estimate(&scene);
+    if estimate.total() > super::memory::MAX_BYTES {
+        return Err(SceneError::at(
+            estimate.largest_key(),
+            format!(
+                "a run would need about {} ({}); at most {} are allowed",
+                super::memory::human(estimate.total()),
+                estimate.breakdown(),
+                super::memory::human(super::memory::MAX_BYTES)
+            ),
+        ));
+    }
     let topo = scene
         .build_topology()
         .map_err(|e| SceneError::at("topology.extra_edges", e.to_string()))?;
@@ -166,6 +193,20 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
     scene.initial_positions()?;
     scene.warnings = assumption_v_warnings(&scene);
     Ok(scene)
+}
+
+/// The most edges a topology may have (its lists hold two `u32` entries per edge: 1.6 GB).
+pub const MAX_TOPOLOGY_EDGES: usize = 200_000_000;
+
+/// The number of edges the topology `kind` has on `n` robots (without building it).
+pub(crate) fn topology_edges(kind: TopologyKind, n: usize) -> u128 {
+    let n = n as u128;
+    match kind {
+        TopologyKind::RandomTree { extra_edges } => n.saturating_sub(1) + extra_edges as u128,
+        TopologyKind::Ring if n > 2 => n,
+        TopologyKind::Ring | TopologyKind::Path => n.saturating_sub(1),
+        TopologyKind::Complete => n * n.saturating_sub(1) / 2,
+    }
 }
 
 fn resolve_curve(raw: RawCurve, dim: usize) -> Result<CurveSpec, SceneError> {
@@ -379,6 +420,9 @@ fn resolve_robot(raw: RawRobot, c: &ControllerParams) -> Result<RobotSpec, Scene
     })
 }
 
+/// The default contact stiffness (docs/contact-scale.md: measured).
+pub const DEFAULT_CONTACT_FREQUENCY: f64 = 30.0;
+
 fn resolve_physics(raw: RawPhysics) -> Result<PhysicsSpec, SceneError> {
     let restitution = non_negative("physics.restitution", raw.restitution.unwrap_or(0.0))?;
     if restitution > 1.0 {
@@ -398,6 +442,10 @@ fn resolve_physics(raw: RawPhysics) -> Result<PhysicsSpec, SceneError> {
         restitution,
         friction: non_negative("physics.friction", raw.friction.unwrap_or(0.5))?,
         solver_iterations,
+        contact_frequency: positive(
+            "physics.contact_frequency",
+            raw.contact_frequency.unwrap_or(DEFAULT_CONTACT_FREQUENCY),
+        )?,
     })
 }
 
