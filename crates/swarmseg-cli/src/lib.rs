@@ -83,6 +83,10 @@ struct RunArgs {
     /// With --rerun: also log communication and collision-avoidance links.
     #[arg(long, requires = "rerun")]
     rerun_links: bool,
+    /// With --rerun: show every robot's group name as a text label (the legend and hover name
+    /// the group either way).
+    #[arg(long, requires = "rerun")]
+    rerun_labels: bool,
     /// Draw the final configuration and the error over time into FILE.png.
     #[arg(long, value_name = "FILE.png")]
     plot: Option<PathBuf>,
@@ -215,7 +219,13 @@ fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Fa
         .as_ref()
         .map(|_| sweep_cmd::FigureRecorder::new(&scene));
     let mut rerun = match &target {
-        Some(t) => Some(viewer::open(t, &scene, args.log_every, args.rerun_links)?),
+        Some(t) => Some(viewer::open(
+            t,
+            &scene,
+            args.log_every,
+            args.rerun_links,
+            args.rerun_labels,
+        )?),
         None => None,
     };
     let result = dispatch(

@@ -48,11 +48,21 @@ mod imp {
         scene: &Scene,
         log_every: Option<u64>,
         links: bool,
+        labels: bool,
     ) -> Result<Recorder, Failure> {
         let mut options = RerunOptions::default_for(scene.steps());
         options.log_every = log_every.unwrap_or(options.log_every);
         options.links = links;
-        Ok(RerunObserver::open(target, scene.name(), options).map_err(anyhow::Error::new)?)
+        options.labels = labels;
+        RerunObserver::open(target, scene, options).map_err(|e| Failure {
+            // Too many groups is the scene's fault (bad input); a sink that fails is not.
+            code: if matches!(e, swarmseg_rerun::RerunError::TooManyGroups(_)) {
+                2
+            } else {
+                1
+            },
+            error: anyhow::Error::new(e),
+        })
     }
 
     /// Closes a recording whose run failed; a saved file is removed (nothing half-written).
@@ -91,7 +101,13 @@ mod imp {
         })
     }
 
-    pub fn open(target: &Target, _: &Scene, _: Option<u64>, _: bool) -> Result<Recorder, Failure> {
+    pub fn open(
+        target: &Target,
+        _: &Scene,
+        _: Option<u64>,
+        _: bool,
+        _: bool,
+    ) -> Result<Recorder, Failure> {
         match *target {}
     }
 

@@ -6,12 +6,25 @@
 //! | entity | archetype | what |
 //! |---|---|---|
 //! | `swarm` | `AnnotationContext` (static) | one class per group: its name and colour |
-//! | `swarm/robots` | `Points2D` / `Points3D` | positions, radius `R_b`, class id = group |
-//! | `swarm/desired` | `Points2D` / `Points3D` | each robot's desired point `s(d_i) + w_i` |
-//! | `swarm/curve` | `LineStrips2D` / `LineStrips3D` | `s(d)` over the range of `d` in use |
+//! | `swarm/robots` | `Points2D` / `Points3D` | positions at radius `R_b`; class id = group and radius logged once (latest-at carries them) |
+//! | `swarm/desired` | `Points2D` / `Points3D` | each robot's place in the formation, its desired point moved like the curve: `s(d_i) + w_i + ē`, small and dimmed |
+//! | `swarm/curve` | `LineStrips2D` / `LineStrips3D` | `s(d)` over the range of `d` in use, dim |
+//! | `swarm/formation` | `LineStrips2D` / `LineStrips3D` | `s(d) + ē`, the curve moved by the swarm's mean error ([`Frame::formation_offset`]): eq. 4 fixes the formation up to a translation, so this is the curve the robots line up on |
 //! | `swarm/hulls/<group>` | `LineStrips2D` / `LineStrips3D` | the group's convex hull |
 //! | `swarm/links/comm`, `swarm/links/avoid` | line segments | pairs within `c` and within `c_out` (with `links`) |
-//! | `metrics/...` | `Scalars` | `segregation_error`, `mixed_pairs`, `b_mean`, `b_spread`, `rank/<group>`, `contacts` |
+//! | `metrics/segregation/…` | `Scalars` | `segregation_error`, `mixed_pairs`, `cohesive_groups` |
+//! | `metrics/ranks/<group>` | `Scalars` | the group's mean rank |
+//! | `metrics/distance/…` | `Scalars` | `b_mean`, `b_spread` |
+//! | `metrics/contacts/…` | `Scalars` | rapier only: `touching` pairs, `started` pairs |
+//!
+//! Group names enter entity paths as one escaped part each ([`rerun::EntityPathPart`]): a `/`
+//! in a name stays in the name.
+//!
+//! Every recording carries a **blueprint** ([`blueprint`]): the swarm as the large main view
+//! (2D or 3D to match the scene), beside it the time series "segregation", "ranks",
+//! "segregation distance" and, on rapier, "contacts"; the time panel on `step`. It is sent as
+//! the active and default layout, so a recording opens the same way whatever the viewer showed
+//! before.
 //!
 //! The observer only reads frames, so a run logged to Rerun has the same summary as one that is
 //! not.
@@ -19,14 +32,68 @@
 /// The Rerun SDK this observer logs with (re-exported so tests and users match its version).
 pub use rerun;
 
+use rerun::blueprint::{
+    Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial2DView,
+    Spatial3DView, TimePanel, TimeSeriesView, Vertical,
+};
 use rerun::{
-    AnnotationContext, LineStrips2D, LineStrips3D, Points2D, Points3D, RecordingStream,
-    RecordingStreamBuilder, Rgba32, Scalars,
+    AnnotationContext, EntityPath, EntityPathPart, LineStrips2D, LineStrips3D, Points2D, Points3D,
+    RecordingStream, RecordingStreamBuilder, Rgba32, Scalars, SeriesLines,
 };
 use std::path::Path;
 use swarmseg_core::{Dim, Select, Vector};
 use swarmseg_geometry::Space;
-use swarmseg_sim::{Frame, Observer, ObserverError, Summary};
+use swarmseg_sim::{BackendKind, Frame, Observer, ObserverError, Scene, Summary};
+
+/// The most groups a recording can tell apart: Rerun's class ids are `u16`.
+pub const MAX_GROUPS: usize = u16::MAX as usize + 1;
+
+/// The titles of the blueprint's views with their entity origins, in layout order (the swarm
+/// first): what [`blueprint`] builds, so tests and docs can name them.
+pub fn view_origins(dim: usize, backend: BackendKind) -> Vec<(&'static str, &'static str)> {
+    let mut views = vec![
+        (if dim == 3 { "swarm 3D" } else { "swarm" }, "/swarm"),
+        ("segregation", "/metrics/segregation"),
+        ("ranks", "/metrics/ranks"),
+        ("segregation distance", "/metrics/distance"),
+    ];
+    if backend == BackendKind::Rapier {
+        views.push(("contacts", "/metrics/contacts"));
+    }
+    views
+}
+
+/// The default layout of a recording of `scene`: the swarm view takes two thirds of the width,
+/// the time series share the rest in one column; the time panel is on `step`, the side panels
+/// start collapsed (the blueprint panel's eye icons toggle `swarm/desired` and the hulls).
+pub fn blueprint(scene: &Scene) -> Blueprint {
+    let views = view_origins(scene.dim(), scene.backend());
+    let (name, origin) = views[0];
+    let swarm: ContainerLike = if scene.dim() == 3 {
+        Spatial3DView::new(name).with_origin(origin).into()
+    } else {
+        Spatial2DView::new(name).with_origin(origin).into()
+    };
+    let series: Vec<ContainerLike> = views[1..]
+        .iter()
+        .map(|(name, origin)| TimeSeriesView::new(*name).with_origin(*origin).into())
+        .collect();
+    Blueprint::new(
+        Horizontal::new([swarm, Vertical::new(series).into()]).with_column_shares([2.0, 1.0]),
+    )
+    .with_auto_views(false)
+    .with_blueprint_panel(
+        BlueprintPanel::new().with_state(rerun::blueprint::components::PanelState::Collapsed),
+    )
+    .with_selection_panel(
+        SelectionPanel::new().with_state(rerun::blueprint::components::PanelState::Collapsed),
+    )
+    .with_time_panel(
+        TimePanel::new()
+            .with_timeline("step")
+            .with_state(rerun::blueprint::components::PanelState::Collapsed),
+    )
+}
 
 /// Where a recording goes.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -46,6 +113,9 @@ pub struct RerunOptions {
     pub log_every: u64,
     /// Also log communication and collision-avoidance links.
     pub links: bool,
+    /// Show each robot's group name as a text label (off by default: at tens of robots the
+    /// labels hide the swarm; the legend and hover name the group either way).
+    pub labels: bool,
 }
 
 impl RerunOptions {
@@ -55,6 +125,7 @@ impl RerunOptions {
         Self {
             log_every: steps.div_ceil(2000).max(1),
             links: false,
+            labels: false,
         }
     }
 }
@@ -71,6 +142,12 @@ pub enum RerunError {
         #[source]
         source: rerun::RecordingStreamError,
     },
+    /// More groups than Rerun's `u16` class ids can tell apart.
+    #[error(
+        "`groups`: the scene has {0} groups; a Rerun recording tells at most {MAX_GROUPS} apart \
+         (class ids are 16-bit)"
+    )]
+    TooManyGroups(usize),
 }
 
 /// Logs every `log_every`-th frame of a run to a Rerun recording.
@@ -80,6 +157,10 @@ pub struct RerunObserver {
     last_step: u64,
     /// The end of the curve's logged range of `d` (re-logged when the range in use grows).
     curve_end: f64,
+    /// `swarm/hulls/<group>`, one escaped path per group.
+    hull_paths: Vec<EntityPath>,
+    /// `metrics/ranks/<group>`.
+    rank_paths: Vec<EntityPath>,
 }
 
 /// The colour of group `k` ([`swarmseg_sim::observer::group_rgb`], shared with the plots).
@@ -88,14 +169,26 @@ pub fn group_color(k: usize) -> Rgba32 {
     Rgba32::from_rgb(r, g, b)
 }
 
+/// `prefix/<name>` with `name` as one path part, whatever characters it holds.
+pub fn named_path(prefix: &[&str], name: &str) -> EntityPath {
+    prefix
+        .iter()
+        .map(|p| EntityPathPart::new(*p))
+        .chain([EntityPathPart::new(name)])
+        .collect()
+}
+
 impl RerunObserver {
-    /// Opens a recording for `scene_name` at `target`.
+    /// Opens a recording of `scene` at `target`, with the default [`blueprint`].
     pub fn open(
         target: &RerunTarget,
-        scene_name: &str,
+        scene: &Scene,
         options: RerunOptions,
     ) -> Result<Self, RerunError> {
-        let builder = RecordingStreamBuilder::new("swarmseg").recording_name(scene_name);
+        check_groups(scene)?;
+        let builder = RecordingStreamBuilder::new("swarmseg")
+            .recording_name(scene.name())
+            .with_blueprint(blueprint(scene));
         let sink = |what: String| move |source| RerunError::Sink { what, source };
         let rec = match target {
             RerunTarget::Save(path) => builder
@@ -114,27 +207,32 @@ impl RerunObserver {
         Ok(Self::new(rec, options))
     }
 
-    /// Logs into an in-memory recording (for tests and embedding).
+    /// Logs a recording of `scene` (blueprint included) into memory, for tests and embedding.
     pub fn memory(
+        scene: &Scene,
         options: RerunOptions,
     ) -> Result<(Self, rerun::sink::MemorySinkStorage), RerunError> {
-        let (rec, storage) =
-            RecordingStreamBuilder::new("swarmseg")
-                .memory()
-                .map_err(|source| RerunError::Sink {
-                    what: "cannot create a memory recording".into(),
-                    source,
-                })?;
+        check_groups(scene)?;
+        let (rec, storage) = RecordingStreamBuilder::new("swarmseg")
+            .recording_name(scene.name())
+            .with_blueprint(blueprint(scene))
+            .memory()
+            .map_err(|source| RerunError::Sink {
+                what: "cannot create a memory recording".into(),
+                source,
+            })?;
         Ok((Self::new(rec, options), storage))
     }
 
-    /// Wraps an existing recording stream.
+    /// Wraps an existing recording stream (no blueprint is sent).
     pub fn new(rec: RecordingStream, options: RerunOptions) -> Self {
         Self {
             rec,
             options,
             last_step: 0,
             curve_end: 0.0,
+            hull_paths: Vec::new(),
+            rank_paths: Vec::new(),
         }
     }
 
@@ -145,6 +243,100 @@ impl RerunObserver {
             .map_err(|e| Box::new(e) as ObserverError)
     }
 
+    /// What does not change during a run, logged once: the classes (static), and the robots'
+    /// class ids, radii and label switch (at step 0; latest-at carries them to every frame).
+    fn log_start<const D: usize>(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError>
+    where
+        Dim<D>: Space<D>,
+    {
+        let groups = f.scene.groups();
+        let classes: Vec<(u16, &str, Rgba32)> = groups
+            .iter()
+            .enumerate()
+            .map(|(k, g)| (class_id(k), g.name.as_str(), group_color(k)))
+            .collect();
+        self.rec
+            .log_static("swarm", &AnnotationContext::new(classes))?;
+        self.hull_paths = groups
+            .iter()
+            .map(|g| named_path(&["swarm", "hulls"], &g.name))
+            .collect();
+        self.rank_paths = groups
+            .iter()
+            .map(|g| named_path(&["metrics", "ranks"], &g.name))
+            .collect();
+        // Each time series' colour and legend name, once (static): the ranks in their group's
+        // colour, the rest in colours that tell the lines of one plot apart.
+        let series = |path: &EntityPath, name: &str, color: Rgba32| {
+            self.rec.log_static(
+                path.clone(),
+                &SeriesLines::new()
+                    .with_colors([color])
+                    .with_names([name])
+                    .with_widths([2.0]),
+            )
+        };
+        for (k, (path, g)) in self.rank_paths.iter().zip(groups).enumerate() {
+            series(path, &g.name, group_color(k))?;
+        }
+        for (path, name, [r, g, b]) in SERIES {
+            if path.starts_with("metrics/contacts") && f.scene.backend() != BackendKind::Rapier {
+                continue;
+            }
+            series(&EntityPath::from(path), name, Rgba32::from_rgb(r, g, b))?;
+        }
+        self.rec.set_time_sequence("step", f.step as i64);
+        self.rec.set_duration_secs("sim_time", f.time);
+        let ids: Vec<u16> = f.group.iter().map(|&g| class_id(g as usize)).collect();
+        let radius = f.scene.robot().radius as f32;
+        let labels = self.options.labels;
+        let rec = &self.rec;
+        // The desired points: a third of the radius, in their group's colour at a quarter
+        // opacity (explicit colours win over the class colours).
+        let dim = |k: u16| {
+            let [r, g, b] = swarmseg_sim::observer::group_rgb(k as usize);
+            Rgba32::from_unmultiplied_rgba(r, g, b, 96)
+        };
+        <Dim<D>>::select(
+            f.positions,
+            |_| {
+                rec.log(
+                    "swarm/robots",
+                    &Points2D::update_fields()
+                        .with_radii([radius])
+                        .with_class_ids(ids.iter().copied())
+                        .with_show_labels(labels),
+                )?;
+                rec.log(
+                    "swarm/desired",
+                    &Points2D::update_fields()
+                        .with_radii([radius / 3.0])
+                        .with_class_ids(ids.iter().copied())
+                        .with_colors(ids.iter().map(|&k| dim(k)))
+                        .with_show_labels(false),
+                )
+            },
+            |_| {
+                rec.log(
+                    "swarm/robots",
+                    &Points3D::update_fields()
+                        .with_radii([radius])
+                        .with_class_ids(ids.iter().copied())
+                        .with_show_labels(labels),
+                )?;
+                rec.log(
+                    "swarm/desired",
+                    &Points3D::update_fields()
+                        .with_radii([radius / 3.0])
+                        .with_class_ids(ids.iter().copied())
+                        .with_colors(ids.iter().map(|&k| dim(k)))
+                        .with_show_labels(false),
+                )
+            },
+        )?;
+        Ok(())
+    }
+
     fn log_frame<const D: usize>(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError>
     where
         Dim<D>: Space<D>,
@@ -152,46 +344,44 @@ impl RerunObserver {
         self.rec.set_time_sequence("step", f.step as i64);
         self.rec.set_duration_secs("sim_time", f.time);
         self.log_curve(f)?;
+        let shift = f.formation_offset();
+        self.log_formation(f, shift)?;
         let rec = &self.rec;
-        let class_ids: Vec<u16> = f.group.iter().map(|&g| g as u16).collect();
-        let radius = f.scene.robot().radius as f32;
-        points(rec, "swarm/robots", f.positions, radius, &class_ids)?;
-        points(rec, "swarm/desired", f.desired, 0.3 * radius, &class_ids)?;
+        positions(rec, "swarm/robots", f.positions)?;
+        let desired: Vec<Vector<D>> = f.desired.iter().map(|s| s + shift).collect();
+        positions(rec, "swarm/desired", &desired)?;
         self.log_hulls(f)?;
         if self.options.links {
             segments(rec, "swarm/links/comm", f.positions, f.pass.comm.pairs())?;
             segments(rec, "swarm/links/avoid", f.positions, f.pass.avoid.pairs())?;
         }
         let m = &f.measures;
-        rec.log(
-            "metrics/segregation_error",
-            &Scalars::single(f.segregation_error()),
-        )?;
-        rec.log(
-            "metrics/mixed_pairs",
-            &Scalars::single(m.mixed_pairs as f64),
-        )?;
-        rec.log(
-            "metrics/cohesive_groups",
-            &Scalars::single(f.cohesive_groups() as f64),
-        )?;
-        rec.log("metrics/b_mean", &Scalars::single(m.b_mean))?;
-        rec.log("metrics/b_spread", &Scalars::single(m.b_spread))?;
-        if f.scene.backend() == swarmseg_sim::BackendKind::Rapier {
-            rec.log(
-                "metrics/contacts",
-                &Scalars::single(f.report.contacts_active as f64),
-            )?;
+        let scalar = |path: &str, x: f64| rec.log(path, &Scalars::single(x));
+        let values = [
+            f.segregation_error(),
+            m.mixed_pairs as f64,
+            f.cohesive_groups() as f64,
+            m.b_mean,
+            m.b_spread,
+            f.report.contacts_active as f64,
+            f.report.contacts_started as f64,
+        ];
+        let rapier = f.scene.backend() == BackendKind::Rapier;
+        for ((path, _, _), x) in SERIES.iter().zip(values) {
+            if rapier || !path.starts_with("metrics/contacts") {
+                scalar(path, x)?;
+            }
         }
-        let groups = f.scene.groups().len();
-        let mut sums = vec![(0u64, 0u64); groups];
+        let mut sums = vec![(0u64, 0u64); self.rank_paths.len()];
         for (i, &g) in f.group.iter().enumerate() {
             sums[g as usize].0 += f.state.rank[i] as u64;
             sums[g as usize].1 += 1;
         }
-        for (k, (sum, count)) in sums.iter().enumerate() {
-            let path = format!("metrics/rank/{}", f.scene.groups()[k].name);
-            rec.log(path, &Scalars::single(*sum as f64 / (*count).max(1) as f64))?;
+        for (path, (sum, count)) in self.rank_paths.iter().zip(&sums) {
+            rec.log(
+                path.clone(),
+                &Scalars::single(*sum as f64 / (*count).max(1) as f64),
+            )?;
         }
         Ok(())
     }
@@ -213,7 +403,30 @@ impl RerunObserver {
             &self.rec,
             "swarm/curve",
             vec![f.curve_samples(end, 300)],
-            Rgba32::from_rgb(200, 200, 200),
+            Rgba32::from_unmultiplied_rgba(200, 200, 200, 80),
+        )
+    }
+
+    /// The curve where the swarm lines up, `s(d) + ē`: it moves with the swarm, so every
+    /// logged frame.
+    fn log_formation<const D: usize>(
+        &self,
+        f: &Frame<'_, D>,
+        shift: Vector<D>,
+    ) -> Result<(), ObserverError>
+    where
+        Dim<D>: Space<D>,
+    {
+        let line = f
+            .curve_samples(self.curve_end, 300)
+            .into_iter()
+            .map(|p| p + shift)
+            .collect();
+        strips(
+            &self.rec,
+            "swarm/formation",
+            vec![line],
+            Rgba32::from_rgb(220, 220, 220),
         )
     }
 
@@ -221,36 +434,72 @@ impl RerunObserver {
     where
         Dim<D>: Space<D>,
     {
-        for (k, (g, lines)) in f.scene.groups().iter().zip(f.hull_outlines()).enumerate() {
-            let path = format!("swarm/hulls/{}", g.name);
-            strips(&self.rec, &path, lines, group_color(k))?;
+        for (k, (path, lines)) in self.hull_paths.iter().zip(f.hull_outlines()).enumerate() {
+            strips(&self.rec, path.clone(), lines, group_color(k))?;
         }
         Ok(())
     }
 }
 
-fn points<const D: usize>(
+/// The scalar series besides the ranks: entity path, legend name, colour.
+const SERIES: [(&str, &str, [u8; 3]); 7] = [
+    (
+        "metrics/segregation/segregation_error",
+        "segregation error M",
+        [230, 90, 60],
+    ),
+    (
+        "metrics/segregation/mixed_pairs",
+        "mixed pairs",
+        [240, 200, 60],
+    ),
+    (
+        "metrics/segregation/cohesive_groups",
+        "groups that are clusters",
+        [90, 200, 120],
+    ),
+    ("metrics/distance/b_mean", "mean b", [90, 160, 240]),
+    ("metrics/distance/b_spread", "spread of b", [200, 120, 230]),
+    (
+        "metrics/contacts/touching",
+        "touching pairs",
+        [240, 140, 60],
+    ),
+    ("metrics/contacts/started", "new contacts", [120, 200, 230]),
+];
+
+/// Refuses scenes with more groups than class ids.
+fn check_groups(scene: &Scene) -> Result<(), RerunError> {
+    let groups = scene.groups().len();
+    if groups > MAX_GROUPS {
+        return Err(RerunError::TooManyGroups(groups));
+    }
+    Ok(())
+}
+
+/// Group `k`'s class id ([`check_groups`] keeps `k` below [`MAX_GROUPS`]).
+fn class_id(k: usize) -> u16 {
+    u16::try_from(k).expect("groups checked against MAX_GROUPS when the recording opened")
+}
+
+/// A frame's positions for `path`: the only per-frame component of the points.
+fn positions<const D: usize>(
     rec: &RecordingStream,
     path: &str,
     pts: &[Vector<D>],
-    radius: f32,
-    class_ids: &[u16],
 ) -> Result<(), ObserverError>
 where
     Dim<D>: Space<D>,
 {
-    let ids = || class_ids.iter().copied();
     <Dim<D>>::select(
         pts,
         |p| {
             let p = p.iter().map(|p| (p.x as f32, p.y as f32));
-            let points = Points2D::new(p).with_radii([radius]).with_class_ids(ids());
-            rec.log(path, &points)
+            rec.log(path, &Points2D::update_fields().with_positions(p))
         },
         |p| {
             let p = p.iter().map(|p| (p.x as f32, p.y as f32, p.z as f32));
-            let points = Points3D::new(p).with_radii([radius]).with_class_ids(ids());
-            rec.log(path, &points)
+            rec.log(path, &Points3D::update_fields().with_positions(p))
         },
     )?;
     Ok(())
@@ -258,13 +507,14 @@ where
 
 fn strips<const D: usize>(
     rec: &RecordingStream,
-    path: &str,
+    path: impl Into<EntityPath>,
     lines: Vec<Vec<Vector<D>>>,
     color: Rgba32,
 ) -> Result<(), ObserverError>
 where
     Dim<D>: Space<D>,
 {
+    let path = path.into();
     // One flat slice of the strips' points, cut back into strips in the dimension's arm.
     let lengths: Vec<usize> = lines.iter().map(Vec::len).collect();
     let flat: Vec<Vector<D>> = lines.into_iter().flatten().collect();
@@ -284,7 +534,7 @@ where
         |p| {
             let p: Vec<[f32; 2]> = p.iter().map(|p| [p.x as f32, p.y as f32]).collect();
             rec.log(
-                path,
+                path.clone(),
                 &LineStrips2D::new(cut(&p, &lengths)).with_colors([color]),
             )
         },
@@ -294,7 +544,7 @@ where
                 .map(|p| [p.x as f32, p.y as f32, p.z as f32])
                 .collect();
             rec.log(
-                path,
+                path.clone(),
                 &LineStrips3D::new(cut(&p, &lengths)).with_colors([color]),
             )
         },
@@ -322,16 +572,8 @@ where
     Dim<D>: Space<D>,
 {
     fn start(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
-        let classes: Vec<(u16, &str, Rgba32)> = f
-            .scene
-            .groups()
-            .iter()
-            .enumerate()
-            .map(|(k, g)| (k as u16, g.name.as_str(), group_color(k)))
-            .collect();
-        self.rec
-            .log_static("swarm", &AnnotationContext::new(classes))?;
         self.last_step = f.scene.steps();
+        self.log_start(f)?;
         self.log_frame(f)
     }
 

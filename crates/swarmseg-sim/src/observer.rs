@@ -116,6 +116,18 @@ impl<const D: usize> Frame<'_, D> {
             .collect()
     }
 
+    /// The swarm's common error `ē = mean_i (q_i − s(d_i) − w_i)`. The formation term of eq. 11
+    /// drives only the differences `e_i − e_j` to zero (eq. 4), so the swarm lines up along
+    /// the curve translated by `ē`, not along `s` itself: `s(d) + ē` is where it segregates.
+    pub fn formation_offset(&self) -> Vector<D> {
+        let n = self.positions.len().max(1) as f64;
+        self.positions
+            .iter()
+            .zip(self.desired)
+            .fold(Vector::<D>::zeros(), |acc, (q, s)| acc + (q - s))
+            / n
+    }
+
     /// Each group's convex hull (the hulls of the segregation error) as line strips to draw:
     /// 2D a closed ring, 3D one strip per edge; empty for a group without interior.
     pub fn hull_outlines(&self) -> Vec<Vec<Vec<Vector<D>>>>
