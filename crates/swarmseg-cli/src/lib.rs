@@ -310,6 +310,14 @@ fn check(path: &std::path::Path, out: &mut dyn Write, err: &mut dyn Write) -> Re
         topology.edge_count(),
         topology.max_degree()
     );
+    let memory = scene.memory_estimate();
+    let _ = writeln!(
+        out,
+        "# estimated memory of a run: {} ({}; a scene may need at most {})",
+        swarmseg_sim::scene::memory::human(memory.total()),
+        memory.breakdown(),
+        swarmseg_sim::scene::memory::human(swarmseg_sim::scene::memory::MAX_BYTES),
+    );
     write!(out, "{}", scene.to_toml()).context("writing the scene")?;
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `swarmseg sweep-merge`: the shard folders of one sweep into what one unsharded run writes.
 
 use crate::execute::{write_folder, Manifest};
+use crate::plan::MAX_RUNS;
 use crate::table::{csv_text, read_runs, read_series, rows_text};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -20,19 +21,41 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), String> {
             std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
         let m: Manifest =
             serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        if m.total_runs > MAX_RUNS {
+            return Err(format!(
+                "{}: total_runs is {}; a sweep plans at most {MAX_RUNS} runs",
+                path.display(),
+                m.total_runs
+            ));
+        }
         match &fingerprint {
             None => {
                 fingerprint = Some(m.fingerprint.clone());
                 total = m.total_runs;
             }
-            Some(f) if *f != m.fingerprint || total != m.total_runs => {
+            Some(f) if *f != m.fingerprint => {
                 return Err(format!(
-                    "{} holds a different sweep ({} ≠ {f})",
+                    "{} holds a different sweep (fingerprint {} ≠ {f} of {})",
                     d.display(),
-                    m.fingerprint
+                    m.fingerprint,
+                    dirs[0].display()
+                ))
+            }
+            Some(_) if total != m.total_runs => {
+                return Err(format!(
+                    "{}: total_runs is {}, {} says {total}: edited, or from another version",
+                    path.display(),
+                    m.total_runs,
+                    dirs[0].display()
                 ))
             }
             _ => {}
+        }
+        if let Some(run) = m.runs.iter().find(|&&r| r >= total) {
+            return Err(format!(
+                "{}: run {run} is not below total_runs = {total}",
+                path.display()
+            ));
         }
         let theirs: BTreeSet<usize> = m.runs.iter().copied().collect();
         let table = read_runs(&d.join("runs.csv"))?;
@@ -61,12 +84,15 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), String> {
             series.entry(row.run).or_default().push(row);
         }
     }
-    let missing: Vec<usize> = (0..total).filter(|i| !rows.contains_key(i)).collect();
-    if let Some(first) = missing.first() {
+    if rows.len() < total {
+        let first = (0..total).find(|i| !rows.contains_key(i)).unwrap_or(0);
         return Err(format!(
             "{} of {total} runs are missing (first: run {first}); merge every shard",
-            missing.len()
+            total - rows.len()
         ));
+    }
+    if dirs.is_empty() {
+        return Err("no shard folders to merge".into());
     }
     let header: Vec<String> = header
         .unwrap_or_default()

@@ -378,7 +378,12 @@ impl Sweep {
         }
         // Resource limits, decided before any scene is built.
         let grid: u128 = raw.vary.values().map(|v| v.len() as u128).product();
-        let axes: u128 = raw.axes.values().map(|v| v.len() as u128).sum::<u128>().max(1);
+        let axes: u128 = raw
+            .axes
+            .values()
+            .map(|v| v.len() as u128)
+            .sum::<u128>()
+            .max(1);
         let per_case = |runs: Option<i64>| runs.unwrap_or(raw.runs) as u128 * grid * axes;
         let total: u128 = if raw.cases.is_empty() {
             per_case(None)
@@ -408,6 +413,27 @@ impl Sweep {
             }
             set_path(&mut base_value, p, value.clone())
                 .map_err(|m| bad(format!("set.\"{p}\""), m))?;
+        }
+        // `[draw]` writes the `[groups]` table of every run: an edit of it elsewhere would be
+        // silently lost (or would break the draw), so it is refused by name.
+        if draws.any() {
+            let edits =
+                raw.set
+                    .keys()
+                    .map(|p| ("set".to_string(), p))
+                    .chain(raw.vary.keys().map(|p| ("vary".to_string(), p)))
+                    .chain(raw.axes.keys().map(|p| ("axes".to_string(), p)))
+                    .chain(raw.cases.iter().enumerate().flat_map(|(k, c)| {
+                        c.set.keys().map(move |p| (format!("cases[{k}].set"), p))
+                    }));
+            for (table, p) in edits {
+                if p == "groups" || p.starts_with("groups.") {
+                    return Err(bad(
+                        format!("{table}.\"{p}\""),
+                        "edits the groups that [draw] draws: use one or the other",
+                    ));
+                }
+            }
         }
         let steps = raw.steps.unwrap_or(base.steps());
         let current: Vec<i64> = base.groups().iter().map(|g| g.size as i64).collect();

@@ -16,7 +16,10 @@ pub const SEPARATOR: &str = "\n--- next file ---\n";
 /// error's message.
 pub fn sweep_file(text: &str, base: &Path) -> Result<usize, String> {
     let dir = base.parent().unwrap_or(Path::new("."));
-    let name = base.file_name().and_then(|f| f.to_str()).unwrap_or_default();
+    let name = base
+        .file_name()
+        .and_then(|f| f.to_str())
+        .unwrap_or_default();
     let text = format!("base = {name:?}\n{text}");
     Sweep::from_toml_str(&text, dir)
         .map(|s| s.runs.len())

@@ -30,6 +30,16 @@ pub struct SeriesRow {
     pub cohesive_groups: usize,
 }
 
+/// The columns of `series.csv`: [`SeriesRow`]'s fields in order (a unit test keeps the two
+/// in step).
+pub const SERIES_COLUMNS: [&str; 5] = [
+    "run",
+    "step",
+    "segregation_error",
+    "mixed_pairs",
+    "cohesive_groups",
+];
+
 /// The [`Summary`] fields in their serde order (what `--json` prints), wall time included.
 fn summary_fields() -> &'static [String] {
     static FIELDS: OnceLock<Vec<String>> = OnceLock::new();
@@ -193,13 +203,20 @@ pub fn read_runs(path: &Path) -> Result<RunsTable, String> {
     }
     let mut rows = Vec::new();
     for record in r.records() {
-        let record = record.map_err(|e| format!("{}: {e}", path.display()))?;
+        let record = record.map_err(|e| csv_error(path, &e))?;
         let line = record.position().map_or(0, |p| p.line());
         let at = || format!("{}, line {line}", path.display());
         let run = record[0]
             .parse::<usize>()
             .map_err(|_| format!("{}: bad run index {:?}", at(), &record[0]))?;
         let fields: csv::StringRecord = record.iter().skip(record.len() - k).collect();
+        // Written summaries hold finite numbers (an undefined one is an empty field).
+        if let Some((name, value)) = tail.iter().zip(fields.iter()).find(|(_, v)| non_finite(v)) {
+            return Err(format!(
+                "{}: `{name}` is {value:?}, not a finite number",
+                at()
+            ));
+        }
         let summary: Summary = fields
             .deserialize(Some(&tail))
             .map_err(|e| format!("{}: {e}", at()))?;
@@ -208,12 +225,84 @@ pub fn read_runs(path: &Path) -> Result<RunsTable, String> {
     Ok(RunsTable { header, rows })
 }
 
-/// Reads `path` (a `series.csv`); errors name the file and line.
+/// `nan`, `inf`, `-infinity`…: what Rust and the `csv` crate parse as a non-finite `f64`.
+fn non_finite(field: &str) -> bool {
+    field.parse::<f64>().is_ok_and(|x| !x.is_finite())
+}
+
+/// A CSV reader's error, with the file and line in front like every other error of a table.
+fn csv_error(path: &Path, e: &csv::Error) -> String {
+    match e.position() {
+        Some(p) => format!("{}, line {}: {e}", path.display(), p.line()),
+        None => format!("{}: {e}", path.display()),
+    }
+}
+
+/// Reads `path` (a `series.csv`): rows that parse, with a finite, non-negative `M`, and each
+/// run's steps increasing (a run's rows are written together, in step order). Errors name the
+/// file and line.
 pub fn read_series(path: &Path) -> Result<Vec<SeriesRow>, String> {
     let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut rows = Vec::new();
-    for row in r.deserialize() {
-        rows.push(row.map_err(|e| format!("{}: {e}", path.display()))?);
+    let header = r
+        .headers()
+        .map_err(|e| format!("{}: {e}", path.display()))?
+        .clone();
+    if !header.iter().eq(SERIES_COLUMNS) {
+        return Err(format!(
+            "{}: the header is not that of a series.csv written by this version of swarmseg \
+             ({})",
+            path.display(),
+            SERIES_COLUMNS.join(",")
+        ));
+    }
+    let mut rows: Vec<SeriesRow> = Vec::new();
+    for record in r.records() {
+        let record = record.map_err(|e| csv_error(path, &e))?;
+        let line = record.position().map_or(0, |p| p.line());
+        let at = || format!("{}, line {line}", path.display());
+        let row: SeriesRow = record
+            .deserialize(Some(&header))
+            .map_err(|e| format!("{}: {e}", at()))?;
+        if !(row.segregation_error.is_finite() && row.segregation_error >= 0.0) {
+            return Err(format!(
+                "{}: segregation_error is {}, not a finite number ≥ 0",
+                at(),
+                row.segregation_error
+            ));
+        }
+        if let Some(last) = rows.last() {
+            if last.run == row.run && row.step <= last.step {
+                return Err(format!(
+                    "{}: step {} of run {} after step {}: a run's steps increase",
+                    at(),
+                    row.step,
+                    row.run,
+                    last.step
+                ));
+            }
+        }
+        rows.push(row);
     }
     Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn series_columns_are_the_rows_fields() {
+        let text = rows_text([SeriesRow::default()].iter());
+        assert_eq!(text.lines().next(), Some(SERIES_COLUMNS.join(",").as_str()));
+    }
+
+    #[test]
+    fn non_finite_fields_are_recognised() {
+        for f in ["nan", "NaN", "inf", "-inf", "infinity", "-Infinity"] {
+            assert!(non_finite(f), "{f}");
+        }
+        for f in ["", "1.5", "0", "true", "1e308"] {
+            assert!(!non_finite(f), "{f}");
+        }
+    }
 }
