@@ -14,35 +14,9 @@ fn temp(name: &str) -> PathBuf {
     d
 }
 
-/// A sweep file over curve-a with `body`, planned and refused: the message holds every needle
-/// and the output folder is not created.
+/// [`common::sweep_refused`] in a fresh folder of its own.
 fn sweep_refused(name: &str, body: &str, needles: &[&str]) {
-    let dir = temp(name);
-    let spec = dir.join("sweep.toml");
-    let base = common::root().join("scenes/curve-a.toml");
-    std::fs::write(
-        &spec,
-        format!("base = {:?}\n{body}", base.to_str().unwrap()),
-    )
-    .unwrap();
-    let out = dir.join("never");
-    let (code, stdout, err) = common::cli(&[
-        "sweep",
-        spec.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 2, "{name}: {err}");
-    for needle in needles {
-        assert!(
-            err.contains(needle),
-            "{name}: should name {needle:?}: {err}"
-        );
-    }
-    assert!(
-        stdout.is_empty() && !out.exists(),
-        "{name}: nothing written"
-    );
+    common::sweep_refused(&temp(name), body, needles);
 }
 
 #[test]

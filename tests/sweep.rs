@@ -131,23 +131,7 @@ fn bad_sweep_files_name_the_path() {
         ("runs = 2\nrepeat = 3\n", "repeat"),
     ];
     for (body, needle) in cases {
-        let spec = write_sweep(&dir, body);
-        let out = dir.join("never");
-        let (code, stdout, err) = common::cli(&[
-            "sweep",
-            spec.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert_eq!(code, 2, "{body}: {err}");
-        assert!(
-            err.contains(needle),
-            "{body}: message should name {needle}: {err}"
-        );
-        assert!(
-            stdout.is_empty() && !out.exists(),
-            "nothing written for {body}"
-        );
+        common::sweep_refused(&dir, body, &[needle]);
     }
     let (code, _, err) = common::cli(&["sweep", "x.toml", "--shard", "4/3"]);
     assert_eq!(code, 2);

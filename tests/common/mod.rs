@@ -102,3 +102,33 @@ pub fn outside_tool(
 
 /// How to install every Python tool the tests use (pinned).
 pub const PYTHON_TOOLS: &str = "python3 -m pip install -r tools/requirements.txt";
+
+/// A sweep file over curve-a with `body`, written into `dir`, refused by `swarmseg sweep`: exit
+/// 2, the message holds every needle, nothing printed and the output folder not created.
+pub fn sweep_refused(dir: &std::path::Path, body: &str, needles: &[&str]) {
+    let spec = dir.join("sweep.toml");
+    let base = root().join("scenes/curve-a.toml");
+    std::fs::write(
+        &spec,
+        format!("base = {:?}\n{body}", base.to_str().unwrap()),
+    )
+    .unwrap();
+    let out = dir.join("never");
+    let (code, stdout, err) = cli(&[
+        "sweep",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{body}: {err}");
+    for needle in needles {
+        assert!(
+            err.contains(needle),
+            "{body}: should name {needle:?}: {err}"
+        );
+    }
+    assert!(
+        stdout.is_empty() && !out.exists(),
+        "{body}: nothing written"
+    );
+}

@@ -6,8 +6,29 @@
 //! Each control step: the controller's `u_i` is computed once (by the run loop) from the
 //! positions and velocities rapier reports; the force `m·u_i` (clamped to `max_force`)
 //! *replaces* the body's persistent user force and is held for the control period while rapier
-//! takes `substeps` steps of `dt / substeps`, capping speed at `max_speed` after each. rapier works in `f32` (positions resolve to about `1e-7` of their
-//! magnitude); values cross to the `f64` controller here and only here.
+//! takes `substeps` steps of `dt / substeps`, capping speed at `max_speed` after each. rapier
+//! works in `f32` (positions resolve to about `1e-7` of their magnitude); values cross to the
+//! `f64` controller here and only here.
+//!
+//! ## Configuration choices, and the measurement behind each
+//!
+//! Measured with `swarmseg bench step --n 10000 --dim 2` (release, 2 cores, the same trajectory
+//! with and without the change, alternated; this machine's timing noise is about ±30%, so
+//! "within noise" means no change beyond that):
+//!
+//! | choice | measured | kept |
+//! |---|---|---|
+//! | rebuild rapier's broad phase once bodies drifted [`BROAD_PHASE_DRIFT_RADII`] radii on average | bare rapier step at 10⁴ in 2D: 69 ms → 7 ms while the crowded start disperses (rapier's incremental BVH degrades as bodies move away from where it was built) | yes |
+//! | contact bookkeeping over rapier's contact pairs, sorted, no hashing | the backend's own time per step at 10⁴: 9.9 ms → 3.9 ms | yes |
+//! | rapier's `parallel` feature (its solver on rayon) | 2× *slower* at 10⁴ on 2 cores | no |
+//! | CCD off, `prediction_distance`, solver iterations 1–4 | within noise at 10⁴ | rapier's defaults (CCD off, 4 iterations) |
+//! | contact stiffness (`contact_natural_frequency` 30, 120, 480 Hz) | no consistent effect on `max_penetration` (N = 100 and 1,000 under the unsaturated collision potential: 0.065–0.088 m at every setting) | rapier's default, 30 Hz |
+//!
+//! Penetration: with actuators saturated (`scenes/saturated-contact.toml`, forces ≤ 0.4 N) the
+//! bodies stay apart to under 1% of `R_b`. Under the collision potential's unclamped kN-scale
+//! forces rapier cannot hold 5% of `R_b` at any stiffness tried: the force is held for a whole
+//! control period, so a pair closes faster than a soft contact can push back within one
+//! step; clamping `max_force` (the study in docs/contact-scale.md) is what keeps them apart.
 
 use super::{Actuator, Backend, StepReport, SubstepFn};
 use crate::scene::Scene;
