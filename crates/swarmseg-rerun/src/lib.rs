@@ -297,42 +297,32 @@ impl RerunObserver {
             let [r, g, b] = swarmseg_sim::observer::group_rgb(k as usize);
             Rgba32::from_unmultiplied_rgba(r, g, b, 96)
         };
+        // The same fields for Points2D and Points3D (their builders are separate types).
+        macro_rules! start_points {
+            ($points:ident) => {
+                |_| {
+                    rec.log(
+                        "swarm/robots",
+                        &$points::update_fields()
+                            .with_radii([radius])
+                            .with_class_ids(ids.iter().copied())
+                            .with_show_labels(labels),
+                    )?;
+                    rec.log(
+                        "swarm/desired",
+                        &$points::update_fields()
+                            .with_radii([radius / 3.0])
+                            .with_class_ids(ids.iter().copied())
+                            .with_colors(ids.iter().map(|&k| dim(k)))
+                            .with_show_labels(false),
+                    )
+                }
+            };
+        }
         <Dim<D>>::select(
             f.positions,
-            |_| {
-                rec.log(
-                    "swarm/robots",
-                    &Points2D::update_fields()
-                        .with_radii([radius])
-                        .with_class_ids(ids.iter().copied())
-                        .with_show_labels(labels),
-                )?;
-                rec.log(
-                    "swarm/desired",
-                    &Points2D::update_fields()
-                        .with_radii([radius / 3.0])
-                        .with_class_ids(ids.iter().copied())
-                        .with_colors(ids.iter().map(|&k| dim(k)))
-                        .with_show_labels(false),
-                )
-            },
-            |_| {
-                rec.log(
-                    "swarm/robots",
-                    &Points3D::update_fields()
-                        .with_radii([radius])
-                        .with_class_ids(ids.iter().copied())
-                        .with_show_labels(labels),
-                )?;
-                rec.log(
-                    "swarm/desired",
-                    &Points3D::update_fields()
-                        .with_radii([radius / 3.0])
-                        .with_class_ids(ids.iter().copied())
-                        .with_colors(ids.iter().map(|&k| dim(k)))
-                        .with_show_labels(false),
-                )
-            },
+            start_points!(Points2D),
+            start_points!(Points3D),
         )?;
         Ok(())
     }
