@@ -88,7 +88,10 @@ mod tests {
         assert_eq!(robot_steps_rate(10_000, 500, 2.0), "2.5M robot·steps/s");
         assert_eq!(robot_steps_rate(13, 100, 1.0), "1.3k robot·steps/s");
         assert_eq!(robot_steps_rate(2, 3, 1.0), "6.0 robot·steps/s");
-        assert_eq!(robot_steps_rate(1_000_000, 10_000, 2.0), "5.0G robot·steps/s");
+        assert_eq!(
+            robot_steps_rate(1_000_000, 10_000, 2.0),
+            "5.0G robot·steps/s"
+        );
         assert_eq!(robot_steps_rate(100, 0, 0.0), "– robot·steps/s");
     }
 }

@@ -329,7 +329,9 @@ impl<const D: usize> Grid<D> {
         let found = std::sync::atomic::AtomicUsize::new(0);
         let parts = if !parallel {
             let mut out = T::default();
-            self.range_pairs(0..cells, r2, &found, &mut |i, j, d2| visit(&mut out, i, j, d2));
+            self.range_pairs(0..cells, r2, &found, &mut |i, j, d2| {
+                visit(&mut out, i, j, d2)
+            });
             vec![out]
         } else {
             let chunk = (cells / (rayon::current_num_threads() * 16)).max(256);

@@ -53,7 +53,10 @@ impl MemoryEstimate {
             (self.neighbors, "init.half_extent"),
             (self.physics, "backend"),
         ];
-        parts.iter().max_by_key(|p| p.0).map_or("groups.sizes", |p| p.1)
+        parts
+            .iter()
+            .max_by_key(|p| p.0)
+            .map_or("groups.sizes", |p| p.1)
     }
 
     /// `robots 1.2 MB, topology 3 kB, ...`.
@@ -101,9 +104,11 @@ pub(crate) fn estimate(scene: &Scene) -> MemoryEstimate {
         }
         InitSpec::Explicit { positions } => {
             let span = |k: usize| {
-                let (lo, hi) = positions.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
-                    (l.min(p[k]), h.max(p[k]))
-                });
+                let (lo, hi) = positions
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+                        (l.min(p[k]), h.max(p[k]))
+                    });
                 (hi - lo).max(0.0) + reach
             };
             (0..scene.dim()).map(span).product::<f64>()
