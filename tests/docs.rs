@@ -43,12 +43,15 @@ fn fig2_doc_quotes_a_fresh_sweep() {
     assert_quotes("fig2.md", &summary);
 }
 
+/// `docs/<name>.md` quotes the report of the `runs.csv` in `docs/<name>/`.
+fn assert_study_doc(name: &str) {
+    let dir = common::root().join("docs").join(name);
+    let cells = cell_stats(&dir).unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert!(!cells.is_empty(), "{name}: no cells");
+    assert_quotes(&format!("{name}.md"), &summary_table(&cells));
+}
+
 #[test]
 fn study_docs_quote_their_runs() {
-    for (name, dir) in [("robustness.md", "robustness")] {
-        let dir = common::root().join("docs").join(dir);
-        let cells = cell_stats(&dir).unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert!(!cells.is_empty(), "{name}: no cells");
-        assert_quotes(name, &summary_table(&cells));
-    }
+    assert_study_doc("robustness");
 }
