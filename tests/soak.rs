@@ -53,10 +53,6 @@ where
         }
         Ok(())
     }
-
-    fn finish(&mut self, _: &Summary) -> Result<(), ObserverError> {
-        Ok(())
-    }
 }
 
 fn soak(scene: &Scene) -> (Summary, Vec<(u64, u64)>) {
