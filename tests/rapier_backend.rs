@@ -15,7 +15,7 @@ fn on_rapier(name: &str) -> Scene {
 fn robotarium_on_rapier_segregates_without_contact() {
     let s = run_scene(&on_rapier("robotarium")).unwrap();
     assert_eq!(s.backend, "rapier");
-    assert!(s.segregated && s.ranks_correct, "{s:?}");
+    assert!(s.segregated && s.ranks_correct == Some(true), "{s:?}");
     assert_eq!(s.contacts, 0, "{s:?}");
     assert_eq!(s.collisions, 0, "{s:?}");
 }
@@ -24,7 +24,7 @@ fn robotarium_on_rapier_segregates_without_contact() {
 fn helicoid_on_rapier_segregates_without_contact() {
     let s = run_scene(&on_rapier("helicoid-3d")).unwrap();
     assert_eq!(s.dim, 3);
-    assert!(s.segregated && s.ranks_correct, "{s:?}");
+    assert!(s.segregated && s.ranks_correct == Some(true), "{s:?}");
     assert_eq!(s.contacts, 0, "{s:?}");
 }
 
@@ -90,7 +90,10 @@ fn saturation_holds_every_step_and_the_swarm_still_segregates() {
     );
     // Clamped 3,600-fold, the swarm is slower but still ends segregated, as one cluster per
     // group; bodies touch (saturated avoidance cannot always stop them) but never overlap.
-    assert!(s.segregated && s.cohesive && s.ranks_correct, "{s:?}");
+    assert!(
+        s.segregated && s.cohesive && s.ranks_correct == Some(true),
+        "{s:?}"
+    );
     assert!(s.contacts > 0, "{s:?}");
     assert_eq!(s.collisions, 0, "{s:?}");
 }

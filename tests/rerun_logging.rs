@@ -200,7 +200,7 @@ fn saved_rrd_passes_the_rerun_cli_and_the_summary_is_unchanged() {
     assert!(print.status.success());
     let text = String::from_utf8_lossy(&print.stdout);
     let scene = common::shipped("robotarium");
-    for (name, origin) in view_origins(scene.dim(), scene.backend()) {
+    for (name, origin) in view_origins(&scene) {
         assert!(
             text.contains(&format!("[{name}]")) && text.contains(&format!("[{origin}]")),
             "the saved blueprint should have the view {name:?} at {origin}"
@@ -255,11 +255,28 @@ fn recordings_carry_the_layout_a_researcher_wants() {
             4,
         ),
         (common::shipped("line-3d").with_steps(20).unwrap(), "3D", 3),
+        // The 2014 baseline: no ranks, no b, no curve; on rapier the contacts.
+        (
+            common::shipped("santos2014-curve-a")
+                .with_steps(20)
+                .unwrap(),
+            "2D",
+            1,
+        ),
+        (
+            common::shipped("santos2014-curve-a")
+                .with_steps(20)
+                .unwrap()
+                .with_backend(swarmseg::swarmseg_sim::BackendKind::Rapier)
+                .unwrap(),
+            "2D",
+            2,
+        ),
     ] {
         let (mut obs, storage) =
             RerunObserver::memory(&scene, RerunOptions::default_for(20)).unwrap();
         let views = blueprint_views(&storage);
-        let mut want: Vec<(String, String, String)> = view_origins(scene.dim(), scene.backend())
+        let mut want: Vec<(String, String, String)> = view_origins(&scene)
             .into_iter()
             .enumerate()
             .map(|(k, (name, origin))| {
@@ -291,6 +308,25 @@ fn recordings_carry_the_layout_a_researcher_wants() {
                 scene.name()
             );
         }
+        // What only the curve controller has is logged only for it.
+        let curve = scene.controller_kind().is_curve();
+        for only_curve in [
+            "/swarm/curve",
+            "/swarm/formation",
+            "/swarm/desired",
+            "/metrics/ranks",
+            "/metrics/distance",
+        ] {
+            assert_eq!(
+                paths.iter().any(|p| p.starts_with(only_curve)),
+                curve,
+                "{}: {only_curve}; have {paths:?}",
+                scene.name()
+            );
+        }
+        assert!(
+            paths.contains("/swarm/robots") && paths.iter().any(|p| p.starts_with("/swarm/hulls"))
+        );
     }
 }
 

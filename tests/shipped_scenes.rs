@@ -10,11 +10,11 @@ fn check(name: &str) {
     let s = run_scene(&scene).expect("run completes");
     assert!(s.segregated, "{name}: not segregated: {s:?}");
     assert!(s.steps_to_segregation.is_some(), "{name}: {s:?}");
-    assert!(s.ranks_correct, "{name}: ranks wrong: {s:?}");
+    assert_eq!(s.ranks_correct, Some(true), "{name}: ranks wrong: {s:?}");
     assert_eq!(s.collisions, 0, "{name}: collisions: {s:?}");
     assert!(
-        s.b_spread <= 0.01 * s.b_mean,
-        "{name}: b disagrees: spread {} mean {}",
+        s.b_spread.unwrap() <= 0.01 * s.b_mean.unwrap(),
+        "{name}: b disagrees: spread {:?} mean {:?}",
         s.b_spread,
         s.b_mean
     );

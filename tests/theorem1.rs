@@ -89,13 +89,14 @@ where
         s.segregated,
         "seed {seed} {D}D groups {sizes:?}: not segregated: {s:?}"
     );
-    assert!(
+    assert_eq!(
         s.ranks_correct,
+        Some(true),
         "seed {seed} {D}D groups {sizes:?}: ranks wrong"
     );
     assert_eq!(s.collisions, 0, "seed {seed} {D}D: collisions");
     assert!(
-        s.b_spread <= 0.01 * s.b_mean.max(1e-12) || scene.groups().len() == 1,
+        s.b_spread.unwrap() <= 0.01 * s.b_mean.unwrap().max(1e-12) || scene.groups().len() == 1,
         "b disagrees: {s:?}"
     );
 }
@@ -162,9 +163,10 @@ fn one_group_never_moves_its_ranks_or_b() {
     let s = sim
         .run(&mut Observers(vec![&mut invariants, &mut cluster]))
         .unwrap();
-    assert!(s.segregated && s.ranks_correct && s.cohesive);
+    assert!(s.segregated && s.ranks_correct == Some(true) && s.cohesive);
     assert_eq!(
-        s.b_mean, 0.0,
+        s.b_mean,
+        Some(0.0),
         "no other group is ever seen, so b never increments"
     );
     // One group has no hull intersections and no mixed pairs: it is segregated exactly from

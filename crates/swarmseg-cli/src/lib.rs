@@ -298,18 +298,38 @@ fn check(path: &std::path::Path, out: &mut dyn Write, err: &mut dyn Write) -> Re
     let topology = scene
         .build_topology()
         .map_err(|e| SceneError::at("topology", e.to_string()))?;
-    let _ = writeln!(
-        out,
-        "# OK: {}D scene {:?}: {} robots in {} groups, backend {}, curve {}, topology with {} edges (max degree {})",
-        scene.dim(),
-        scene.name(),
-        scene.robot_count(),
-        scene.groups().len(),
-        scene.backend().name(),
-        scene.curve().label(),
-        topology.edge_count(),
-        topology.max_degree()
-    );
+    match scene.controller_kind() {
+        swarmseg_core::ControllerKind::Curve => {
+            let _ = writeln!(
+                out,
+                "# OK: {}D scene {:?}: {} robots in {} groups, backend {}, curve {}, topology with {} edges (max degree {})",
+                scene.dim(),
+                scene.name(),
+                scene.robot_count(),
+                scene.groups().len(),
+                scene.backend().name(),
+                scene.curve().label(),
+                topology.edge_count(),
+                topology.max_degree()
+            );
+        }
+        swarmseg_core::ControllerKind::Santos2014(p) => {
+            let _ = writeln!(
+                out,
+                "# OK: {}D scene {:?}: {} robots in {} groups, backend {}, controller santos2014 \
+                 (α = {}, d_same = {}, d_other = {}, {} neighbourhood)",
+                scene.dim(),
+                scene.name(),
+                scene.robot_count(),
+                scene.groups().len(),
+                scene.backend().name(),
+                p.alpha,
+                p.d_same,
+                p.d_other,
+                p.neighbourhood.name()
+            );
+        }
+    }
     let memory = scene.memory_estimate();
     let _ = writeln!(
         out,

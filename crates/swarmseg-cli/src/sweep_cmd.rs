@@ -6,7 +6,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use swarmseg_core::{Dim, Vector};
+use swarmseg_core::{ControllerKind, Dim, Vector};
 use swarmseg_geometry::Space;
 use swarmseg_sim::{Frame, Observer, ObserverError, Scene, Summary};
 use swarmseg_study::{aggregate, cell_stats, execute, merge as merge_dirs, Shard, Sweep};
@@ -147,8 +147,11 @@ impl FigureRecorder {
             .zip(f.group)
             .map(|(p, &g)| (p[0], p[1], g as usize))
             .collect();
-        let end = f.d_max().max(0.1) * 1.2;
-        self.curve = f.curve_samples(end, 300).iter().map(xy).collect();
+        // The `santos2014` baseline has no curve to draw.
+        if f.scene.controller_kind().is_curve() {
+            let end = f.d_max().max(0.1) * 1.2;
+            self.curve = f.curve_samples(end, 300).iter().map(xy).collect();
+        }
         self.hulls = f
             .hull_outlines()
             .into_iter()
@@ -179,9 +182,13 @@ impl FigureRecorder {
         };
         let fig = RunFigure {
             title: format!(
-                "{} [{}] after {} steps: {verdict}{projection}",
+                "{} [{}{}] after {} steps: {verdict}{projection}",
                 scene.name(),
                 summary.backend,
+                match scene.controller_kind() {
+                    ControllerKind::Curve => "",
+                    ControllerKind::Santos2014(_) => ", santos2014",
+                },
                 summary.steps
             ),
             robots: self.robots.clone(),

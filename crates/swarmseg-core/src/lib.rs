@@ -21,6 +21,8 @@
 //! | neighbour sets `C_i`, `K_i` (as lists) | [`neighbors`] |
 //! | the dimension `D ∈ {2, 3}` as a type | [`dim`] |
 //! | per-robot random streams (SplitMix64) | [`seed`] |
+//! | the baseline: Santos et al. (ICRA 2014) differential potentials `U_ij`, `d_AA`, `d_AB` | [`santos2014`] |
+//! | which of the two laws a scene runs | [`ControllerKind`] |
 //!
 //! The split follows MuJoCo's model/data: [`Model`] is what does not change during a run
 //! (parameters, hierarchy, topology); [`ControllerState`] is what does (`r`, `b`, `w`, `W` and
@@ -34,6 +36,7 @@ pub mod curve;
 pub mod dim;
 pub mod neighbors;
 pub mod params;
+pub mod santos2014;
 pub mod seed;
 pub mod topology;
 
@@ -41,7 +44,8 @@ pub use controller::{ControllerState, EstimateEvents, Exact, InOrder, Model, Per
 pub use curve::{Curve, NamedCurve};
 pub use dim::{Dim, Dimension, Select, Supported};
 pub use neighbors::{within, NeighborLists};
-pub use params::ControllerParams;
+pub use params::{ControllerKind, ControllerParams};
+pub use santos2014::{Neighbourhood, Santos2014Params};
 pub use topology::{Topology, TopologyError, TopologyKind};
 
 /// A point or vector in `D` dimensions.

@@ -45,3 +45,28 @@ impl ControllerParams {
         self.c / (2.0 * std::f64::consts::SQRT_2)
     }
 }
+
+/// Which control law a scene runs (scene `controller.kind`).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub enum ControllerKind {
+    /// The paper's segregation in curves ([`crate::controller`]): `kind = "curve"`.
+    #[default]
+    Curve,
+    /// The baseline of Santos et al. 2014 ([`crate::santos2014`]): `kind = "santos2014"`.
+    Santos2014(crate::santos2014::Santos2014Params),
+}
+
+impl ControllerKind {
+    /// The name in scene files.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ControllerKind::Curve => "curve",
+            ControllerKind::Santos2014(_) => "santos2014",
+        }
+    }
+
+    /// True for the curve controller (ranks, `b`, offsets and a curve exist).
+    pub fn is_curve(&self) -> bool {
+        matches!(self, ControllerKind::Curve)
+    }
+}

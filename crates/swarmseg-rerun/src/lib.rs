@@ -7,15 +7,18 @@
 //! |---|---|---|
 //! | `swarm` | `AnnotationContext` (static) | one class per group: its name and colour |
 //! | `swarm/robots` | `Points2D` / `Points3D` | positions at radius `R_b`; class id = group and radius logged once (latest-at carries them) |
-//! | `swarm/desired` | `Points2D` / `Points3D` | each robot's place in the formation, its desired point moved like the curve: `s(d_i) + w_i + ē`, small and dimmed |
-//! | `swarm/curve` | `LineStrips2D` / `LineStrips3D` | `s(d)` over the range of `d` in use, dim |
-//! | `swarm/formation` | `LineStrips2D` / `LineStrips3D` | `s(d) + ē`, the curve moved by the swarm's mean error ([`Frame::formation_offset`]): eq. 4 fixes the formation up to a translation, so this is the curve the robots line up on |
+//! | `swarm/desired` | `Points2D` / `Points3D` | each robot's place in the formation, its desired point moved like the curve: `s(d_i) + w_i + ē`, small and dimmed (curve controller) |
+//! | `swarm/curve` | `LineStrips2D` / `LineStrips3D` | `s(d)` over the range of `d` in use, dim (curve controller) |
+//! | `swarm/formation` | `LineStrips2D` / `LineStrips3D` | `s(d) + ē`, the curve moved by the swarm's mean error ([`Frame::formation_offset`]): eq. 4 fixes the formation up to a translation, so this is the curve the robots line up on (curve controller) |
 //! | `swarm/hulls/<group>` | `LineStrips2D` / `LineStrips3D` | the group's convex hull |
 //! | `swarm/links/comm`, `swarm/links/avoid` | line segments | pairs within `c` and within `c_out` (with `links`) |
 //! | `metrics/segregation/…` | `Scalars` | `segregation_error`, `mixed_pairs`, `cohesive_groups` |
-//! | `metrics/ranks/<group>` | `Scalars` | the group's mean rank |
-//! | `metrics/distance/…` | `Scalars` | `b_mean`, `b_spread` |
+//! | `metrics/ranks/<group>` | `Scalars` | the group's mean rank (curve controller) |
+//! | `metrics/distance/…` | `Scalars` | `b_mean`, `b_spread` (curve controller) |
 //! | `metrics/contacts/…` | `Scalars` | rapier only: `touching` pairs, `started` pairs |
+//!
+//! A run of the `santos2014` baseline has no curve, desired points, ranks or `b`: those
+//! entities and their views are left out.
 //!
 //! Group names enter entity paths as one escaped part each ([`rerun::EntityPathPart`]): a `/`
 //! in a name stays in the name.
@@ -49,15 +52,25 @@ use swarmseg_sim::{BackendKind, Frame, Observer, ObserverError, Scene, Summary};
 pub const MAX_GROUPS: usize = u16::MAX as usize + 1;
 
 /// The titles of the blueprint's views with their entity origins, in layout order (the swarm
-/// first): what [`blueprint`] builds, so tests and docs can name them.
-pub fn view_origins(dim: usize, backend: BackendKind) -> Vec<(&'static str, &'static str)> {
+/// first): what [`blueprint`] builds, so tests and docs can name them. The `santos2014`
+/// baseline has no ranks and no segregation distance, so no views of them.
+pub fn view_origins(scene: &Scene) -> Vec<(&'static str, &'static str)> {
     let mut views = vec![
-        (if dim == 3 { "swarm 3D" } else { "swarm" }, "/swarm"),
+        (
+            if scene.dim() == 3 {
+                "swarm 3D"
+            } else {
+                "swarm"
+            },
+            "/swarm",
+        ),
         ("segregation", "/metrics/segregation"),
-        ("ranks", "/metrics/ranks"),
-        ("segregation distance", "/metrics/distance"),
     ];
-    if backend == BackendKind::Rapier {
+    if scene.controller_kind().is_curve() {
+        views.push(("ranks", "/metrics/ranks"));
+        views.push(("segregation distance", "/metrics/distance"));
+    }
+    if scene.backend() == BackendKind::Rapier {
         views.push(("contacts", "/metrics/contacts"));
     }
     views
@@ -67,7 +80,7 @@ pub fn view_origins(dim: usize, backend: BackendKind) -> Vec<(&'static str, &'st
 /// the time series share the rest in one column; the time panel is on `step`, the side panels
 /// start collapsed (the blueprint panel's eye icons toggle `swarm/desired` and the hulls).
 pub fn blueprint(scene: &Scene) -> Blueprint {
-    let views = view_origins(scene.dim(), scene.backend());
+    let views = view_origins(scene);
     let (name, origin) = views[0];
     let swarm: ContainerLike = if scene.dim() == 3 {
         Spatial3DView::new(name).with_origin(origin).into()
@@ -161,6 +174,9 @@ pub struct RerunObserver {
     hull_paths: Vec<EntityPath>,
     /// `metrics/ranks/<group>`.
     rank_paths: Vec<EntityPath>,
+    /// The curve controller (a curve, desired points, ranks and `b` to show), not the
+    /// `santos2014` baseline.
+    curve: bool,
 }
 
 /// The colour of group `k` ([`swarmseg_sim::observer::group_rgb`], shared with the plots).
@@ -233,6 +249,7 @@ impl RerunObserver {
             curve_end: 0.0,
             hull_paths: Vec::new(),
             rank_paths: Vec::new(),
+            curve: true,
         }
     }
 
@@ -261,10 +278,13 @@ impl RerunObserver {
             .iter()
             .map(|g| named_path(&["swarm", "hulls"], &g.name))
             .collect();
-        self.rank_paths = groups
-            .iter()
-            .map(|g| named_path(&["metrics", "ranks"], &g.name))
-            .collect();
+        self.curve = f.scene.controller_kind().is_curve();
+        if self.curve {
+            self.rank_paths = groups
+                .iter()
+                .map(|g| named_path(&["metrics", "ranks"], &g.name))
+                .collect();
+        }
         // Each time series' colour and legend name, once (static): the ranks in their group's
         // colour, the rest in colours that tell the lines of one plot apart.
         let series = |path: &EntityPath, name: &str, color: Rgba32| {
@@ -280,7 +300,7 @@ impl RerunObserver {
             series(path, &g.name, group_color(k))?;
         }
         for (path, name, [r, g, b]) in SERIES {
-            if path.starts_with("metrics/contacts") && f.scene.backend() != BackendKind::Rapier {
+            if !self.logs(path, f.scene.backend()) {
                 continue;
             }
             series(&EntityPath::from(path), name, Rgba32::from_rgb(r, g, b))?;
@@ -290,6 +310,7 @@ impl RerunObserver {
         let ids: Vec<u16> = f.group.iter().map(|&g| class_id(g as usize)).collect();
         let radius = f.scene.robot().radius as f32;
         let labels = self.options.labels;
+        let curve = self.curve;
         let rec = &self.rec;
         // The desired points: a third of the radius, in their group's colour at a quarter
         // opacity (explicit colours win over the class colours).
@@ -308,6 +329,9 @@ impl RerunObserver {
                             .with_class_ids(ids.iter().copied())
                             .with_show_labels(labels),
                     )?;
+                    if !curve {
+                        return Ok(());
+                    }
                     rec.log(
                         "swarm/desired",
                         &$points::update_fields()
@@ -333,13 +357,15 @@ impl RerunObserver {
     {
         self.rec.set_time_sequence("step", f.step as i64);
         self.rec.set_duration_secs("sim_time", f.time);
-        self.log_curve(f)?;
-        let shift = f.formation_offset();
-        self.log_formation(f, shift)?;
+        if self.curve {
+            self.log_curve(f)?;
+            let shift = f.formation_offset();
+            self.log_formation(f, shift)?;
+            let desired: Vec<Vector<D>> = f.desired.iter().map(|s| s + shift).collect();
+            positions(&self.rec, "swarm/desired", &desired)?;
+        }
         let rec = &self.rec;
         positions(rec, "swarm/robots", f.positions)?;
-        let desired: Vec<Vector<D>> = f.desired.iter().map(|s| s + shift).collect();
-        positions(rec, "swarm/desired", &desired)?;
         self.log_hulls(f)?;
         if self.options.links {
             segments(rec, "swarm/links/comm", f.positions, f.pass.comm.pairs())?;
@@ -356,11 +382,13 @@ impl RerunObserver {
             f.report.contacts_active as f64,
             f.report.contacts_started as f64,
         ];
-        let rapier = f.scene.backend() == BackendKind::Rapier;
         for ((path, _, _), x) in SERIES.iter().zip(values) {
-            if rapier || !path.starts_with("metrics/contacts") {
+            if self.logs(path, f.scene.backend()) {
                 scalar(path, x)?;
             }
+        }
+        if !self.curve {
+            return Ok(());
         }
         let mut sums = vec![(0u64, 0u64); self.rank_paths.len()];
         for (i, &g) in f.group.iter().enumerate() {
@@ -374,6 +402,13 @@ impl RerunObserver {
             )?;
         }
         Ok(())
+    }
+
+    /// Whether the series at `path` exists for this run: contacts on rapier only, `b` with
+    /// the curve controller only.
+    fn logs(&self, path: &str, backend: BackendKind) -> bool {
+        (backend == BackendKind::Rapier || !path.starts_with("metrics/contacts"))
+            && (self.curve || !path.starts_with("metrics/distance"))
     }
 
     fn log_curve<const D: usize>(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError>

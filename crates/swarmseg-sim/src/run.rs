@@ -26,7 +26,8 @@ use std::time::Instant;
 use swarmseg_core::controller::{
     control_perceived, desired_points, desired_points_with, update_estimates_heard,
 };
-use swarmseg_core::{ControllerState, Dim, Exact, Model, NeighborLists, Vector};
+use swarmseg_core::santos2014;
+use swarmseg_core::{ControllerKind, ControllerState, Dim, Exact, Model, NeighborLists, Vector};
 use swarmseg_geometry::neighbors::closest_pair_distance;
 use swarmseg_geometry::{
     mixed_pairs, segregation_error, NeighborSearch, ProximityPass, Radii, SearchMethod,
@@ -276,7 +277,9 @@ where
             totals: Totals::default(),
             faults: Faults::new(scene.faults(), n, scene.seed_for(SeedPurpose::Faults)),
         };
-        desired_points(&sim.model, &sim.state, &mut sim.desired);
+        if sim.scene.controller_kind().is_curve() {
+            desired_points(&sim.model, &sim.state, &mut sim.desired);
+        }
         sim.observe(StepReport::default(), 0);
         Ok(sim)
     }
@@ -366,36 +369,52 @@ where
             ),
         };
         let robots = self.threads;
-        update_estimates_heard(
-            &self.model,
-            &mut self.state,
-            comm,
-            links,
-            self.scene.dt(),
-            &robots,
-        );
-        desired_points_with(&self.model, &self.state, &mut self.desired, &robots);
-        if let Some(robot) = self
-            .desired
-            .iter()
-            .position(|p| !p.iter().all(|c| c.is_finite()))
-        {
-            // The curve (a user expression) is not finite where this robot's `d_i` is.
-            return Err(SimError::CurveNotFinite {
-                step,
-                robot,
-                d: self.state.distance_travelled(robot),
-            });
-        }
-        // The controller runs once per control step (SPEC §1), at the step's start.
-        let (model, desired, u) = (&self.model, &self.desired, &mut self.command);
-        let (q, v) = (self.backend.positions(), self.backend.velocities());
-        if noisy {
-            let eyes = faults.perception(step);
-            control_perceived(model, desired, q, v, links, avoid, &eyes, u, &robots);
+        if let ControllerKind::Santos2014(p) = self.scene.controller_kind() {
+            // The baseline: no estimates, no desired points; each robot sums over every other
+            // (or over `C_i`) whose state it heard.
+            let (q, v) = (self.backend.positions(), self.backend.velocities());
+            let (types, u) = (&self.model.hierarchy, &mut self.command);
+            let heard = |i: usize, j: usize| !faults.lost(step, i, j as u32);
+            if noisy {
+                let eyes = faults.perception(step);
+                santos2014::control(p, types, q, v, comm, heard, !lossy, &eyes, u, &robots);
+            } else {
+                santos2014::control(p, types, q, v, comm, heard, !lossy, &Exact, u, &robots);
+            }
         } else {
-            control_perceived(model, desired, q, v, links, avoid, &Exact, u, &robots);
+            update_estimates_heard(
+                &self.model,
+                &mut self.state,
+                comm,
+                links,
+                self.scene.dt(),
+                &robots,
+            );
+            desired_points_with(&self.model, &self.state, &mut self.desired, &robots);
+            if let Some(robot) = self
+                .desired
+                .iter()
+                .position(|p| !p.iter().all(|c| c.is_finite()))
+            {
+                // The curve (a user expression) is not finite where this robot's `d_i` is.
+                return Err(SimError::CurveNotFinite {
+                    step,
+                    robot,
+                    d: self.state.distance_travelled(robot),
+                });
+            }
+            // The controller runs once per control step (SPEC §1), at the step's start.
+            let (model, desired, u) = (&self.model, &self.desired, &mut self.command);
+            let (q, v) = (self.backend.positions(), self.backend.velocities());
+            if noisy {
+                let eyes = faults.perception(step);
+                control_perceived(model, desired, q, v, links, avoid, &eyes, u, &robots);
+            } else {
+                control_perceived(model, desired, q, v, links, avoid, &Exact, u, &robots);
+            }
         }
+        let (q, v) = (self.backend.positions(), self.backend.velocities());
+        let u = &mut self.command;
         if faults.active() {
             // A failed robot brakes: `−v/dt` held for the control period stops it.
             let dt = self.scene.dt();
@@ -528,6 +547,7 @@ where
             None => closest_pair_distance(self.backend.positions(), self.scene.controller().c),
         };
         let m = &self.measures;
+        let curve = self.scene.controller_kind().is_curve();
         let frame = self.frame();
         let segregation_error = frame.segregation_error();
         Summary {
@@ -543,9 +563,10 @@ where
             steps_to_segregation: t.segregated_since,
             segregation_error,
             mixed_pairs: m.mixed_pairs,
-            ranks_correct: m.ranks_correct,
-            b_mean: m.b_mean,
-            b_spread: m.b_spread,
+            // The baseline has neither ranks nor segregation distances: null, not 0.
+            ranks_correct: curve.then_some(m.ranks_correct),
+            b_mean: curve.then_some(m.b_mean),
+            b_spread: curve.then_some(m.b_spread),
             min_distance,
             collisions: t.collisions,
             contacts: t.contacts,

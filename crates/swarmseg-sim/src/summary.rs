@@ -29,12 +29,13 @@ pub struct Summary {
     pub segregation_error: f64,
     /// Mixed pairs at the last step.
     pub mixed_pairs: usize,
-    /// Every rank equals its hierarchy position at the last step.
-    pub ranks_correct: bool,
-    /// Mean `b` at the last step.
-    pub b_mean: f64,
-    /// `max b − min b` at the last step.
-    pub b_spread: f64,
+    /// Every rank equals its hierarchy position at the last step (`None`: the controller has
+    /// no ranks, `santos2014`).
+    pub ranks_correct: Option<bool>,
+    /// Mean `b` at the last step (`None` for `santos2014`).
+    pub b_mean: Option<f64>,
+    /// `max b − min b` at the last step (`None` for `santos2014`).
+    pub b_spread: Option<f64>,
     /// Smallest centre distance seen in the run.
     pub min_distance: Option<f64>,
     /// Onsets of a pair closer than `2 R_b` (checked after every sub-step).
@@ -68,8 +69,8 @@ impl Summary {
         let mut s = format!(
             "{scene} [{backend}, {dim}D, {robots} robots in {groups} groups, {steps} steps of {dt} s]\n\
              segregated: {seg} ({sts})\n\
-             segregation error: {err:.3e}   mixed pairs: {mixed}   cohesive: {coh}   ranks correct: {ranks}\n\
-             b mean: {bm:.4}   b spread: {bs:.2e}\n\
+             segregation error: {err:.3e}   mixed pairs: {mixed}   cohesive: {coh}{ranks}\n\
+             {b}\
              min distance: {min_d}   collisions: {col}   contacts: {con}   max applied: {ma:.3} N\n",
             scene = self.scene,
             backend = self.backend,
@@ -82,9 +83,15 @@ impl Summary {
             err = self.segregation_error,
             mixed = self.mixed_pairs,
             coh = if self.cohesive { "yes" } else { "NO" },
-            ranks = if self.ranks_correct { "yes" } else { "NO" },
-            bm = self.b_mean,
-            bs = self.b_spread,
+            ranks = match self.ranks_correct {
+                Some(true) => "   ranks correct: yes",
+                Some(false) => "   ranks correct: NO",
+                None => "",
+            },
+            b = match (self.b_mean, self.b_spread) {
+                (Some(m), Some(s)) => format!("b mean: {m:.4}   b spread: {s:.2e}\n"),
+                _ => String::new(),
+            },
             col = self.collisions,
             con = self.contacts,
             ma = self.max_applied,

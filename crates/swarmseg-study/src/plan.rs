@@ -401,19 +401,39 @@ impl Sweep {
         }
         let cells = cells(&raw);
         let params: Vec<String> = raw.vary.keys().chain(raw.axes.keys()).cloned().collect();
-        let mut base_value =
-            toml::Value::try_from(base.to_raw()).expect("a compiled scene's raw form is TOML");
-        // `[set]`: the same value in every run (an edit of the base scene).
-        for (p, value) in &raw.set {
+        for p in raw.set.keys() {
             if raw.vary.contains_key(p) || raw.axes.contains_key(p) {
                 return Err(bad(
                     format!("set.\"{p}\""),
                     "is also varied ([vary] or [axes])",
                 ));
             }
-            set_path(&mut base_value, p, value.clone())
-                .map_err(|m| bad(format!("set.\"{p}\""), m))?;
         }
+        // The base scene made ready for a controller (`controller.kind`), then `[set]`: the
+        // same value in every run (an edit of the base scene). A base written for one
+        // controller serves a sweep over both: the keys of the other are dropped first
+        // (`RawScene::retarget_controller`).
+        let own_kind = base.controller_kind().name();
+        let prepared = |kind: &str| -> Result<toml::Value, SceneError> {
+            let mut scene_raw = base.to_raw();
+            if kind != own_kind {
+                scene_raw.retarget_controller(kind);
+            }
+            let mut v =
+                toml::Value::try_from(scene_raw).expect("a compiled scene's raw form is TOML");
+            for (p, value) in &raw.set {
+                set_path(&mut v, p, value.clone()).map_err(|m| bad(format!("set.\"{p}\""), m))?;
+            }
+            Ok(v)
+        };
+        let set_kind = raw
+            .set
+            .get(KIND_PATH)
+            .and_then(toml::Value::as_str)
+            .unwrap_or(own_kind)
+            .to_string();
+        let base_value = prepared(&set_kind)?;
+        let mut retargeted: BTreeMap<String, toml::Value> = BTreeMap::new();
         // `[draw]` writes the `[groups]` table of every run: an edit of it elsewhere would be
         // silently lost (or would break the draw), so it is refused by name.
         if draws.any() {
@@ -483,7 +503,29 @@ impl Sweep {
                     // runs.csv agree. Paired sweeps give replicate r the same seed everywhere.
                     let key = if raw.paired { r } else { index };
                     let seed = derive_seed(master, key as u64) & i64::MAX as u64;
-                    let mut v = base_value.clone();
+                    // A run on another controller than the base starts from the base
+                    // retargeted to it.
+                    let kind = case
+                        .set
+                        .get(KIND_PATH)
+                        .or_else(|| {
+                            params
+                                .iter()
+                                .zip(values)
+                                .find(|(p, _)| *p == KIND_PATH)
+                                .and_then(|(_, v)| v.as_ref())
+                        })
+                        .and_then(toml::Value::as_str)
+                        .filter(|k| *k != set_kind);
+                    let mut v = match kind {
+                        None => base_value.clone(),
+                        Some(k) => {
+                            if !retargeted.contains_key(k) {
+                                retargeted.insert(k.to_string(), prepared(k)?);
+                            }
+                            retargeted[k].clone()
+                        }
+                    };
                     for (p, value) in params.iter().zip(values) {
                         if let Some(value) = value {
                             set_path(&mut v, p, value.clone())
@@ -546,6 +588,9 @@ impl Sweep {
         })
     }
 }
+
+/// The sweep path of the controller choice, whose edits retarget the base scene.
+const KIND_PATH: &str = "controller.kind";
 
 /// A run's edited raw scene, compiled. An unknown path is the sweep's error (`Err(Ok(..))`,
 /// naming the sweep key); a rule the compiled scene breaks is the run's (`Err(Err(..))`).

@@ -34,10 +34,10 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::Path;
 use swarmseg_core::{
-    ControllerParams, Dimension, NamedCurve, Topology, TopologyError, TopologyKind,
+    ControllerKind, ControllerParams, Dimension, NamedCurve, Topology, TopologyError, TopologyKind,
 };
 use swarmseg_geometry::SearchMethod;
-pub use validate::{MAX_ROBOTS, MAX_TOPOLOGY_EDGES};
+pub use validate::{MAX_GLOBAL_ROBOTS, MAX_ROBOTS, MAX_TOPOLOGY_EDGES};
 
 /// A scene that could not be used, with the key (`controller.c_in`, `groups.sizes[2]`, …) or
 /// line it is about.
@@ -221,6 +221,7 @@ pub struct Scene {
     curve: CurveSpec,
     groups: Vec<Group>,
     controller: ControllerParams,
+    kind: ControllerKind,
     topology: TopologyKind,
     init: InitSpec,
     robot: RobotSpec,
@@ -369,6 +370,13 @@ impl Scene {
         &self.controller
     }
 
+    /// Which control law runs: the curve controller (the default) or the 2014 baseline. For
+    /// the baseline only `c` and `c_out` of [`Scene::controller`] apply, and the curve and the
+    /// topology are placeholders nothing reads.
+    pub fn controller_kind(&self) -> &ControllerKind {
+        &self.kind
+    }
+
     /// How the underlying topology is built.
     pub fn topology(&self) -> TopologyKind {
         self.topology
@@ -485,7 +493,7 @@ impl Scene {
             },
         };
         let c = &self.controller;
-        RawScene {
+        let mut raw = RawScene {
             name: Some(self.name.clone()),
             dim: Some(self.dim.get() as i64),
             seed: Some(self.seed),
@@ -509,6 +517,7 @@ impl Scene {
                 q_col: Some(c.q_col),
                 k_b: Some(c.k_b),
                 u_max: c.u_max,
+                ..Default::default()
             },
             topology: RawTopology {
                 kind: Some(kind.into()),
@@ -532,7 +541,16 @@ impl Scene {
                 method: Some(self.neighbors.method.name().into()),
                 skin: Some(self.neighbors.skin),
             },
+        };
+        if let ControllerKind::Santos2014(p) = &self.kind {
+            raw.retarget_controller("santos2014");
+            let rc = &mut raw.controller;
+            rc.alpha = Some(p.alpha);
+            rc.d_same = Some(p.d_same);
+            rc.d_other = Some(p.d_other);
+            rc.neighbourhood = Some(p.neighbourhood.name().into());
         }
+        raw
     }
 }
 

@@ -66,6 +66,8 @@ pub struct RawGroups {
 #[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawController {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
     pub c: Option<f64>,
     pub c_out: Option<f64>,
     pub c_in: Option<f64>,
@@ -76,6 +78,88 @@ pub struct RawController {
     pub k_b: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub u_max: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub d_same: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub d_other: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub neighbourhood: Option<String>,
+}
+
+/// The `[controller]` keys of the curve controller alone (not `c`, `c_out`: every controller
+/// has neighbours and a collision radius).
+pub const CURVE_ONLY_KEYS: [&str; 7] = [
+    "c_in", "gamma", "delta_b", "delta_w", "q_col", "k_b", "u_max",
+];
+
+/// The `[controller]` keys of the `santos2014` baseline alone.
+pub const SANTOS2014_KEYS: [&str; 4] = ["alpha", "d_same", "d_other", "neighbourhood"];
+
+impl RawController {
+    /// The curve-only keys set here, by name.
+    pub fn curve_only_set(&self) -> Vec<&'static str> {
+        let set = [
+            self.c_in.is_some(),
+            self.gamma.is_some(),
+            self.delta_b.is_some(),
+            self.delta_w.is_some(),
+            self.q_col.is_some(),
+            self.k_b.is_some(),
+            self.u_max.is_some(),
+        ];
+        CURVE_ONLY_KEYS
+            .iter()
+            .zip(set)
+            .filter(|(_, s)| *s)
+            .map(|(k, _)| *k)
+            .collect()
+    }
+
+    /// The santos2014-only keys set here, by name.
+    pub fn santos2014_set(&self) -> Vec<&'static str> {
+        let set = [
+            self.alpha.is_some(),
+            self.d_same.is_some(),
+            self.d_other.is_some(),
+            self.neighbourhood.is_some(),
+        ];
+        SANTOS2014_KEYS
+            .iter()
+            .zip(set)
+            .filter(|(_, s)| *s)
+            .map(|(k, _)| *k)
+            .collect()
+    }
+}
+
+impl RawScene {
+    /// This raw scene made ready for the controller `kind` (`"curve"` or `"santos2014"`):
+    /// the keys only the *other* controller has are removed (for `santos2014` also `[curve]`
+    /// and `[topology]`). A sweep that varies `controller.kind` edits its base scene this way
+    /// before its own edits, so a base written for one controller serves both; a scene file
+    /// that mixes the two is refused by name.
+    pub fn retarget_controller(&mut self, kind: &str) {
+        let c = &mut self.controller;
+        c.kind = Some(kind.to_string());
+        if kind == "santos2014" {
+            self.curve = None;
+            self.topology = RawTopology::default();
+            c.c_in = None;
+            c.gamma = None;
+            c.delta_b = None;
+            c.delta_w = None;
+            c.q_col = None;
+            c.k_b = None;
+            c.u_max = None;
+        } else {
+            c.alpha = None;
+            c.d_same = None;
+            c.d_other = None;
+            c.neighbourhood = None;
+        }
+    }
 }
 
 /// `[topology]`.

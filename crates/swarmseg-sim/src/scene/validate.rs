@@ -8,7 +8,11 @@ use super::{
 use crate::expr_curve::ExprCurve;
 use crate::faults::FaultSpec;
 use std::collections::HashMap;
-use swarmseg_core::{ControllerParams, Dimension, NamedCurve, TopologyKind};
+use swarmseg_core::santos2014::CONVEX_BELOW;
+use swarmseg_core::{
+    ControllerKind, ControllerParams, Dimension, NamedCurve, Neighbourhood, Santos2014Params,
+    TopologyKind,
+};
 use swarmseg_geometry::SearchMethod;
 
 pub(crate) fn finite(key: &str, v: f64) -> Result<f64, SceneError> {
@@ -70,6 +74,7 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
         None => return Err(missing("dim")),
     };
     let dim = dimension.get();
+    let kind = resolve_kind(&raw)?;
     let name = raw.name.unwrap_or_else(|| "scene".into());
     let seed = raw.seed.unwrap_or(0);
     let steps = raw.steps.unwrap_or(20_000);
@@ -91,12 +96,28 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
         })?,
     };
 
-    let curve = resolve_curve(raw.curve.ok_or_else(|| missing("curve"))?, dim)?;
+    let curve = if kind.is_curve() {
+        resolve_curve(raw.curve.ok_or_else(|| missing("curve"))?, dim)?
+    } else {
+        // The baseline has no curve; the model keeps a line it never reads.
+        CurveSpec::Named(NamedCurve::Line)
+    };
     let groups = resolve_groups(raw.groups.ok_or_else(|| missing("groups"))?)?;
-    let controller = resolve_controller(raw.controller)?;
-    let robot = resolve_robot(raw.robot, &controller)?;
+    let controller = resolve_controller(raw.controller, &kind)?;
+    let robot = resolve_robot(raw.robot, &controller, &kind)?;
     let physics = resolve_physics(raw.physics)?;
     let n: usize = groups.iter().map(|g| g.size).sum();
+    if let ControllerKind::Santos2014(p) = &kind {
+        if p.neighbourhood == Neighbourhood::Global && n > MAX_GLOBAL_ROBOTS {
+            return Err(SceneError::at(
+                "controller.neighbourhood",
+                format!(
+                    "\"global\" sums over every pair of robots (O(N²) per step): at most \
+                     {MAX_GLOBAL_ROBOTS} robots, the scene has {n} (use \"local\")"
+                ),
+            ));
+        }
+    }
     let faults = FaultSpec::resolve(raw.faults, n, derive_seed(seed, SeedPurpose::Faults as u64))?;
     let topology = resolve_topology(raw.topology, n)?;
     let neighbors = resolve_neighbors(raw.neighbors, &controller)?;
@@ -139,6 +160,7 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
         curve,
         groups,
         controller,
+        kind,
         topology,
         init,
         robot,
@@ -191,7 +213,10 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
         ));
     }
     scene.initial_positions()?;
-    scene.warnings = assumption_v_warnings(&scene);
+    scene.warnings = match &scene.kind {
+        ControllerKind::Curve => assumption_v_warnings(&scene),
+        ControllerKind::Santos2014(p) => convexity_warnings(p),
+    };
     Ok(scene)
 }
 
@@ -331,7 +356,97 @@ fn resolve_groups(raw: RawGroups) -> Result<Vec<Group>, SceneError> {
         .collect())
 }
 
-fn resolve_controller(raw: RawController) -> Result<ControllerParams, SceneError> {
+/// The most robots the `global` baseline runs (its sums cover every pair: 25·10⁶ per step here).
+pub const MAX_GLOBAL_ROBOTS: usize = 5_000;
+
+/// `controller.kind` and, for `santos2014`, its parameters; keys of the other controller
+/// (and `[curve]`, `[topology]` for the baseline) are refused by name.
+fn resolve_kind(raw: &RawScene) -> Result<ControllerKind, SceneError> {
+    let c = &raw.controller;
+    let kind = c.kind.as_deref().unwrap_or("curve");
+    match kind {
+        "curve" => {
+            if let Some(key) = c.santos2014_set().first() {
+                return Err(SceneError::at(
+                    format!("controller.{key}"),
+                    "is a key of controller.kind = \"santos2014\", not of the curve controller",
+                ));
+            }
+            Ok(ControllerKind::Curve)
+        }
+        "santos2014" => {
+            let not_here = |key: String, what: &str| {
+                SceneError::at(
+                    key,
+                    format!(
+                        "{what} of the curve controller: controller.kind = \"santos2014\" has none"
+                    ),
+                )
+            };
+            if let Some(key) = c.curve_only_set().first() {
+                return Err(not_here(format!("controller.{key}"), "is a gain"));
+            }
+            if raw.curve.is_some() {
+                return Err(not_here("curve".into(), "is the curve"));
+            }
+            if raw.topology.kind.is_some() || raw.topology.extra_edges.is_some() {
+                return Err(not_here("topology".into(), "is the communication topology"));
+            }
+            let d = Santos2014Params::default();
+            let neighbourhood = match c.neighbourhood.as_deref() {
+                None => d.neighbourhood,
+                Some(name) => Neighbourhood::from_name(name).ok_or_else(|| {
+                    SceneError::at(
+                        "controller.neighbourhood",
+                        format!(
+                            "unknown neighbourhood {name:?} (expected \"global\" or \"local\")"
+                        ),
+                    )
+                })?,
+            };
+            let p = Santos2014Params {
+                alpha: positive("controller.alpha", c.alpha.unwrap_or(d.alpha))?,
+                d_same: positive("controller.d_same", c.d_same.unwrap_or(d.d_same))?,
+                d_other: positive("controller.d_other", c.d_other.unwrap_or(d.d_other))?,
+                neighbourhood,
+            };
+            if p.d_same >= p.d_other {
+                return Err(SceneError::at(
+                    "controller.d_same",
+                    format!(
+                        "must be smaller than d_other ({}), got {}: robots of one type must \
+                         rest closer together than robots of two",
+                        p.d_other, p.d_same
+                    ),
+                ));
+            }
+            Ok(ControllerKind::Santos2014(p))
+        }
+        other => Err(SceneError::at(
+            "controller.kind",
+            format!("unknown controller {other:?} (expected \"curve\" or \"santos2014\")"),
+        )),
+    }
+}
+
+/// A rest distance at or below `√3/9` makes `U_ij` non-convex in `r` (Santos et al. 2014).
+fn convexity_warnings(p: &Santos2014Params) -> Vec<String> {
+    [("d_same", p.d_same), ("d_other", p.d_other)]
+        .into_iter()
+        .filter(|(_, d)| *d <= CONVEX_BELOW)
+        .map(|(key, d)| {
+            format!(
+                "controller.{key} = {d} is not above √3/9 ≈ {CONVEX_BELOW:.4}: the pair potential \
+                 is not convex in the distance, and the 2014 paper's convergence argument fails"
+            )
+        })
+        .collect()
+}
+
+fn resolve_controller(
+    raw: RawController,
+    kind: &ControllerKind,
+) -> Result<ControllerParams, SceneError> {
     let d = ControllerParams::default();
     let p = ControllerParams {
         c: positive("controller.c", raw.c.unwrap_or(d.c))?,
@@ -347,7 +462,7 @@ fn resolve_controller(raw: RawController) -> Result<ControllerParams, SceneError
             .map(|u| positive("controller.u_max", u))
             .transpose()?,
     };
-    if p.c_in >= p.c_out {
+    if p.c_in >= p.c_out && kind.is_curve() {
         return Err(SceneError::at(
             "controller.c_in",
             format!("must be smaller than c_out ({}), got {}", p.c_out, p.c_in),
@@ -398,9 +513,20 @@ fn resolve_topology(raw: RawTopology, n: usize) -> Result<TopologyKind, SceneErr
     }
 }
 
-fn resolve_robot(raw: RawRobot, c: &ControllerParams) -> Result<RobotSpec, SceneError> {
+fn resolve_robot(
+    raw: RawRobot,
+    c: &ControllerParams,
+    kind: &ControllerKind,
+) -> Result<RobotSpec, SceneError> {
     let radius = positive("robot.radius", raw.radius.unwrap_or(0.05))?;
-    if 2.0 * radius > c.c_in {
+    if !kind.is_curve() && 2.0 * radius >= c.c_out {
+        // The overlap check relies on `K_i` (radius c_out) holding every touching pair.
+        return Err(SceneError::at(
+            "robot.radius",
+            format!("2·R_b = {} must be below c_out = {}", 2.0 * radius, c.c_out),
+        ));
+    }
+    if kind.is_curve() && 2.0 * radius > c.c_in {
         return Err(SceneError::at(
             "robot.radius",
             format!("2·R_b = {} must not exceed c_in = {} (bodies would touch before avoidance saturates)", 2.0 * radius, c.c_in),

@@ -1,0 +1,211 @@
+//! The `santos2014` baseline in the harness: it segregates curve A's swarm on both backends
+//! (the balanced case), its summary has nulls where the curve controller's estimates would be,
+//! a sweep over `controller.kind` runs both controllers on one base scene, and mixed or bad
+//! parameters are refused by key.
+
+mod common;
+
+use swarmseg::swarmseg_core::{ControllerKind, Neighbourhood};
+use swarmseg::swarmseg_sim::scene::MAX_GLOBAL_ROBOTS;
+use swarmseg::swarmseg_sim::{run_scene, BackendKind, Scene};
+use swarmseg::swarmseg_study::Sweep;
+
+#[test]
+fn segregates_curve_a_swarm_on_both_backends() {
+    let scene = common::shipped("santos2014-curve-a")
+        .with_steps(4000)
+        .unwrap();
+    for backend in [BackendKind::Ideal, BackendKind::Rapier] {
+        let s = run_scene(&scene.with_backend(backend).unwrap()).unwrap();
+        assert!(
+            s.segregated && s.cohesive && s.mixed_pairs == 0,
+            "{backend:?}: {s:?}"
+        );
+        let from = s.steps_to_segregation.expect("segregated to the end");
+        assert!(from < 4000, "{backend:?}: {s:?}");
+        assert_eq!(s.collisions, 0, "{backend:?}: {s:?}");
+        // No ranks, no segregation distance: null, not a made-up value.
+        assert_eq!((s.ranks_correct, s.b_mean, s.b_spread), (None, None, None));
+    }
+}
+
+#[test]
+fn the_2014_setting_reaches_the_verdict() {
+    // The paper's parameters (150 robots, 5 types, α = 1, d_AA = 2, d_AB = 5): hulls apart,
+    // no mixed pair within c = 1 m and every type one cluster within its 8,000 steps.
+    let scene = common::shipped("santos2014-paper");
+    let s = run_scene(&scene).unwrap();
+    assert!(s.segregated && s.cohesive, "{s:?}");
+    assert!(s.steps_to_segregation.unwrap() > 1000, "{s:?}");
+}
+
+#[test]
+fn json_summary_has_nulls_for_what_does_not_apply() {
+    let path = common::root().join("scenes/santos2014-curve-a.toml");
+    let (code, out, err) = common::cli(&["run", path.to_str().unwrap(), "--steps", "50", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in ["ranks_correct", "b_mean", "b_spread"] {
+        assert!(v[key].is_null(), "{key}: {}", v[key]);
+    }
+    assert!(v["segregation_error"].is_number());
+    // The text summary leaves them out rather than printing 0.
+    let (code, out, _) = common::cli(&["run", path.to_str().unwrap(), "--steps", "50"]);
+    assert_eq!(code, 0);
+    assert!(
+        !out.contains("ranks correct") && !out.contains("b mean"),
+        "{out}"
+    );
+    let (code, out, _) = common::cli(&["check", path.to_str().unwrap()]);
+    assert_eq!(code, 0);
+    assert!(out.contains("controller santos2014"), "{out}");
+}
+
+#[test]
+fn compiled_scene_prints_back_to_itself() {
+    let scene = common::shipped("santos2014-curve-a");
+    let again = Scene::from_toml_str(&scene.to_toml()).unwrap();
+    assert_eq!(scene, again);
+    match scene.controller_kind() {
+        ControllerKind::Santos2014(p) => {
+            assert_eq!((p.alpha, p.d_same, p.d_other), (1.0, 0.4, 1.6));
+            assert_eq!(p.neighbourhood, Neighbourhood::Global);
+        }
+        other => panic!("{other:?}"),
+    }
+    // A curve scene does not grow baseline keys.
+    let curve = common::shipped("curve-a");
+    assert!(!curve.to_toml().contains("d_same"));
+    assert!(curve.controller_kind().is_curve());
+}
+
+const SANTOS: &str = r#"
+name = "s"
+dim = 2
+steps = 10
+[controller]
+kind = "santos2014"
+[groups]
+sizes = [2, 3]
+"#;
+
+fn refused(text: &str, key: &str, needle: &str) {
+    let e = Scene::from_toml_str(text).expect_err(text);
+    assert_eq!(e.key.as_deref(), Some(key), "{e}");
+    assert!(e.to_string().contains(needle), "{e}");
+}
+
+#[test]
+fn bad_and_mixed_parameters_are_named() {
+    Scene::from_toml_str(SANTOS).expect("defaults are valid");
+    let with = |line: &str| {
+        SANTOS.replace(
+            "kind = \"santos2014\"",
+            &format!("kind = \"santos2014\"\n{line}"),
+        )
+    };
+    refused(
+        &with("d_same = 5.0"),
+        "controller.d_same",
+        "smaller than d_other",
+    );
+    refused(
+        &with("d_same = 2.0\nd_other = 2.0"),
+        "controller.d_same",
+        "smaller than d_other",
+    );
+    refused(&with("alpha = -1.0"), "controller.alpha", "");
+    refused(&with("d_other = 0.0"), "controller.d_other", "");
+    refused(
+        &with("neighbourhood = \"everyone\""),
+        "controller.neighbourhood",
+        "global",
+    );
+    // Keys of the curve controller.
+    for key in [
+        "gamma", "q_col", "delta_b", "k_b", "c_in", "u_max", "delta_w",
+    ] {
+        refused(
+            &with(&format!("{key} = 1.0")),
+            &format!("controller.{key}"),
+            "santos2014",
+        );
+    }
+    refused(
+        &format!("{SANTOS}\n[curve]\nkind = \"line\"\n"),
+        "curve",
+        "santos2014",
+    );
+    refused(
+        &format!("{SANTOS}\n[topology]\nkind = \"ring\"\n"),
+        "topology",
+        "santos2014",
+    );
+    // Keys of the baseline on the curve controller.
+    let curve = format!("{}\n[controller]\nd_same = 0.5\n", common::BASE_SCENE);
+    refused(&curve, "controller.d_same", "santos2014");
+    refused(
+        &SANTOS.replace("santos2014", "santos"),
+        "controller.kind",
+        "expected \"curve\" or \"santos2014\"",
+    );
+    // The global sums are O(N²): a stated bound, and the way out named.
+    let big = SANTOS.replace(
+        "sizes = [2, 3]",
+        &format!("sizes = [{}, 1]", MAX_GLOBAL_ROBOTS),
+    );
+    refused(&big, "controller.neighbourhood", "local");
+    let local = big.replace(
+        "kind = \"santos2014\"",
+        "kind = \"santos2014\"\nneighbourhood = \"local\"",
+    );
+    Scene::from_toml_str(&local.replace(
+        "steps = 10",
+        "steps = 10\n[init]\nhalf_extent = [60.0, 60.0]",
+    ))
+    .expect("local has no such bound");
+    // Below √3/9 the potential is not convex: a warning, not an error.
+    let soft = Scene::from_toml_str(&with("d_same = 0.1")).unwrap();
+    assert!(
+        soft.warnings()
+            .iter()
+            .any(|w| w.contains("d_same") && w.contains("convex")),
+        "{:?}",
+        soft.warnings()
+    );
+    // Through the CLI: exit 2, the key named.
+    let dir = std::env::temp_dir().join(format!("swarmseg-santos-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad.toml");
+    std::fs::write(&file, with("gamma = 3.0")).unwrap();
+    let (code, _, err) = common::cli(&["run", file.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("controller.gamma"), "{err}");
+}
+
+#[test]
+fn a_sweep_over_controller_kind_runs_both_on_one_base() {
+    let base = common::root().join("scenes/curve-a.toml");
+    let text = format!(
+        "base = {:?}\nruns = 2\nseed = 3\npaired = true\nsteps = 100\n[vary]\n\"controller.kind\" = [\"curve\", \"santos2014\"]\n",
+        base.to_str().unwrap()
+    );
+    let sweep = Sweep::from_toml_str(&text, &common::root()).unwrap();
+    let kinds: Vec<&str> = sweep
+        .runs
+        .iter()
+        .map(|r| r.scene.controller_kind().name())
+        .collect();
+    assert_eq!(kinds, ["curve", "curve", "santos2014", "santos2014"]);
+    // The same swarms in both (paired seeds: the same placement).
+    let start = |k: usize| sweep.runs[k].scene.initial_positions().unwrap();
+    assert_eq!(start(0), start(2));
+    assert_eq!(start(1), start(3));
+    // Parameters of the baseline come with its case; a curve gain set for it is refused.
+    let cases = format!(
+        "base = {:?}\nruns = 1\nsteps = 100\n[[cases]]\nlabel = \"b\"\nset = {{ \"controller.kind\" = \"santos2014\", \"controller.gamma\" = 2.0 }}\n",
+        base.to_str().unwrap()
+    );
+    let e = Sweep::from_toml_str(&cases, &common::root()).expect_err("gamma with santos2014");
+    assert!(e.to_string().contains("controller.gamma"), "{e}");
+}
