@@ -2,11 +2,14 @@
 //!
 //! * docs/fig2.md: its table is what a fresh `swarmseg sweep scenes/sweeps/fig2.toml` writes
 //!   to `summary.md` — the sweep is rerun here (150 runs; under a minute on 2 cores).
-//! * docs/robustness.md and docs/contact-scale.md: their tables are what the code's report
-//!   (`swarmseg_study::cell_stats` + `summary_table`) makes of the `runs.csv` checked in beside
-//!   them (docs/robustness/, docs/contact-scale/), and those files are what their sweep writes
-//!   (byte-identical on every run; the command is in each doc). The sweeps themselves take
-//!   5 minutes and an hour, too long for `cargo test`.
+//! * docs/robustness.md, docs/contact-scale.md and docs/baselines.md: their tables are what
+//!   the code's report (`swarmseg_study::cell_stats` + `summary_table`) makes of the `runs.csv`
+//!   checked in beside them (docs/robustness/, docs/contact-scale/, docs/baselines/,
+//!   docs/santos2014-paper/), and those files are what their sweep writes (byte-identical on
+//!   every run; the command is in each doc). The sweeps themselves take minutes to most of an
+//!   hour, too long for `cargo test`.
+//! * docs/baselines.md's table of the 2014 reproduction over iterations is made here from the
+//!   `steps.csv` and `runs.csv` of docs/santos2014-paper/ (the test prints it when it differs).
 
 mod common;
 
@@ -53,5 +56,63 @@ fn assert_study_doc(name: &str) {
 
 #[test]
 fn study_docs_quote_their_runs() {
-    assert_study_doc("robustness");
+    for name in [
+        "robustness",
+        "contact-scale",
+        "baselines",
+        "santos2014-paper",
+    ] {
+        assert_study_doc(name);
+    }
+}
+
+/// The iterations docs/baselines.md tabulates the 2014 reproduction at.
+const ITERATIONS: [u64; 14] = [
+    0, 10, 20, 50, 100, 150, 200, 500, 1000, 2000, 3000, 4000, 6000, 8000,
+];
+
+/// Mean `M` (± its standard deviation), mean mixed pairs and the fraction of runs segregated
+/// for good by then, at [`ITERATIONS`], from the sweep's `steps.csv` (per-step means over the
+/// runs, as the sweep writes it) and `runs.csv` (`steps_to_segregation`) in `dir`.
+fn iteration_table(dir: &std::path::Path) -> String {
+    let text = std::fs::read_to_string(dir.join("steps.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (step, mean, std, mixed) = (
+        col("step"),
+        col("segregation_error_mean"),
+        col("segregation_error_std"),
+        col("mixed_pairs_mean"),
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let cells = cell_stats(dir).unwrap();
+    assert_eq!(cells.len(), 1, "one cell: the paper's setting");
+    // The segregated runs' steps to segregation; the others never count.
+    let (reached, runs) = (&cells[0].steps_to_segregation, cells[0].runs);
+    let mut md = String::from(
+        "| iteration | mean M | std of M | mean mixed pairs | runs segregated for good by then |\n\
+         |---|---|---|---|---|\n",
+    );
+    for it in ITERATIONS {
+        let r = rows
+            .iter()
+            .find(|r| r[step].parse::<u64>().unwrap() == it)
+            .unwrap_or_else(|| panic!("no recorded step {it}"));
+        let by_then = reached.iter().filter(|&&s| s <= it).count();
+        md += &format!(
+            "| {it} | {:.1} | {:.1} | {:.1} | {:.2} |\n",
+            r[mean].parse::<f64>().unwrap(),
+            r[std].parse::<f64>().unwrap(),
+            r[mixed].parse::<f64>().unwrap(),
+            by_then as f64 / runs as f64
+        );
+    }
+    md
+}
+
+#[test]
+fn baselines_doc_quotes_the_2014_reproduction() {
+    let table = iteration_table(&common::root().join("docs/santos2014-paper"));
+    assert_quotes("baselines.md", &table);
 }

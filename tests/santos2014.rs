@@ -209,3 +209,92 @@ fn a_sweep_over_controller_kind_runs_both_on_one_base() {
     let e = Sweep::from_toml_str(&cases, &common::root()).expect_err("gamma with santos2014");
     assert!(e.to_string().contains("controller.gamma"), "{e}");
 }
+
+#[test]
+fn matches_an_independent_numpy_integration() {
+    // tools/santos2014-reference integrates the same law with NumPy (and measures M with
+    // shapely), sharing nothing with the Rust code: from one start, both must agree on M.
+    let Some(python) = common::outside_tool(
+        "santos2014::matches_an_independent_numpy_integration",
+        "python3",
+        "SWARMSEG_PYTHON",
+        &["-c", "import numpy, shapely"],
+        common::PYTHON_TOOLS,
+    ) else {
+        return;
+    };
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(11);
+    let (groups, per) = (4usize, 10usize);
+    let mut points = Vec::new();
+    while points.len() < groups * per {
+        let p: [f64; 2] = [rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0)];
+        if points
+            .iter()
+            .all(|q: &[f64; 2]| (q[0] - p[0]).hypot(q[1] - p[1]) > 0.1)
+        {
+            points.push(p);
+        }
+    }
+    let dir = std::env::temp_dir().join(format!("swarmseg-santos-ref-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv: String = points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| format!("{:?},{:?},{}\n", p[0], p[1], i / per))
+        .collect();
+    std::fs::write(dir.join("start.csv"), csv).unwrap();
+    let positions: Vec<String> = points
+        .iter()
+        .map(|p| format!("[{:?}, {:?}]", p[0], p[1]))
+        .collect();
+    let scene = Scene::from_toml_str(&format!(
+        "dim = 2\nsteps = 10\ndt = 0.01\n[controller]\nkind = \"santos2014\"\nalpha = 1.0\nd_same = 0.8\nd_other = 2.0\n\
+         [groups]\nsizes = [{per}, {per}, {per}, {per}]\n[init]\nkind = \"explicit\"\npositions = [{}]\n[robot]\nradius = 0.01\n",
+        positions.join(", ")
+    ))
+    .unwrap();
+    let out = std::process::Command::new(&python)
+        .arg(common::root().join("tools/santos2014-reference"))
+        .args(["--positions", dir.join("start.csv").to_str().unwrap()])
+        .args([
+            "--steps",
+            "300",
+            "--integrator",
+            "euler",
+            "--report",
+            "0,100,300",
+        ])
+        .args(["--alpha", "1", "--d-same", "0.8", "--d-other", "2.0"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut compared = Vec::new();
+    for line in text.lines() {
+        let (step, m) = line.split_once(' ').unwrap();
+        let (step, m): (u64, f64) = (step.parse().unwrap(), m.parse().unwrap());
+        let ours = if step == 0 {
+            // M of the start: a run of one step would have moved; the frame at step 0 is it.
+            let sim = swarmseg::swarmseg_sim::Simulation::<2>::new(&scene).unwrap();
+            sim.summary(0.0).segregation_error
+        } else {
+            run_scene(&scene.with_steps(step).unwrap())
+                .unwrap()
+                .segregation_error
+        };
+        assert!(
+            (ours - m).abs() <= 1e-6 * m.max(1.0),
+            "step {step}: swarmseg M = {ours}, NumPy/shapely M = {m}"
+        );
+        compared.push(m);
+    }
+    assert_eq!(compared.len(), 3, "{text}");
+    // The swarm moves and is still mixing at every compared step: a real comparison.
+    assert!(compared.iter().all(|&m| m > 0.1), "{text}");
+    assert!(compared[0] != compared[2], "{text}");
+}

@@ -183,7 +183,14 @@ pub fn run_figure(path: &Path, f: &RunFigure<'_>) -> PlotResult {
     let span = ((x1 - x0).max(y1 - y0) * 0.55).max(0.5);
     let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
     let mut chart = ChartBuilder::on(&left)
-        .caption(&f.title, ("sans-serif", 20))
+        // A long title (scene, backend, controller, verdict) in a smaller face, not clipped.
+        .caption(
+            &f.title,
+            (
+                "sans-serif",
+                if f.title.chars().count() > 62 { 16 } else { 20 },
+            ),
+        )
         .margin(15)
         .x_label_area_size(35)
         .y_label_area_size(50)
