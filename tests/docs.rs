@@ -46,23 +46,24 @@ fn fig2_doc_quotes_a_fresh_sweep() {
     assert_quotes("fig2.md", &summary);
 }
 
-/// `docs/<name>.md` quotes the report of the `runs.csv` in `docs/<name>/`.
-fn assert_study_doc(name: &str) {
-    let dir = common::root().join("docs").join(name);
-    let cells = cell_stats(&dir).unwrap_or_else(|e| panic!("{name}: {e}"));
-    assert!(!cells.is_empty(), "{name}: no cells");
-    assert_quotes(&format!("{name}.md"), &summary_table(&cells));
+/// `docs/<doc>` quotes the report of the `runs.csv` in `docs/<dir>/`.
+fn assert_study_doc(dir: &str, doc: &str) {
+    let path = common::root().join("docs").join(dir);
+    let cells = cell_stats(&path).unwrap_or_else(|e| panic!("{dir}: {e}"));
+    assert!(!cells.is_empty(), "{dir}: no cells");
+    assert_quotes(doc, &summary_table(&cells));
 }
 
 #[test]
 fn study_docs_quote_their_runs() {
-    for name in [
-        "robustness",
-        "contact-scale",
-        "baselines",
-        "santos2014-paper",
+    for (dir, doc) in [
+        ("robustness", "robustness.md"),
+        ("contact-scale", "contact-scale.md"),
+        ("baselines", "baselines.md"),
+        ("baselines-failures", "baselines.md"),
+        ("santos2014-paper", "baselines.md"),
     ] {
-        assert_study_doc(name);
+        assert_study_doc(dir, doc);
     }
 }
 

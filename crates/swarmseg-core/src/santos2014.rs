@@ -15,7 +15,9 @@
 //! `u_i = −Σ_{j≠i} α (r_ij − d_ij)(1 + 1/r_ij²) (q_i − q_j)/r_ij − Σ_{j≠i} (v_i − v_j)`.
 //!
 //! Robots of one type pack at the small distance and keep the large one from the others, so
-//! the types sort into clusters; the paper proves it for two types and shows it for more.
+//! the types sort into clusters. `U_ij` is convex in each distance but the sum is not convex
+//! in the positions: a robot can stay stranded beside another type's cluster (docs/baselines.md
+//! counts how often).
 //!
 //! The sums run over every other robot in the paper ([`Neighbourhood::Global`], O(N²)). The
 //! [`Neighbourhood::Local`] variant sums only over robots within the communication radius `c`
