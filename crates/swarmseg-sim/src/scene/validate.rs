@@ -546,7 +546,7 @@ fn resolve_robot(
     })
 }
 
-/// The default contact stiffness (docs/contact-scale.md: measured).
+/// The default contact stiffness (measured: the table in the rapier backend's doc comment).
 pub const DEFAULT_CONTACT_FREQUENCY: f64 = 30.0;
 
 fn resolve_physics(raw: RawPhysics) -> Result<PhysicsSpec, SceneError> {
