@@ -525,10 +525,7 @@ mod tests {
     }
 
     fn all_pairs(n: usize) -> NeighborLists {
-        let pairs: Vec<_> = (0..n as u32)
-            .flat_map(|i| (i + 1..n as u32).map(move |j| (i, j)))
-            .collect();
-        NeighborLists::from_pairs(n, &pairs)
+        NeighborLists::complete(n)
     }
 
     #[test]

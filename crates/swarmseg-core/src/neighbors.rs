@@ -21,6 +21,15 @@ pub struct NeighborLists {
 }
 
 impl NeighborLists {
+    /// Lists for `n` robots where every robot neighbours every other (an all-to-all graph;
+    /// O(n²) memory, for small swarms and tests).
+    pub fn complete(n: usize) -> Self {
+        let pairs: Vec<(u32, u32)> = (0..n as u32)
+            .flat_map(|i| (i + 1..n as u32).map(move |j| (i, j)))
+            .collect();
+        Self::from_pairs(n, &pairs)
+    }
+
     /// Lists for `n` robots with no neighbours.
     pub fn empty(n: usize) -> Self {
         Self {

@@ -258,44 +258,41 @@ mod tests {
         (types, q, v)
     }
 
-    fn all_pairs(n: usize) -> NeighborLists {
-        let pairs: Vec<_> = (0..n as u32)
-            .flat_map(|i| (i + 1..n as u32).map(move |j| (i, j)))
-            .collect();
-        NeighborLists::from_pairs(n, &pairs)
+    /// The command of every robot of [`swarm`] under `p`, with `lists` as `C_i` and `heard`.
+    fn commands(
+        p: &Santos2014Params,
+        lists: &NeighborLists,
+        heard: impl Fn(usize, usize) -> bool + Sync,
+        lossless: bool,
+    ) -> Vec<Vector<2>> {
+        let (types, q, v) = swarm();
+        let mut u = vec![Vector::<2>::zeros(); q.len()];
+        control(
+            p, &types, &q, &v, lists, heard, lossless, &Exact, &mut u, &InOrder,
+        );
+        u
     }
+
+    const GLOBAL: Santos2014Params = Santos2014Params {
+        alpha: 1.0,
+        d_same: 0.8,
+        d_other: 2.0,
+        neighbourhood: Neighbourhood::Global,
+    };
+
+    const LOCAL: Santos2014Params = Santos2014Params {
+        neighbourhood: Neighbourhood::Local,
+        ..GLOBAL
+    };
 
     #[test]
     fn forces_sum_to_zero_and_every_variant_agrees_when_all_are_heard() {
         let (types, q, v) = swarm();
         let n = q.len();
-        let mut p = Santos2014Params {
-            alpha: 1.0,
-            d_same: 0.8,
-            d_other: 2.0,
-            neighbourhood: Neighbourhood::Global,
-        };
-        let lists = all_pairs(n);
-        let run = |p: &Santos2014Params, lossless: bool| {
-            let mut u = vec![Vector::<2>::zeros(); n];
-            control(
-                p,
-                &types,
-                &q,
-                &v,
-                &lists,
-                |_, _| true,
-                lossless,
-                &Exact,
-                &mut u,
-                &InOrder,
-            );
-            u
-        };
-        let fast = run(&p, true);
-        let pairwise = run(&p, false);
-        p.neighbourhood = Neighbourhood::Local;
-        let local = run(&p, true);
+        let all = NeighborLists::complete(n);
+        let fast = commands(&GLOBAL, &all, |_, _| true, true);
+        let pairwise = commands(&GLOBAL, &all, |_, _| true, false);
+        let local = commands(&LOCAL, &all, |_, _| true, true);
         for i in 0..n {
             assert!((fast[i] - pairwise[i]).norm() < 1e-12);
             assert!((fast[i] - local[i]).norm() < 1e-12);
@@ -316,66 +313,16 @@ mod tests {
 
     #[test]
     fn local_and_lost_messages_drop_exactly_the_unheard_pairs() {
-        let (types, q, v) = swarm();
-        let n = q.len();
-        let p = Santos2014Params {
-            alpha: 1.0,
-            d_same: 0.8,
-            d_other: 2.0,
-            neighbourhood: Neighbourhood::Global,
-        };
-        // Robot 0 does not hear robot 3.
-        let mut u = vec![Vector::<2>::zeros(); n];
-        let heard = |i: usize, j: usize| !(i == 0 && j == 3);
-        control(
-            &p,
-            &types,
-            &q,
-            &v,
-            &all_pairs(n),
-            heard,
-            false,
-            &Exact,
-            &mut u,
-            &InOrder,
-        );
-        let mut local = vec![Vector::<2>::zeros(); n];
-        let lists = NeighborLists::from_pairs(n, &[(0, 1), (0, 2), (0, 4)]);
-        let p_local = Santos2014Params {
-            neighbourhood: Neighbourhood::Local,
-            ..p.clone()
-        };
-        control(
-            &p_local,
-            &types,
-            &q,
-            &v,
-            &lists,
-            |_, _| true,
-            true,
-            &Exact,
-            &mut local,
-            &InOrder,
-        );
-        assert!((u[0] - local[0]).norm() < 1e-12);
-        // Robot 3 still hears robot 0.
-        let full = {
-            let mut full = vec![Vector::<2>::zeros(); n];
-            control(
-                &p,
-                &types,
-                &q,
-                &v,
-                &all_pairs(n),
-                |_, _| true,
-                true,
-                &Exact,
-                &mut full,
-                &InOrder,
-            );
-            full
-        };
-        assert!((u[3] - full[3]).norm() < 1e-12);
-        assert!((u[0] - full[0]).norm() > 1e-3);
+        let n = swarm().1.len();
+        let all = NeighborLists::complete(n);
+        // Robot 0 does not hear robot 3: the same as robot 0's C_i without robot 3.
+        let lossy = commands(&GLOBAL, &all, |i, j| !(i == 0 && j == 3), false);
+        let without_3 = NeighborLists::from_pairs(n, &[(0, 1), (0, 2), (0, 4)]);
+        let local = commands(&LOCAL, &without_3, |_, _| true, true);
+        assert!((lossy[0] - local[0]).norm() < 1e-12);
+        // Robot 3 still hears robot 0, and robot 0 lost something real.
+        let full = commands(&GLOBAL, &all, |_, _| true, true);
+        assert!((lossy[3] - full[3]).norm() < 1e-12);
+        assert!((lossy[0] - full[0]).norm() > 1e-3);
     }
 }
