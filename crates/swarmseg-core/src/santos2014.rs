@@ -129,19 +129,19 @@ pub fn pair_force<const D: usize>(q_ij: &Vector<D>, d: f64, alpha: f64) -> Vecto
 /// The control law for every robot (SPEC §2 step 5 for this controller).
 ///
 /// `types[i]` is robot `i`'s type (its group's hierarchy key: only compared for equality).
-/// `local` is `C_i` for [`Neighbourhood::Local`] (ignored for [`Neighbourhood::Global`]).
-/// `heard(i, j)` says whether robot `i` received robot `j`'s state this step (message loss;
-/// `|_, _| true` for none). Positions pass through `perception`; velocities are taken as they
-/// are. The command is an acceleration: no saturation here (the actuators clamp).
+/// `local` is `C_i` as heard this step, for [`Neighbourhood::Local`] (ignored for
+/// [`Neighbourhood::Global`]). For the global sums, `heard(i, j)` says whether robot `i`
+/// received robot `j`'s state this step (message loss; `None`: every message arrives).
+/// Positions pass through `perception`; velocities are taken as they are. The command is an
+/// acceleration: no saturation here (the actuators clamp).
 #[allow(clippy::too_many_arguments)]
-pub fn control<const D: usize, P: Perception<D> + Sync, H: Fn(usize, usize) -> bool + Sync>(
+pub fn control<const D: usize, P: Perception<D> + Sync>(
     params: &Santos2014Params,
     types: &[i64],
     q: &[Vector<D>],
     v: &[Vector<D>],
     local: &NeighborLists,
-    heard: H,
-    lossless: bool,
+    heard: Option<&(dyn Fn(usize, usize) -> bool + Sync)>,
     perception: &P,
     out: &mut [Vector<D>],
     robots: &impl Robots,
@@ -152,8 +152,8 @@ pub fn control<const D: usize, P: Perception<D> + Sync, H: Fn(usize, usize) -> b
         let d = params.rest_distance(types[i] == types[j]);
         pair_force(&(q_i - perception.other(i, j, &q[j])), d, alpha) - (v[i] - v[j])
     };
-    match params.neighbourhood {
-        Neighbourhood::Global if lossless => {
+    match (params.neighbourhood, heard) {
+        (Neighbourhood::Global, None) => {
             // Σ_{j≠i} (v_i − v_j) = n v_i − Σ_j v_j: the damping in O(1) per robot; the
             // potential stays a sum over all pairs.
             let v_sum: Vector<D> = v.iter().sum();
@@ -169,7 +169,7 @@ pub fn control<const D: usize, P: Perception<D> + Sync, H: Fn(usize, usize) -> b
                 u
             });
         }
-        Neighbourhood::Global => robots.map(out, |i| {
+        (Neighbourhood::Global, Some(heard)) => robots.map(out, |i| {
             let q_i = perception.own(i, &q[i]);
             let mut u = Vector::<D>::zeros();
             for j in 0..n {
@@ -179,7 +179,7 @@ pub fn control<const D: usize, P: Perception<D> + Sync, H: Fn(usize, usize) -> b
             }
             u
         }),
-        Neighbourhood::Local => robots.map(out, |i| {
+        (Neighbourhood::Local, _) => robots.map(out, |i| {
             let q_i = perception.own(i, &q[i]);
             let mut u = Vector::<D>::zeros();
             for &j in local.of(i) {
@@ -262,14 +262,11 @@ mod tests {
     fn commands(
         p: &Santos2014Params,
         lists: &NeighborLists,
-        heard: impl Fn(usize, usize) -> bool + Sync,
-        lossless: bool,
+        heard: Option<&(dyn Fn(usize, usize) -> bool + Sync)>,
     ) -> Vec<Vector<2>> {
         let (types, q, v) = swarm();
         let mut u = vec![Vector::<2>::zeros(); q.len()];
-        control(
-            p, &types, &q, &v, lists, heard, lossless, &Exact, &mut u, &InOrder,
-        );
+        control(p, &types, &q, &v, lists, heard, &Exact, &mut u, &InOrder);
         u
     }
 
@@ -290,9 +287,9 @@ mod tests {
         let (types, q, v) = swarm();
         let n = q.len();
         let all = NeighborLists::complete(n);
-        let fast = commands(&GLOBAL, &all, |_, _| true, true);
-        let pairwise = commands(&GLOBAL, &all, |_, _| true, false);
-        let local = commands(&LOCAL, &all, |_, _| true, true);
+        let fast = commands(&GLOBAL, &all, None);
+        let pairwise = commands(&GLOBAL, &all, Some(&|_, _| true));
+        let local = commands(&LOCAL, &all, None);
         for i in 0..n {
             assert!((fast[i] - pairwise[i]).norm() < 1e-12);
             assert!((fast[i] - local[i]).norm() < 1e-12);
@@ -316,12 +313,12 @@ mod tests {
         let n = swarm().1.len();
         let all = NeighborLists::complete(n);
         // Robot 0 does not hear robot 3: the same as robot 0's C_i without robot 3.
-        let lossy = commands(&GLOBAL, &all, |i, j| !(i == 0 && j == 3), false);
+        let lossy = commands(&GLOBAL, &all, Some(&|i, j| !(i == 0 && j == 3)));
         let without_3 = NeighborLists::from_pairs(n, &[(0, 1), (0, 2), (0, 4)]);
-        let local = commands(&LOCAL, &without_3, |_, _| true, true);
+        let local = commands(&LOCAL, &without_3, None);
         assert!((lossy[0] - local[0]).norm() < 1e-12);
         // Robot 3 still hears robot 0, and robot 0 lost something real.
-        let full = commands(&GLOBAL, &all, |_, _| true, true);
+        let full = commands(&GLOBAL, &all, None);
         assert!((lossy[3] - full[3]).norm() < 1e-12);
         assert!((lossy[0] - full[0]).norm() > 1e-3);
     }

@@ -369,17 +369,18 @@ where
             ),
         };
         let robots = self.threads;
+        let (q, v) = (self.backend.positions(), self.backend.velocities());
         if let ControllerKind::Santos2014(p) = self.scene.controller_kind() {
             // The baseline: no estimates, no desired points; each robot sums over every other
             // (or over `C_i`) whose state it heard.
-            let (q, v) = (self.backend.positions(), self.backend.velocities());
             let (types, u) = (&self.model.hierarchy, &mut self.command);
-            let heard = |i: usize, j: usize| !faults.lost(step, i, j as u32);
+            let arrived = |i: usize, j: usize| !faults.lost(step, i, j as u32);
+            let heard = lossy.then_some(&arrived as &(dyn Fn(usize, usize) -> bool + Sync));
             if noisy {
                 let eyes = faults.perception(step);
-                santos2014::control(p, types, q, v, comm, heard, !lossy, &eyes, u, &robots);
+                santos2014::control(p, types, q, v, comm, heard, &eyes, u, &robots);
             } else {
-                santos2014::control(p, types, q, v, comm, heard, !lossy, &Exact, u, &robots);
+                santos2014::control(p, types, q, v, comm, heard, &Exact, u, &robots);
             }
         } else {
             update_estimates_heard(
@@ -405,7 +406,6 @@ where
             }
             // The controller runs once per control step (SPEC §1), at the step's start.
             let (model, desired, u) = (&self.model, &self.desired, &mut self.command);
-            let (q, v) = (self.backend.positions(), self.backend.velocities());
             if noisy {
                 let eyes = faults.perception(step);
                 control_perceived(model, desired, q, v, links, avoid, &eyes, u, &robots);
@@ -413,7 +413,6 @@ where
                 control_perceived(model, desired, q, v, links, avoid, &Exact, u, &robots);
             }
         }
-        let (q, v) = (self.backend.positions(), self.backend.velocities());
         let u = &mut self.command;
         if faults.active() {
             // A failed robot brakes: `−v/dt` held for the control period stops it.
