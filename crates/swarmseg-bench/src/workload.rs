@@ -299,6 +299,13 @@ pub fn lattice<const D: usize>(side: usize, r: f64) -> Vec<Vector<D>> {
 
 /// A scene of `n` robots in `dim` dimensions (10 groups, curve A or a 3D line, random tree),
 /// started uniform at the density of [`cloud`], on `backend`: the input of the step benches.
+///
+/// The robots' speed is capped at 0.5 m/s (curve A's own run peaks at 0.5 m/s) and they start
+/// at least 0.15 m apart. Without the cap a swarm this large is not a run anyone studies: the
+/// formation term pulls robots 100 m from the curve at tens of m/s, the stiff collision term
+/// then fires between robots closer than `c_in` within one control period, and by step 20 the
+/// swarm moves at 400 m/s on average (2.6 km/s at most) — every robot crossing several `C_i`
+/// per step, so no neighbour list outlives a step and the bench timed an explosion.
 pub fn step_scene(n: usize, dim: usize, backend: BackendKind) -> Scene {
     let groups = 10.min(n.max(1));
     let mut sizes = vec![n / groups; groups];
@@ -333,7 +340,9 @@ kind = "random-tree"
 kind = "uniform"
 center = {center}
 half_extent = {extent}
-min_separation = 0.12
+min_separation = 0.15
+[robot]
+max_speed = 0.5
 "#,
         backend = backend.name()
     );
