@@ -97,6 +97,27 @@ fn methods_agree_with_ties_at_r() {
     }
 }
 
+/// Far from the origin `f32` arithmetic (rapier's) rounds coordinates by more than `10⁻⁴ r`: a
+/// lattice 2 km out whose neighbours sit `5·10⁻⁵ r` inside `r` must still give every pair (the
+/// tiled run snapshots of the benches reach 2 km along x).
+#[test]
+fn methods_agree_far_from_the_origin() {
+    let r = 1.0;
+    let spacing = r * (1.0 - 5e-5);
+    for far in [2_000.0, -3_000.0] {
+        let p2: Vec<Vector<2>> = lattice::<2>(20, spacing)
+            .iter()
+            .map(|p| p.add_scalar(far))
+            .collect();
+        all_agree(&p2, r, "a lattice 2 km out");
+        let p3: Vec<Vector<3>> = lattice::<3>(8, spacing)
+            .iter()
+            .map(|p| p.add_scalar(far))
+            .collect();
+        all_agree(&p3, r, "a lattice 2 km out");
+    }
+}
+
 #[test]
 fn tiny_swarms() {
     for n in [0usize, 1, 2] {

@@ -58,15 +58,21 @@ where
         <Dim<D>>::update_broad_phase(&mut self.world, &self.colliders);
     }
 
-    /// One `intersect_shape` per robot (a ball a hair larger than `r/2`, so `f32` rounding
+    /// One `intersect_shape` per robot (a ball a little larger than `r/2`, so `f32` rounding
     /// cannot lose a pair), then the exact test on the `f64` positions.
+    ///
+    /// rapier computes in `f32`: a coordinate `x` is rounded by up to `|x|·2⁻²⁴`, so far from
+    /// the origin (a swarm tiled along 2 km of x) a pair at `r − 10⁻⁴ m` can test as apart. The
+    /// ball is padded by a relative `10⁻⁴` of `r` and by `10⁻⁶` (16 `f32` ulps) of the largest
+    /// coordinate.
     pub fn pairs(
         &self,
         points: &[Vector<D>],
         r: f64,
         within: impl Fn(usize, usize) -> bool,
     ) -> Vec<(u32, u32)> {
-        let radius = 0.5 * r * (1.0 + 1e-4);
+        let reach = points.iter().map(|p| p.amax()).fold(0.0, f64::max);
+        let radius = 0.5 * (r * (1.0 + 1e-4) + 1e-6 * reach);
         let mut out = Vec::new();
         for (i, p) in points.iter().enumerate() {
             <Dim<D>>::intersect_ball(&self.world, p, radius, &mut |j| {

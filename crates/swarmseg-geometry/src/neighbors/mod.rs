@@ -279,7 +279,7 @@ where
     /// order (the all-pairs query itself; [`Self::pairs_within`] sorts it).
     pub fn pairs_unsorted(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
         if self.refresh(points, r) {
-            return self.list.pairs(points, r);
+            return self.list.pairs(points, r, self.threads(points.len()));
         }
         self.search(points, r)
     }

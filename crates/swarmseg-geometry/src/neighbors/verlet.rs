@@ -119,13 +119,40 @@ impl<const D: usize> VerletList<D> {
         self.rows = lists_from_parts(points.len(), &[pairs], parallel);
     }
 
-    /// Every listed pair `(i, j)`, `i < j`, closer than `r` at `points`, in row order.
-    pub(crate) fn pairs(&self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+    /// Every listed pair `(i, j)`, `i < j`, closer than `r` at `points`, in row order (the rows
+    /// spread over rayon's threads with `parallel`).
+    pub(crate) fn pairs(&self, points: &[Vector<D>], r: f64, parallel: bool) -> Vec<(u32, u32)> {
         let r2 = r * r;
-        self.rows
-            .pairs()
-            .filter(|&(i, j)| (points[i as usize] - points[j as usize]).norm_squared() < r2)
-            .collect()
+        let rows = &self.rows;
+        let some = |from: usize, to: usize, out: &mut Vec<(u32, u32)>| {
+            for i in from..to {
+                let qi = points[i];
+                out.extend(
+                    rows.of(i)
+                        .iter()
+                        .filter(|&&j| {
+                            j as usize > i && (qi - points[j as usize]).norm_squared() < r2
+                        })
+                        .map(|&j| (i as u32, j)),
+                );
+            }
+        };
+        let n = rows.len();
+        if !parallel {
+            let mut out = Vec::new();
+            some(0, n, &mut out);
+            return out;
+        }
+        let chunk = (n / (rayon::current_num_threads() * 8)).max(1024);
+        let parts: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(chunk))
+            .into_par_iter()
+            .map(|k| {
+                let mut out = Vec::new();
+                some(k * chunk, ((k + 1) * chunk).min(n), &mut out);
+                out
+            })
+            .collect();
+        parts.concat()
     }
 
     /// The pass at `points` (which the list [`Self::serves`] at `radii.max()`) into `out`.
