@@ -5,6 +5,8 @@
 //! the controller.
 
 use super::{Actuator, Backend, StepReport, SubstepFn};
+use crate::threads::PARALLEL_MIN;
+use rayon::prelude::*;
 use swarmseg_core::Vector;
 
 /// Point robots under the exact double integrator.
@@ -45,16 +47,39 @@ impl<const D: usize> Backend<D> for IdealBackend<D> {
     fn step(&mut self, u: &[Vector<D>], after_substep: &mut SubstepFn<'_, D>) -> StepReport {
         let h = self.dt / self.substeps as f64;
         let a = self.actuator;
-        let mut max_applied = 0.0f64;
-        for (f, u) in self.force.iter_mut().zip(u) {
+        // Every robot's update reads only its own state: on rayon's threads for large swarms,
+        // the same numbers bit for bit.
+        let parallel = self.q.len() >= PARALLEL_MIN;
+        let hold = |(f, u): (&mut Vector<D>, &Vector<D>)| {
             let (force, norm) = a.force(u);
             *f = force;
-            max_applied = max_applied.max(norm);
-        }
+            norm
+        };
+        let max_applied = if parallel {
+            self.force
+                .par_iter_mut()
+                .zip(u)
+                .with_min_len(4096)
+                .map(hold)
+                .reduce(|| 0.0, f64::max)
+        } else {
+            self.force.iter_mut().zip(u).map(hold).fold(0.0, f64::max)
+        };
+        let advance = |((q, v), f): ((&mut Vector<D>, &mut Vector<D>), &Vector<D>)| {
+            *v = a.cap_speed(*v + f * (h / a.mass));
+            *q += *v * h;
+        };
         for k in 1..=self.substeps {
-            for i in 0..self.q.len() {
-                self.v[i] = a.cap_speed(self.v[i] + self.force[i] * (h / a.mass));
-                self.q[i] += self.v[i] * h;
+            if parallel {
+                self.q
+                    .par_iter_mut()
+                    .zip(self.v.par_iter_mut())
+                    .zip(self.force.par_iter())
+                    .with_min_len(4096)
+                    .for_each(advance);
+            } else {
+                let robots = self.q.iter_mut().zip(self.v.iter_mut()).zip(&self.force);
+                robots.for_each(advance);
             }
             after_substep(k, &self.q);
         }
