@@ -227,6 +227,64 @@ fn bench_report_fits_exponents_and_draws() {
         "{md}"
     );
     assert!(out_dir.join("neighbors-2d.png").exists());
+    // Its results.csv gives the same report again (how docs/benchmarks.md is checked).
+    let again = dir.join("again");
+    let csv = out_dir.join("results.csv");
+    let (code, _, err) = common::cli(&[
+        "bench",
+        "report",
+        "--results",
+        csv.to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        std::fs::read_to_string(again.join("benchmarks-tables.md")).unwrap(),
+        md
+    );
+    // A bad results.csv: exit 2, the file and line named, nothing written.
+    for (text, names) in [
+        (
+            "group,method,n,mean_s\nneighbors-2d,grid,1000\n",
+            ":2: expected 4 fields",
+        ),
+        (
+            "group,method,n,mean_s\nneighbors-2d,grid,ten,1e-3\n",
+            ":2: n:",
+        ),
+        (
+            "group,method,n,mean_s\nneighbors-2d,grid,10,1e-3\nneighbors-2d,grid,10,-1\n",
+            ":3: mean_s",
+        ),
+        (
+            "group,method,n,mean_s\nneighbors-2d,grid,10,1e-3\nneighbors-2d,grid,10,2e-3\n",
+            ":3: neighbors-2d grid at n = 10 given twice",
+        ),
+        ("g,m,n\n", ":1: expected the header"),
+        (
+            "group,method,n,mean_s\nfig2,grid,10,1e-3\n",
+            ":2: expected a neighbors-* or step-* group",
+        ),
+    ] {
+        let bad = dir.join("bad.csv");
+        std::fs::write(&bad, text).unwrap();
+        let nowhere = dir.join("nowhere");
+        let (code, out, err) = common::cli(&[
+            "bench",
+            "report",
+            "--results",
+            bad.to_str().unwrap(),
+            "--out",
+            nowhere.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{text:?}: {err}");
+        assert!(
+            out.is_empty() && err.contains("bad.csv") && err.contains(names),
+            "{text:?}: {err}"
+        );
+        assert!(!nowhere.exists(), "{text:?}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

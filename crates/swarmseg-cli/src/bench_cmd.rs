@@ -56,7 +56,11 @@ struct ReportArgs {
     /// Criterion's output folder.
     #[arg(long, default_value = "target/criterion")]
     criterion: PathBuf,
-    /// Where to write benchmarks-tables.md and the PNG plots.
+    /// Read the means from a `results.csv` an earlier report wrote, instead of criterion's
+    /// folder (docs/benchmarks/results.csv: the doc's tables are remade from it in a test).
+    #[arg(long, conflicts_with = "criterion")]
+    results: Option<PathBuf>,
+    /// Where to write results.csv, benchmarks-tables.md and the PNG plots.
     #[arg(long)]
     out: PathBuf,
 }
@@ -356,10 +360,105 @@ fn seconds(t: f64) -> String {
     human(Duration::from_secs_f64(t))
 }
 
+/// The header of `results.csv`: one row per group, method and size, the mean in seconds.
+const RESULTS_HEADER: &str = "group,method,n,mean_s";
+
+/// A `results.csv` larger than this is not one a report wrote.
+const RESULTS_MAX_BYTES: u64 = 16 << 20;
+
+/// `results` as CSV (`{}` of an `f64` round-trips exactly).
+fn results_csv(results: &Results) -> String {
+    let mut csv = format!("{RESULTS_HEADER}\n");
+    for (group, methods) in results {
+        for (method, sizes) in methods {
+            for (n, mean) in sizes {
+                csv += &format!("{group},{method},{n},{mean}\n");
+            }
+        }
+    }
+    csv
+}
+
+/// Reads a `results.csv` ([`results_csv`]); a bad line is an error naming the file and line.
+fn read_results(path: &Path) -> Result<Results, Failure> {
+    let at =
+        |line: usize, what: String| bad(format!("--results {}:{line}: {what}", path.display()));
+    let size = std::fs::metadata(path)
+        .map_err(|e| bad(format!("--results: cannot read {}: {e}", path.display())))?
+        .len();
+    if size > RESULTS_MAX_BYTES {
+        return Err(bad(format!(
+            "--results: {} is {size} bytes, more than a report writes ({RESULTS_MAX_BYTES})",
+            path.display()
+        )));
+    }
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| bad(format!("--results: cannot read {}: {e}", path.display())))?;
+    let mut lines = text.lines();
+    if lines.next().map(str::trim) != Some(RESULTS_HEADER) {
+        return Err(at(1, format!("expected the header {RESULTS_HEADER:?}")));
+    }
+    let mut results = Results::new();
+    for (k, line) in lines.enumerate() {
+        let line_no = k + 2;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let [group, method, n, mean] = fields[..] else {
+            return Err(at(
+                line_no,
+                format!("expected 4 fields ({RESULTS_HEADER}), got {}", fields.len()),
+            ));
+        };
+        if !(group.starts_with("neighbors-") || group.starts_with("step-")) || method.is_empty() {
+            return Err(at(line_no, format!("expected a neighbors-* or step-* group and a method, got {group:?}, {method:?}")));
+        }
+        let n: usize = n
+            .parse()
+            .map_err(|_| at(line_no, format!("n: expected a swarm size, got {n:?}")))?;
+        let mean: f64 = mean
+            .parse()
+            .ok()
+            .filter(|t: &f64| t.is_finite() && *t > 0.0)
+            .ok_or_else(|| {
+                at(
+                    line_no,
+                    format!("mean_s: expected positive seconds, got {mean:?}"),
+                )
+            })?;
+        let slot = results
+            .entry(group.to_string())
+            .or_default()
+            .entry(method.to_string())
+            .or_default();
+        if slot.insert(n, mean).is_some() {
+            return Err(at(
+                line_no,
+                format!("{group} {method} at n = {n} given twice"),
+            ));
+        }
+    }
+    if results.is_empty() {
+        return Err(bad(format!(
+            "--results: {} holds no results",
+            path.display()
+        )));
+    }
+    Ok(results)
+}
+
 fn report(args: &ReportArgs, out: &mut dyn Write) -> Result<(), Failure> {
-    let results = read_criterion(&args.criterion)?;
+    let results = match &args.results {
+        Some(path) => read_results(path)?,
+        None => read_criterion(&args.criterion)?,
+    };
     std::fs::create_dir_all(&args.out)
         .map_err(|e| bad(format!("--out: cannot create {}: {e}", args.out.display())))?;
+    let csv = args.out.join("results.csv");
+    std::fs::write(&csv, results_csv(&results))
+        .with_context(|| format!("writing {}", csv.display()))?;
+    writeln!(out, "wrote {}", csv.display()).context("writing")?;
     let mut md = String::new();
     for (group, methods) in &results {
         let base = if group.starts_with("neighbors") {

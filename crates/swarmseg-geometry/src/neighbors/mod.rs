@@ -5,8 +5,10 @@
 //! A [`NeighborSearch`] keeps a Verlet list ([`verlet`]): the pairs within `r + skin`, rebuilt
 //! only when some robot has moved more than `skin / 2`, and re-tested exactly at every pass. The
 //! rebuild finds its candidates with a [`SearchMethod`]: a cell list ([`grid`]; memory O(N)
-//! whatever the extent), parry's BVH ([`bvh`]), or `auto`, which picks one from the swarm's
-//! density when the list is rebuilt. Every method ends with the same exact test
+//! whatever the extent), parry's BVH ([`bvh`]), or `auto`: the cell list, whose layout (an
+//! array of every cell, or only the occupied ones for a swarm spread thin) is picked from the
+//! swarm's extent at each rebuild — on every workload of docs/benchmarks.md the cell list beats
+//! the BVH, so the BVH is used only when asked for. Every method ends with the same exact test
 //! ([`swarmseg_core::within`] on the `f64` positions, `‖a − b‖² < r²`: a pair at exactly `r` is
 //! not a neighbour), so the pairs are exactly the brute force's, whatever the method, the
 //! skin or the threads; the result rows are sorted, so nothing downstream depends on them.
@@ -27,8 +29,9 @@ use verlet::{Classified, VerletList};
 /// How a [`NeighborSearch`] finds candidate pairs when its list is (re)built.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum SearchMethod {
-    /// A cell list or parry's BVH, chosen from the swarm at each rebuild (the default): see
-    /// [`NeighborSearch::picked`].
+    /// The default: the cell list, its layout chosen from the swarm's extent at each rebuild
+    /// (see [`NeighborSearch::picked`]). parry's BVH was slower on every workload measured
+    /// (docs/benchmarks.md), so `auto` never picks it.
     #[default]
     Auto,
     /// A cell list ([`grid`]).
