@@ -64,21 +64,34 @@ pub(crate) fn sweep(
     let mine = sweep.runs.iter().filter(|r| shard.owns(r.index)).count();
     let bar = ProgressBar::with_draw_target(Some(mine as u64), ProgressDrawTarget::stderr());
     bar.set_style(
-        ProgressStyle::with_template(
-            "{bar:30.cyan/blue} {pos}/{len} runs  {elapsed} eta {eta}  {msg}",
-        )
-        .expect("template"),
+        ProgressStyle::with_template("{bar:30.cyan/blue} {pos}/{len} runs  {elapsed}  {msg}")
+            .expect("template"),
     );
     let start = std::time::Instant::now();
-    // robots × steps of the finished runs, for the throughput shown on the bar
-    let done = std::sync::atomic::AtomicU64::new(0);
-    let tick = |run: &swarmseg_study::PlannedRun| {
-        let work = (run.scene.robot_count() as u64).saturating_mul(run.scene.steps());
-        let total = done.fetch_add(work, std::sync::atomic::Ordering::Relaxed) + work;
-        bar.set_message(crate::progress::robot_steps_rate(
-            1,
-            total,
-            start.elapsed().as_secs_f64(),
+    // The time left, priced per kind of run from the finished ones (crate::progress::SweepEta),
+    // and the robots × steps done, for the throughput.
+    let mut eta = crate::progress::SweepEta::default();
+    for run in sweep.runs.iter().filter(|r| shard.owns(r.index)) {
+        eta.plan(
+            run.scene.backend(),
+            run.scene.robot_count(),
+            run.scene.steps(),
+        );
+    }
+    let eta = std::sync::Mutex::new((eta, 0u64));
+    let tick = |run: &swarmseg_study::PlannedRun, seconds: f64| {
+        let (robots, steps) = (run.scene.robot_count(), run.scene.steps());
+        let mut guard = eta.lock().unwrap_or_else(|e| e.into_inner());
+        let (eta, done) = &mut *guard;
+        eta.finished(run.scene.backend(), robots, steps, seconds);
+        *done = done.saturating_add((robots as u64).saturating_mul(steps));
+        let elapsed = start.elapsed().as_secs_f64();
+        let left = eta
+            .remaining(elapsed)
+            .map_or("–".into(), crate::progress::human_seconds);
+        bar.set_message(format!(
+            "eta {left}  {}",
+            crate::progress::robot_steps_rate(1, *done, elapsed)
         ));
         bar.inc(1);
     };

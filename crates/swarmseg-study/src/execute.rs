@@ -101,19 +101,21 @@ impl InDimension for Run<'_> {
 }
 
 /// Runs the shard's part of the sweep in parallel and writes `runs.csv`, `series.csv` and
-/// `manifest.json` into `out`; `progress` is called with each run as it finishes.
+/// `manifest.json` into `out`; `progress` is called with each run as it finishes, and the
+/// seconds it took.
 pub fn execute(
     sweep: &Sweep,
     shard: Shard,
     out: &Path,
-    progress: &(dyn Fn(&PlannedRun) + Sync),
+    progress: &(dyn Fn(&PlannedRun, f64) + Sync),
 ) -> Result<(), String> {
     let mine: Vec<&PlannedRun> = sweep.runs.iter().filter(|r| shard.owns(r.index)).collect();
     let results: Vec<Result<_, String>> = mine
         .par_iter()
         .map(|run| {
+            let start = std::time::Instant::now();
             let result = dispatch(run.scene.dimension(), Run { sweep, run });
-            progress(run);
+            progress(run, start.elapsed().as_secs_f64());
             result
         })
         .collect();
