@@ -8,6 +8,10 @@
 //!   docs/santos2014-paper/), and those files are what their sweep writes (byte-identical on
 //!   every run; the command is in each doc). The sweeps themselves take minutes to most of an
 //!   hour, too long for `cargo test`.
+//! * docs/benchmarks.md: the tables it quotes are what `swarmseg bench report` makes of the
+//!   criterion means checked in beside it (docs/benchmarks/results.csv), and
+//!   docs/benchmarks/benchmarks-tables.md is that report. Timings cannot be rerun in a test;
+//!   the report from them can.
 //! * docs/baselines.md's table of the 2014 reproduction over iterations is made here from the
 //!   `steps.csv` and `runs.csv` of docs/santos2014-paper/ (the test prints it when it differs).
 
@@ -116,4 +120,47 @@ fn iteration_table(dir: &std::path::Path) -> String {
 fn baselines_doc_quotes_the_2014_reproduction() {
     let table = iteration_table(&common::root().join("docs/santos2014-paper"));
     assert_quotes("baselines.md", &table);
+}
+
+#[test]
+fn benchmarks_doc_quotes_its_criterion_run() {
+    let out = std::env::temp_dir().join(format!("swarmseg-docs-bench-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let results = common::root().join("docs/benchmarks/results.csv");
+    let (code, _, err) = common::cli(&[
+        "bench",
+        "report",
+        "--results",
+        results.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let tables = std::fs::read_to_string(out.join("benchmarks-tables.md")).unwrap();
+    assert_eq!(
+        doc("benchmarks/benchmarks-tables.md"),
+        tables,
+        "docs/benchmarks/benchmarks-tables.md is not the report of docs/benchmarks/results.csv"
+    );
+    // Every table the doc shows is one of the report's, verbatim.
+    let text = doc("benchmarks.md");
+    let mut quoted = 0;
+    for block in tables.split("### ").skip(1) {
+        let heading = block.lines().next().unwrap_or_default();
+        if text.contains(&format!("### {heading}\n")) {
+            assert_quotes("benchmarks.md", &format!("### {block}"));
+            quoted += 1;
+        }
+    }
+    assert!(
+        quoted >= 4,
+        "docs/benchmarks.md quotes {quoted} of the report's tables"
+    );
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    assert_eq!(
+        csv,
+        std::fs::read_to_string(&results).unwrap(),
+        "results.csv round-trips"
+    );
+    let _ = std::fs::remove_dir_all(&out);
 }
