@@ -275,18 +275,16 @@ fn matches_an_independent_numpy_integration() {
     );
     let text = String::from_utf8(out.stdout).unwrap();
     let mut compared = Vec::new();
+    // One run, stopped at each reported step (the reference reports them in order).
+    let mut sim =
+        swarmseg::swarmseg_sim::Simulation::<2>::new(&scene.with_steps(300).unwrap()).unwrap();
     for line in text.lines() {
         let (step, m) = line.split_once(' ').unwrap();
         let (step, m): (u64, f64) = (step.parse().unwrap(), m.parse().unwrap());
-        let ours = if step == 0 {
-            // M of the start: a run of one step would have moved; the frame at step 0 is it.
-            let sim = swarmseg::swarmseg_sim::Simulation::<2>::new(&scene).unwrap();
-            sim.summary(0.0).segregation_error
-        } else {
-            run_scene(&scene.with_steps(step).unwrap())
-                .unwrap()
-                .segregation_error
-        };
+        while sim.steps_done() < step {
+            sim.step().unwrap();
+        }
+        let ours = sim.summary(0.0).segregation_error;
         assert!(
             (ours - m).abs() <= 1e-6 * m.max(1.0),
             "step {step}: swarmseg M = {ours}, NumPy/shapely M = {m}"

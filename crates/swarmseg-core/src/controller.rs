@@ -524,10 +524,6 @@ mod tests {
         }
     }
 
-    fn all_pairs(n: usize) -> NeighborLists {
-        NeighborLists::complete(n)
-    }
-
     #[test]
     fn rank_rules() {
         // Robot 0 (h=0) sees robot 1 (h=5): robot 1 goes to r_0 + 1 = 1, robot 0 stays 0.
@@ -543,7 +539,7 @@ mod tests {
         assert_eq!(s.rank, vec![0, 1, 1]);
         // A lower-group robot with a smaller rank does not lower anyone.
         s.rank = vec![0, 3, 3];
-        update_ranks(&m, &mut s, &all_pairs(3), &InOrder);
+        update_ranks(&m, &mut s, &NeighborLists::complete(3), &InOrder);
         assert_eq!(s.rank, vec![0, 3, 3]);
     }
 
@@ -589,7 +585,7 @@ mod tests {
     fn offsets_grow_and_saturate() {
         let m = model(vec![0, 0], TopologyKind::Path);
         let mut s = ControllerState::<2>::new(2, 9);
-        let comm = all_pairs(2);
+        let comm = NeighborLists::complete(2);
         let w_max = m.params.w_max();
         for _ in 0..2000 {
             // Force both to keep conflicting by resetting offsets to the same point.
@@ -648,7 +644,7 @@ mod tests {
         let q = [Vector::<2>::new(0.0, 0.0), Vector::<2>::new(0.12, 0.0)];
         let v = [Vector::<2>::new(0.1, 0.0), Vector::<2>::zeros()];
         let desired = [Vector::<2>::new(1.0, 0.0), Vector::<2>::new(0.0, 1.0)];
-        let avoid = all_pairs(2);
+        let avoid = NeighborLists::complete(2);
         let mut u = [Vector::<2>::zeros(); 2];
         control(&m, &desired, &q, &v, &avoid, &mut u);
         let e0 = q[0] - desired[0];
