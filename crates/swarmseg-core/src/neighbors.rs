@@ -39,6 +39,10 @@ impl NeighborLists {
     }
 
     /// Builds the lists from unordered pairs `(i, j)`, `i ≠ j`, each given once.
+    ///
+    /// Two scatters and no sort: the pairs are scattered into rows in any order, then the rows
+    /// are transposed ([`Self::from_unsorted_rows`]) — the lists being symmetric, the transpose
+    /// is the same lists, each row now written in increasing order.
     pub fn from_pairs(n: usize, pairs: &[(u32, u32)]) -> Self {
         let mut counts = vec![0u32; n + 1];
         for &(i, j) in pairs {
@@ -58,9 +62,29 @@ impl NeighborLists {
             indices[fill[j as usize] as usize] = i;
             fill[j as usize] += 1;
         }
-        for k in 0..n {
-            indices[offsets[k] as usize..offsets[k + 1] as usize].sort_unstable();
+        Self::from_unsorted_rows(offsets, &indices)
+    }
+
+    /// The lists whose row `m` holds the entries of `unsorted[offsets[m]..offsets[m + 1]]`, in
+    /// any order (symmetric: the caller's guarantee). Sorted by a transpose, not a sort: for
+    /// `m` in increasing order, `m` is appended to the row of each of its neighbours `k`, so
+    /// every row is written in increasing order. A row of `k` entries costs `O(k)`, not
+    /// `O(k log k)` (dense swarms have rows of hundreds).
+    pub fn from_unsorted_rows(offsets: Vec<u32>, unsorted: &[u32]) -> Self {
+        let n = offsets.len().saturating_sub(1);
+        let mut fill: Vec<u32> = offsets[..n].to_vec();
+        let mut indices = vec![0u32; unsorted.len()];
+        for m in 0..n {
+            for &k in &unsorted[offsets[m] as usize..offsets[m + 1] as usize] {
+                let at = &mut fill[k as usize];
+                indices[*at as usize] = m as u32;
+                *at += 1;
+            }
         }
+        debug_assert!(
+            (0..n).all(|k| fill[k] == offsets[k + 1]),
+            "rows not symmetric"
+        );
         Self { offsets, indices }
     }
 
@@ -166,6 +190,46 @@ mod tests {
         let back: Vec<_> = lists.pairs().collect();
         assert_eq!(back, vec![(0, 2), (0, 3), (1, 2)]);
         assert_eq!(lists.max_degree(), 2);
+    }
+
+    /// The transpose sorts: random pairs (scattered in any order, degrees from 0 to dozens)
+    /// give the rows a sort of each row gives.
+    #[test]
+    fn rows_come_out_sorted_without_a_sort() {
+        use rand::rngs::SmallRng;
+        use rand::{Rng, SeedableRng};
+        let mut rng = SmallRng::seed_from_u64(7);
+        let n = 300;
+        let mut pairs = std::collections::BTreeSet::new();
+        while pairs.len() < 4000 {
+            // A skewed degree: low indices get most of the pairs.
+            let i = rng.random_range(0..n) * rng.random_range(0..n) / n;
+            let j = rng.random_range(0..n);
+            if i != j {
+                pairs.insert((i.min(j) as u32, i.max(j) as u32));
+            }
+        }
+        let mut shuffled: Vec<(u32, u32)> = pairs.iter().copied().collect();
+        for k in (1..shuffled.len()).rev() {
+            shuffled.swap(k, rng.random_range(0..=k));
+        }
+        let lists = NeighborLists::from_pairs(n, &shuffled);
+        for i in 0..n {
+            let mut expected: Vec<u32> = pairs
+                .iter()
+                .filter_map(|&(a, b)| match i as u32 {
+                    x if x == a => Some(b),
+                    x if x == b => Some(a),
+                    _ => None,
+                })
+                .collect();
+            expected.sort_unstable();
+            assert_eq!(lists.of(i), expected.as_slice(), "row {i}");
+        }
+        assert_eq!(
+            lists.pairs().collect::<Vec<_>>(),
+            pairs.into_iter().collect::<Vec<_>>()
+        );
     }
 
     #[test]

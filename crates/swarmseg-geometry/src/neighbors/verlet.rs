@@ -296,8 +296,8 @@ pub(crate) fn assemble(n: usize, parts: Vec<Classified>, out: &mut ProximityPass
 }
 
 /// [`NeighborLists::from_pairs`] of the pairs of `parts` together; on rayon's threads with
-/// `parallel` (the same lists): rows counted and filled with atomic counters, then each row
-/// sorted.
+/// `parallel` (the same lists): rows counted and filled with atomic counters, then sorted by a
+/// transpose ([`transpose_parallel`]).
 fn lists_from_parts(n: usize, parts: &[&[(u32, u32)]], parallel: bool) -> NeighborLists {
     use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
     if !parallel {
@@ -326,18 +326,94 @@ fn lists_from_parts(n: usize, parts: &[&[(u32, u32)]], parallel: bool) -> Neighb
             indices[fill[j as usize].fetch_add(1, Relaxed) as usize].store(i, Relaxed);
         }
     });
-    let mut indices: Vec<u32> = indices.into_iter().map(AtomicU32::into_inner).collect();
-    // The fill order depends on the threads; sorting the rows makes the lists canonical.
-    let mut rows: Vec<&mut [u32]> = Vec::with_capacity(n);
-    let mut rest = indices.as_mut_slice();
-    for k in 0..n {
-        let (row, tail) = rest.split_at_mut((offsets[k + 1] - offsets[k]) as usize);
-        rows.push(row);
-        rest = tail;
-    }
-    rows.par_iter_mut()
-        .with_min_len(1024)
-        .for_each(|r| r.sort_unstable());
-    drop(rows);
+    let unsorted: Vec<u32> = indices.into_iter().map(AtomicU32::into_inner).collect();
+    // The fill order depends on the threads; the transpose makes the rows sorted, canonical.
+    let indices = transpose_parallel(&offsets, &unsorted);
     NeighborLists::from_csr(offsets, indices)
+}
+
+/// [`NeighborLists::from_unsorted_rows`] on rayon's threads: the symmetric rows `unsorted`
+/// (compressed by `offsets`, each row in any order) with every row sorted, by a transpose. The
+/// robots `m` are split into one range per thread; each thread counts what its range adds to
+/// every row, so it knows where in each row its entries go, then appends `m` to its neighbours'
+/// rows in increasing `m`: every row comes out sorted, whatever the threads.
+pub(crate) fn transpose_parallel(offsets: &[u32], unsorted: &[u32]) -> Vec<u32> {
+    use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
+    let n = offsets.len().saturating_sub(1);
+    let total = unsorted.len();
+    let threads = rayon::current_num_threads().max(1);
+    // Ranges of robots holding about equal numbers of entries.
+    let mut bounds: Vec<usize> = (0..threads)
+        .map(|s| offsets[..n].partition_point(|&o| (o as usize) < total * s / threads))
+        .collect();
+    bounds.push(n);
+    let row = |m: usize| &unsorted[offsets[m] as usize..offsets[m + 1] as usize];
+    let mut cursors: Vec<Vec<u32>> = (0..threads)
+        .into_par_iter()
+        .map(|s| {
+            let mut counts = vec![0u32; n];
+            for m in bounds[s]..bounds[s + 1] {
+                for &k in row(m) {
+                    counts[k as usize] += 1;
+                }
+            }
+            counts
+        })
+        .collect();
+    // Counts to starting positions: range s writes into row k after ranges 0..s.
+    for k in 0..n {
+        let mut at = offsets[k];
+        for c in cursors.iter_mut() {
+            let count = c[k];
+            c[k] = at;
+            at += count;
+        }
+    }
+    let out: Vec<AtomicU32> = (0..total).map(|_| AtomicU32::new(0)).collect();
+    cursors.par_iter_mut().enumerate().for_each(|(s, cursor)| {
+        for m in bounds[s]..bounds[s + 1] {
+            for &k in row(m) {
+                let at = &mut cursor[k as usize];
+                out[*at as usize].store(m as u32, Relaxed);
+                *at += 1;
+            }
+        }
+    });
+    out.into_iter().map(AtomicU32::into_inner).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::rngs::SmallRng;
+    use rand::{Rng, SeedableRng};
+
+    /// The threads' transpose gives the serial lists (sorted rows) for 1 to 5 threads, empty
+    /// rows and a swarm with no pairs included.
+    #[test]
+    fn the_parallel_transpose_is_the_serial_one() {
+        let mut rng = SmallRng::seed_from_u64(11);
+        for (n, count) in [(0, 0), (1, 0), (5, 0), (50, 200), (2000, 30_000)] {
+            let mut pairs: Vec<(u32, u32)> = (0..count)
+                .map(|_| {
+                    let i = rng.random_range(0..n as u32);
+                    let j = (i + rng.random_range(1..n as u32)) % n as u32;
+                    (i.min(j), i.max(j))
+                })
+                .collect();
+            pairs.sort_unstable();
+            pairs.dedup();
+            let serial = NeighborLists::from_pairs(n, &pairs);
+            // Split the pairs in pieces, as the search's chunks do.
+            let pieces: Vec<&[(u32, u32)]> = pairs.chunks(997).collect();
+            for threads in 1..=5 {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                let lists = pool.install(|| lists_from_parts(n, &pieces, true));
+                assert_eq!(lists, serial, "n = {n}, {threads} threads");
+            }
+        }
+    }
 }
