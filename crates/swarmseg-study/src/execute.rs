@@ -110,15 +110,32 @@ pub fn execute(
     progress: &(dyn Fn(&PlannedRun, f64) + Sync),
 ) -> Result<(), String> {
     let mine: Vec<&PlannedRun> = sweep.runs.iter().filter(|r| shard.owns(r.index)).collect();
-    let results: Vec<Result<_, String>> = mine
-        .par_iter()
-        .map(|run| {
-            let start = std::time::Instant::now();
-            let result = dispatch(run.scene.dimension(), Run { sweep, run });
-            progress(run, start.elapsed().as_secs_f64());
-            result
+    // The costliest runs start first and every thread takes the next run as it frees (longest
+    // processing time first): run in index order, a sweep whose big runs come last ends with
+    // one core running them while the others idle.
+    let mut order: Vec<usize> = (0..mine.len()).collect();
+    order.sort_by(|&a, &b| cost(mine[b]).total_cmp(&cost(mine[a])).then(a.cmp(&b)));
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let threads = rayon::current_num_threads().clamp(1, mine.len().max(1));
+    let mut done: Vec<(usize, Result<_, String>)> = (0..threads)
+        .into_par_iter()
+        .flat_map_iter(|_| {
+            let mut finished = Vec::new();
+            loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(&at) = order.get(k) else { break };
+                let run = mine[at];
+                let start = std::time::Instant::now();
+                let result = dispatch(run.scene.dimension(), Run { sweep, run });
+                progress(run, start.elapsed().as_secs_f64());
+                finished.push((at, result));
+            }
+            finished
         })
         .collect();
+    // The files list the runs in index order, whatever order they ran in.
+    done.sort_by_key(|(at, _)| *at);
+    let results: Vec<Result<_, String>> = done.into_iter().map(|(_, r)| r).collect();
     let mut records = Vec::with_capacity(results.len());
     let mut series = Vec::new();
     for r in results {
@@ -140,6 +157,19 @@ pub fn execute(
         &rows_text(&series),
         &manifest,
     )
+}
+
+/// What a run costs, roughly, to start the costliest first: robot-steps, a rapier robot-step
+/// counted as 4 ideal ones (measured on docs/contact-scale.md's 10⁴-robot swarm: a rapier run
+/// took 4× the ideal run under a force limit, 20× without). Only the order depends on it,
+/// never a result.
+fn cost(run: &PlannedRun) -> f64 {
+    let scene = &run.scene;
+    let backend = match scene.backend() {
+        swarmseg_sim::BackendKind::Ideal => 1.0,
+        swarmseg_sim::BackendKind::Rapier => 4.0,
+    };
+    scene.robot_count() as f64 * scene.steps() as f64 * backend
 }
 
 /// Writes a sweep folder's three primary files.
