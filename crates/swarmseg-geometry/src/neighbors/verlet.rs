@@ -332,16 +332,21 @@ fn lists_from_parts(n: usize, parts: &[&[(u32, u32)]], parallel: bool) -> Neighb
     NeighborLists::from_csr(offsets, indices)
 }
 
+/// The most ranges [`transpose_parallel`] splits the robots into: each holds a count per robot
+/// (4 bytes × N), and the transpose is memory-bound long before 8 threads.
+const TRANSPOSE_RANGES: usize = 8;
+
 /// [`NeighborLists::from_unsorted_rows`] on rayon's threads: the symmetric rows `unsorted`
 /// (compressed by `offsets`, each row in any order) with every row sorted, by a transpose. The
-/// robots `m` are split into one range per thread; each thread counts what its range adds to
-/// every row, so it knows where in each row its entries go, then appends `m` to its neighbours'
-/// rows in increasing `m`: every row comes out sorted, whatever the threads.
+/// robots `m` are split into one range per thread (at most [`TRANSPOSE_RANGES`]); each range
+/// counts what it adds to every row, so it knows where in each row its entries go, then appends
+/// `m` to its neighbours' rows in increasing `m`: every row comes out sorted, whatever the
+/// threads.
 pub(crate) fn transpose_parallel(offsets: &[u32], unsorted: &[u32]) -> Vec<u32> {
     use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
     let n = offsets.len().saturating_sub(1);
     let total = unsorted.len();
-    let threads = rayon::current_num_threads().max(1);
+    let threads = rayon::current_num_threads().clamp(1, TRANSPOSE_RANGES);
     // Ranges of robots holding about equal numbers of entries.
     let mut bounds: Vec<usize> = (0..threads)
         .map(|s| offsets[..n].partition_point(|&o| (o as usize) < total * s / threads))
