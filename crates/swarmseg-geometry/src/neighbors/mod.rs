@@ -15,6 +15,7 @@
 
 pub mod bvh;
 pub mod grid;
+pub mod tune;
 pub mod verlet;
 
 use crate::space::Space;
@@ -22,7 +23,9 @@ pub use bvh::BvhMode;
 use bvh::BvhSearch;
 use grid::Grid;
 pub use grid::Layout;
+use std::time::Instant;
 use swarmseg_core::{within, Dim, NeighborLists, Vector};
+use tune::{Tuner, SKIN_FRACTIONS};
 pub use verlet::Radii;
 use verlet::{Classified, VerletList};
 
@@ -30,7 +33,8 @@ use verlet::{Classified, VerletList};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum SearchMethod {
     /// The default: the cell list, its layout chosen from the swarm's extent at each rebuild
-    /// (see [`NeighborSearch::picked`]). parry's BVH was slower on every workload measured
+    /// (see [`NeighborSearch::picked`]), and the skin chosen by measured cost among the whole
+    /// skin, half of it and none ([`tune`]). parry's BVH was slower on every workload measured
     /// (docs/benchmarks.md), so `auto` never picks it.
     #[default]
     Auto,
@@ -111,6 +115,8 @@ where
     built_at: u64,
     rebuilds: u64,
     picked: Option<Picked>,
+    /// `auto`'s choice of skin, by measured cost.
+    tuner: Tuner,
 }
 
 impl<const D: usize> Default for NeighborSearch<D>
@@ -144,6 +150,7 @@ where
             built_at: 0,
             rebuilds: 0,
             picked: None,
+            tuner: Tuner::default(),
         }
     }
 
@@ -151,7 +158,9 @@ where
     ///
     /// The skin adapts to the motion: when the list was rebuilt for a swarm moving more than a
     /// quarter of the skin per query (it would not have lasted two), the next lists are built
-    /// without a skin — no candidates beyond `r` to test — until the motion slows again.
+    /// without a skin — no candidates beyond `r` to test — until the motion slows again. An
+    /// `auto` search also chooses, by what each has cost per query so far, between this skin,
+    /// half of it and none ([`tune`]).
     pub fn skin(mut self, skin: f64) -> Self {
         self.skin = skin.max(0.0);
         self.active_skin = self.skin;
@@ -161,6 +170,24 @@ where
     /// The skin the last rebuild used (see [`Self::skin`]).
     pub fn active_skin(&self) -> f64 {
         self.active_skin
+    }
+
+    /// What each skin an `auto` search chooses from ([`tune::SKIN_FRACTIONS`] of the skin) cost
+    /// per query when last measured, seconds (`None`: not measured; never for other methods).
+    pub fn skin_costs(&self) -> [(f64, Option<f64>); SKIN_FRACTIONS.len()] {
+        let costs = self.tuner.costs();
+        std::array::from_fn(|a| (SKIN_FRACTIONS[a] * self.skin, costs[a]))
+    }
+
+    /// Whether this query is timed for `auto`'s choice of skin.
+    fn clock(&self) -> Option<Instant> {
+        (self.method == SearchMethod::Auto && self.skin > 0.0).then(Instant::now)
+    }
+
+    fn clocked(&mut self, start: Option<Instant>) {
+        if let Some(start) = start {
+            self.tuner.record(start.elapsed().as_secs_f64());
+        }
     }
 
     /// Spreads the work over rayon's threads for swarms of at least [`PARALLEL_MIN`] robots
@@ -217,16 +244,21 @@ where
     /// rebuilt with a skin), `false` if no skin is in use — then the query searches afresh.
     fn refresh(&mut self, points: &[Vector<D>], r: f64) -> bool {
         self.queries += 1;
-        if self.skin > 0.0 && self.active_skin > 0.0 && self.list.serves(points, r) {
+        let probe = self.method == SearchMethod::Auto && self.tuner.probe_due();
+        if self.skin > 0.0 && self.active_skin > 0.0 && !probe && self.list.serves(points, r) {
             return true;
         }
         if self.skin > 0.0 {
-            // How far robots moved per query since the last build decides the skin (the first
-            // list gets it: nothing has moved yet).
+            // How far robots moved per query since the last build rules out the skins they
+            // would outrun (the first list gets one: nothing has moved yet).
             let moved = self.list.moved(points);
             let per_query = moved / (self.queries - self.built_at).max(1) as f64;
-            self.active_skin = if moved == f64::INFINITY || per_query < 0.25 * self.skin {
-                self.skin
+            let lasts = |skin: f64| moved == f64::INFINITY || per_query < 0.25 * skin;
+            let skin = self.skin;
+            self.active_skin = if self.method == SearchMethod::Auto {
+                skin * SKIN_FRACTIONS[self.tuner.decide(|a| lasts(SKIN_FRACTIONS[a] * skin))]
+            } else if lasts(skin) {
+                skin
             } else {
                 0.0
             };
@@ -247,6 +279,12 @@ where
 
     /// `C_i`, `K_i` and the links of every robot at `points`, into `out` (its buffers reused).
     pub fn pass_into(&mut self, points: &[Vector<D>], radii: Radii, out: &mut ProximityPass) {
+        let start = self.clock();
+        self.pass_unclocked(points, radii, out);
+        self.clocked(start);
+    }
+
+    fn pass_unclocked(&mut self, points: &[Vector<D>], radii: Radii, out: &mut ProximityPass) {
         debug_assert!(radii.c_out <= radii.c && radii.c <= radii.link.max(radii.c));
         let parallel = self.threads(points.len());
         if self.refresh(points, radii.max()) {
@@ -281,10 +319,14 @@ where
     /// Every unordered pair with `‖q_i − q_j‖ < r`, as `(i, j)` with `i < j`, in no particular
     /// order (the all-pairs query itself; [`Self::pairs_within`] sorts it).
     pub fn pairs_unsorted(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
-        if self.refresh(points, r) {
-            return self.list.pairs(points, r, self.threads(points.len()));
-        }
-        self.search(points, r)
+        let start = self.clock();
+        let pairs = if self.refresh(points, r) {
+            self.list.pairs(points, r, self.threads(points.len()))
+        } else {
+            self.search(points, r)
+        };
+        self.clocked(start);
+        pairs
     }
 
     /// Every unordered pair `(i, j)`, `i < j`, with `‖q_i − q_j‖ < r`, sorted.
@@ -540,7 +582,10 @@ mod tests {
                     .fold(f64::INFINITY, f64::min);
                 assert_eq!(pass.min_distance, Some(closest).filter(|d| d.is_finite()));
             }
-            if what.contains("skin 0.3") {
+            if what.contains("skin 0.3") && what.starts_with("Auto") {
+                // auto tried every skin (in a fixed order; which it keeps is up to the clock).
+                assert!(s.skin_costs().iter().all(|(_, c)| c.is_some()), "{what}");
+            } else if what.contains("skin 0.3") {
                 assert!(
                     (2..30).contains(&s.rebuilds()),
                     "{what}: {} rebuilds in 60 steps",

@@ -195,7 +195,8 @@ pub struct PhysicsSpec {
 /// are exactly the brute force's whatever they are; they only change the speed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NeighborsSpec {
-    /// `auto` (the default: a cell list, or parry's BVH where it is faster), `grid` or `bvh`.
+    /// `auto` (the default: a cell list, its skin chosen as it runs by measured cost among
+    /// `skin`, `skin / 2` and none), `grid` or `bvh` (the skin as given).
     pub method: SearchMethod,
     /// The Verlet skin, m: candidate pairs within `r + skin` are kept until some robot has
     /// moved `skin / 2` (0: search afresh every step).

@@ -1,0 +1,265 @@
+//! How an `auto` search chooses its skin: by what each choice has cost per query, measured.
+//!
+//! Whether a Verlet list pays depends on the swarm in ways no cheap estimate predicted on the
+//! workloads of docs/benchmarks.md: on a uniform cloud and a real run's start the list was 2×
+//! faster than a fresh cell-list search, on a clumped cloud and a real run's middle (40–90
+//! neighbours a robot, robots in no spatial order) the fresh search was 1.2–1.8× faster, and on
+//! a piled-up swarm of 10⁴ robots (~190 neighbours a robot) a list with a smaller skin beat both.
+//! So `auto` measures, as GROMACS tunes its list lifetime: it keeps three ways to answer a
+//! query — the list with the whole skin, with half of it, and no list (a fresh search every
+//! query) — times each over an *epoch* (a list: from its build to the query that needs the
+//! next one, the build included; no list: [`FRESH_EPOCH`] queries), and uses the cheapest per
+//! query. Now and then it measures a loser again, since a swarm changes as it runs: after
+//! [`PROBE_EVERY`] queries, doubled each time the probed choice loses again (up to
+//! [`PROBE_MAX`]), and again after [`PROBE_EVERY`] when the choice in use turns dearer by
+//! half, so probing costs a few percent at most.
+//!
+//! The choice changes only the time a query takes: every choice finds exactly the pairs of the
+//! brute force, so results never depend on the clock.
+
+/// The skins an `auto` search chooses from, as fractions of the configured skin (the last, 0:
+/// no list).
+pub const SKIN_FRACTIONS: [f64; 3] = [1.0, 0.5, 0.0];
+
+/// The choice with no list.
+pub const FRESH: usize = SKIN_FRACTIONS.len() - 1;
+
+/// Queries timed per epoch of fresh searches.
+pub const FRESH_EPOCH: u32 = 4;
+
+/// Queries between two measurements of a losing choice, at first.
+pub const PROBE_EVERY: u64 = 256;
+
+/// The most queries a list measured as a probe serves (its build is then spread over fewer
+/// queries than it might have served, which only errs against the probe).
+pub const PROBE_LIST: u32 = 32;
+
+/// The longest wait between two measurements of a losing choice, in queries.
+pub const PROBE_MAX: u64 = 2048;
+
+/// The measured cost of each choice and the one in use.
+#[derive(Clone, Debug)]
+pub(crate) struct Tuner {
+    /// The choice in use (an index into [`SKIN_FRACTIONS`]).
+    arm: usize,
+    /// Seconds per query of each choice, as last measured.
+    cost: [Option<f64>; SKIN_FRACTIONS.len()],
+    /// When each choice was last measured (queries seen so far then).
+    measured_at: [u64; SKIN_FRACTIONS.len()],
+    /// Whether the epoch under way continues one of the same choice (its cost is then averaged
+    /// with the last; after a switch it replaces it).
+    continues: bool,
+    /// Whether the epoch under way measures a choice that was losing.
+    probing: bool,
+    epoch_seconds: f64,
+    epoch_queries: u32,
+    queries: u64,
+    since_probe: u64,
+    probe_every: u64,
+}
+
+impl Default for Tuner {
+    fn default() -> Self {
+        Self {
+            arm: 0,
+            cost: [None; SKIN_FRACTIONS.len()],
+            measured_at: [0; SKIN_FRACTIONS.len()],
+            continues: false,
+            probing: false,
+            epoch_seconds: 0.0,
+            epoch_queries: 0,
+            queries: 0,
+            since_probe: 0,
+            probe_every: PROBE_EVERY,
+        }
+    }
+}
+
+impl Tuner {
+    /// What each choice cost per query when last measured, seconds.
+    pub(crate) fn costs(&self) -> [Option<f64>; SKIN_FRACTIONS.len()] {
+        self.cost
+    }
+
+    /// Whether a list still in use should be given up to measure another choice: a list that
+    /// never has to be rebuilt (a swarm at rest) would otherwise never let one be measured.
+    /// A list measured as a probe is given up after [`PROBE_LIST`] queries.
+    pub(crate) fn probe_due(&self) -> bool {
+        self.arm != FRESH
+            && self.epoch_queries >= FRESH_EPOCH
+            && (self.since_probe >= self.probe_every
+                || (self.probing && self.epoch_queries >= PROBE_LIST))
+    }
+
+    /// One query answered by the choice in use took `seconds`.
+    pub(crate) fn record(&mut self, seconds: f64) {
+        self.epoch_seconds += seconds;
+        self.epoch_queries += 1;
+        self.queries += 1;
+        self.since_probe += 1;
+    }
+
+    /// A query needs a new list (or, with none in use, a new search): ends the epoch if it is
+    /// complete and returns the choice for the next. `allowed(arm)` says which choices the
+    /// swarm's motion leaves (a list it would outrun within a query or two is not one); the
+    /// fresh search always is.
+    pub(crate) fn decide(&mut self, allowed: impl Fn(usize) -> bool) -> usize {
+        let allowed = |a: usize| a == FRESH || allowed(a);
+        let epoch_done = self.epoch_queries > 0
+            && (self.arm != FRESH || self.epoch_queries >= FRESH_EPOCH || !allowed(self.arm));
+        if !epoch_done {
+            if !allowed(self.arm) {
+                self.switch(FRESH);
+            }
+            return self.arm;
+        }
+        let x = self.epoch_seconds / f64::from(self.epoch_queries);
+        let arm = self.arm;
+        self.cost[arm] = Some(match self.cost[arm] {
+            Some(c) if self.continues => {
+                if x > 1.5 * c {
+                    // The swarm changed: what lost before may win now.
+                    self.probe_every = PROBE_EVERY;
+                }
+                0.5 * (c + x)
+            }
+            _ => x,
+        });
+        self.measured_at[arm] = self.queries;
+        self.epoch_seconds = 0.0;
+        self.epoch_queries = 0;
+        let arms = (0..SKIN_FRACTIONS.len()).filter(|&a| allowed(a));
+        if let Some(untried) = arms.clone().find(|&a| self.cost[a].is_none()) {
+            self.switch(untried);
+            return self.arm;
+        }
+        let cost = |a: usize| self.cost[a].unwrap_or(f64::INFINITY);
+        let best = arms
+            .clone()
+            .min_by(|&a, &b| cost(a).total_cmp(&cost(b)))
+            .unwrap_or(FRESH);
+        if self.probing {
+            self.probing = false;
+            self.probe_every = if best == arm {
+                PROBE_EVERY
+            } else {
+                (2 * self.probe_every).min(PROBE_MAX)
+            };
+        }
+        if self.since_probe >= self.probe_every {
+            self.since_probe = 0;
+            let stalest = arms
+                .filter(|&a| a != best)
+                .min_by_key(|&a| self.measured_at[a]);
+            if let Some(a) = stalest {
+                self.probing = true;
+                self.switch(a);
+                return self.arm;
+            }
+        }
+        self.switch(best);
+        self.arm
+    }
+
+    fn switch(&mut self, arm: usize) {
+        self.continues = arm == self.arm;
+        if !self.continues {
+            self.epoch_seconds = 0.0;
+            self.epoch_queries = 0;
+        }
+        self.arm = arm;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Runs `queries` queries whose cost per query is `cost(arm)` (a list's build counted in its
+    /// first query: `build(arm)`), each list lasting `life` queries; returns the queries spent
+    /// on each choice.
+    fn drive(
+        queries: u64,
+        life: u32,
+        cost: impl Fn(usize) -> f64,
+        build: impl Fn(usize) -> f64,
+    ) -> [u64; 3] {
+        let mut t = Tuner::default();
+        let mut spent = [0; 3];
+        let mut age = 0;
+        let mut arm = t.decide(|_| true);
+        for _ in 0..queries {
+            if arm == FRESH || age == life || t.probe_due() {
+                arm = t.decide(|_| true);
+                age = 0;
+            }
+            let mut s = cost(arm);
+            if age == 0 && arm != FRESH {
+                s += build(arm);
+            }
+            age += 1;
+            t.record(s);
+            spent[arm] += 1;
+        }
+        spent
+    }
+
+    #[test]
+    fn settles_on_the_cheapest_choice_and_probes_a_little() {
+        // The fresh search is cheapest.
+        let spent = drive(20_000, 20, |a| [1.4, 1.2, 1.0][a], |_| 2.0);
+        assert!(spent[FRESH] > 19_000, "{spent:?}");
+        // The whole skin is cheapest (its list lasts longest).
+        let spent = drive(20_000, 20, |a| [1.0, 1.0, 2.0][a], |a| [2.0, 8.0, 0.0][a]);
+        assert!(spent[0] > 19_000, "{spent:?}");
+        // Half the skin.
+        let spent = drive(20_000, 20, |a| [1.5, 1.0, 1.6][a], |_| 2.0);
+        assert!(spent[1] > 19_000, "{spent:?}");
+        // A swarm at rest: no list ever has to be rebuilt, and the others are measured anyway.
+        let spent = drive(20_000, u32::MAX, |a| [1.2, 1.0, 2.0][a], |_| 2.0);
+        assert!(spent[1] > 19_000, "{spent:?}");
+    }
+
+    #[test]
+    fn follows_a_swarm_that_changes() {
+        let mut t = Tuner::default();
+        let mut spent = [0u64; 3];
+        for phase in 0..2 {
+            // First the list pays (for 10⁵ queries), then the fresh search does.
+            let cost = |a: usize| {
+                if phase == 0 {
+                    [1.0, 1.1, 3.0][a]
+                } else {
+                    [3.0, 2.5, 1.0][a]
+                }
+            };
+            let mut queries = 0;
+            while queries < 100_000 {
+                let a = t.decide(|_| true);
+                for _ in 0..if a == FRESH { 1 } else { 10 } {
+                    t.record(cost(a));
+                    queries += 1;
+                    if phase == 1 {
+                        spent[a] += 1;
+                    }
+                }
+            }
+        }
+        assert!(spent[FRESH] > 97_000, "{spent:?}");
+    }
+
+    #[test]
+    fn a_choice_the_motion_rules_out_is_left_at_once() {
+        let mut t = Tuner::default();
+        assert_eq!(t.decide(|_| true), 0);
+        t.record(1.0);
+        assert_eq!(t.decide(|a| a == FRESH), FRESH);
+        t.record(1.0);
+        // Still ruled out: the fresh search, whatever the costs.
+        for _ in 0..100 {
+            assert_eq!(t.decide(|a| a == FRESH), FRESH);
+            t.record(5.0);
+        }
+        assert!(t.costs()[FRESH].is_some());
+    }
+}
