@@ -2,9 +2,9 @@
 //!
 //! Whether a Verlet list pays depends on the swarm in ways no cheap estimate predicted on the
 //! workloads of docs/benchmarks.md: on a uniform cloud and a real run's start the list was 2×
-//! faster than a fresh cell-list search, on a clumped cloud and a real run's middle (40–90
-//! neighbours a robot, robots in no spatial order) the fresh search was 1.2–1.8× faster, and on
-//! a piled-up swarm of 10⁴ robots (~190 neighbours a robot) a list with a smaller skin beat both.
+//! faster than a fresh cell-list search, on a clumped cloud (40 neighbours a robot) and, on two
+//! threads, a real run's middle the fresh search was 1.2–1.8× faster, and on a piled-up swarm
+//! of 10⁴ robots (~190 neighbours a robot) a list with a smaller skin beat both.
 //! So `auto` measures, as GROMACS tunes its list lifetime: it keeps three ways to answer a
 //! query — the list with the whole skin, with half of it, and no list (a fresh search every
 //! query) — times each over an *epoch* (a list: from its build to the query that needs the
@@ -82,13 +82,15 @@ impl Tuner {
     }
 
     /// Whether a list still in use should be given up to measure another choice: a list that
-    /// never has to be rebuilt (a swarm at rest) would otherwise never let one be measured.
-    /// A list measured as a probe is given up after [`PROBE_LIST`] queries.
+    /// never has to be rebuilt (a swarm at rest) would otherwise never let one be measured, so
+    /// one that has served as many queries as the wait between probes is. (A list's epoch is
+    /// otherwise left to end by itself: cut short, its build would weigh on fewer queries and
+    /// the choice look dearer than it is.) A list measured as a probe is given up after
+    /// [`PROBE_LIST`] queries.
     pub(crate) fn probe_due(&self) -> bool {
+        let epoch = u64::from(self.epoch_queries);
         self.arm != FRESH
-            && self.epoch_queries >= FRESH_EPOCH
-            && (self.since_probe >= self.probe_every
-                || (self.probing && self.epoch_queries >= PROBE_LIST))
+            && (epoch >= self.probe_every || (self.probing && epoch >= u64::from(PROBE_LIST)))
     }
 
     /// One query answered by the choice in use took `seconds`.
