@@ -179,9 +179,14 @@ where
         std::array::from_fn(|a| (SKIN_FRACTIONS[a] * self.skin, costs[a]))
     }
 
-    /// Whether this query is timed for `auto`'s choice of skin.
+    /// Whether the skin is `auto`'s to choose ([`tune`]).
+    fn tunes(&self) -> bool {
+        self.method == SearchMethod::Auto && self.skin > 0.0
+    }
+
+    /// The start of a query timed for `auto`'s choice of skin.
     fn clock(&self) -> Option<Instant> {
-        (self.method == SearchMethod::Auto && self.skin > 0.0).then(Instant::now)
+        self.tunes().then(Instant::now)
     }
 
     fn clocked(&mut self, start: Option<Instant>) {
@@ -244,7 +249,7 @@ where
     /// rebuilt with a skin), `false` if no skin is in use — then the query searches afresh.
     fn refresh(&mut self, points: &[Vector<D>], r: f64) -> bool {
         self.queries += 1;
-        let probe = self.method == SearchMethod::Auto && self.tuner.probe_due();
+        let probe = self.tunes() && self.tuner.probe_due();
         if self.skin > 0.0 && self.active_skin > 0.0 && !probe && self.list.serves(points, r) {
             return true;
         }
@@ -255,7 +260,7 @@ where
             let per_query = moved / (self.queries - self.built_at).max(1) as f64;
             let lasts = |skin: f64| moved == f64::INFINITY || per_query < 0.25 * skin;
             let skin = self.skin;
-            self.active_skin = if self.method == SearchMethod::Auto {
+            self.active_skin = if self.tunes() {
                 skin * SKIN_FRACTIONS[self.tuner.decide(|a| lasts(SKIN_FRACTIONS[a] * skin))]
             } else if lasts(skin) {
                 skin

@@ -107,8 +107,8 @@ impl Tuner {
     /// fresh search always is.
     pub(crate) fn decide(&mut self, allowed: impl Fn(usize) -> bool) -> usize {
         let allowed = |a: usize| a == FRESH || allowed(a);
-        let epoch_done = self.epoch_queries > 0
-            && (self.arm != FRESH || self.epoch_queries >= FRESH_EPOCH || !allowed(self.arm));
+        let epoch_done =
+            self.epoch_queries > 0 && (self.arm != FRESH || self.epoch_queries >= FRESH_EPOCH);
         if !epoch_done {
             if !allowed(self.arm) {
                 self.switch(FRESH);
@@ -163,12 +163,10 @@ impl Tuner {
         self.arm
     }
 
+    /// Takes `arm` for the next epoch (every caller has just emptied the epoch's tally, or had
+    /// none to empty).
     fn switch(&mut self, arm: usize) {
         self.continues = arm == self.arm;
-        if !self.continues {
-            self.epoch_seconds = 0.0;
-            self.epoch_queries = 0;
-        }
         self.arm = arm;
     }
 }
