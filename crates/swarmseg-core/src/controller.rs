@@ -199,14 +199,13 @@ pub fn rank_rule<const D: usize>(
     i: usize,
 ) -> u32 {
     let (h, r) = (&model.hierarchy, &state.rank);
-    let mut ri = r[i];
+    let (hi, mut ri) = (h[i], r[i]);
     for &j in comm.of(i) {
         let j = j as usize;
-        if h[j] < h[i] {
-            ri = ri.max(r[j] + 1);
-        } else if h[j] == h[i] {
-            ri = ri.max(r[j]);
-        }
+        // Without branches (in a crowd of mixed groups `h_j < h_i` is a coin flip):
+        // `r_j + 1` below, `r_j` level, `0` above (which `max` with `r_i ≥ 0` ignores).
+        let heard = (r[j] + u32::from(h[j] < hi)) * u32::from(h[j] <= hi);
+        ri = ri.max(heard);
     }
     ri
 }

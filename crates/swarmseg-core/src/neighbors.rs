@@ -108,7 +108,7 @@ impl NeighborLists {
     pub fn assign_rows<'a>(
         &mut self,
         n: usize,
-        pieces: impl IntoIterator<Item = (&'a Vec<u32>, &'a Vec<u32>)>,
+        pieces: impl IntoIterator<Item = (&'a [u32], &'a [u32])>,
     ) {
         self.offsets.clear();
         self.indices.clear();
