@@ -27,7 +27,7 @@ fn a_scattered_swarm_with_disjoint_hulls_and_no_mixed_pairs_is_not_segregated() 
     let sim = Simulation::<2>::new(&scene).unwrap();
     let m = sim.measures();
     assert_eq!(sim.frame().segregation_error(), 0.0);
-    assert_eq!(m.mixed_pairs, 0);
+    assert_eq!(m.mixed_pairs, Some(0));
     assert_eq!(
         sim.frame().cohesive_groups(),
         0,

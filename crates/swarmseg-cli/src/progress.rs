@@ -58,7 +58,6 @@ where
     fn step(&mut self, frame: &Frame<'_, D>) -> Result<(), ObserverError> {
         if frame.step % self.every == 0 {
             self.bar.set_position(frame.step);
-            let m = &frame.measures;
             let rate = robot_steps_rate(
                 frame.positions.len(),
                 frame.step,
@@ -67,7 +66,7 @@ where
             self.bar.set_message(format!(
                 "{rate}  M = {:.2e}  mixed = {}",
                 frame.segregation_error(),
-                m.mixed_pairs,
+                frame.mixed_pairs(),
             ));
         }
         Ok(())

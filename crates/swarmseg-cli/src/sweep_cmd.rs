@@ -221,14 +221,14 @@ where
 {
     fn start(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
         self.series
-            .push((0, f.segregation_error(), f.measures.mixed_pairs));
+            .push((0, f.segregation_error(), f.mixed_pairs()));
         self.capture(f);
         Ok(())
     }
     fn step(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
         if f.step % self.every == 0 || f.step == f.scene.steps() {
             self.series
-                .push((f.step, f.segregation_error(), f.measures.mixed_pairs));
+                .push((f.step, f.segregation_error(), f.mixed_pairs()));
         }
         if f.step == f.scene.steps() {
             self.capture(f);

@@ -20,7 +20,9 @@ pub mod measures;
 pub mod neighbors;
 pub mod space;
 
-pub use measures::{cohesion_length, cohesive_groups, mixed_pairs, segregation_error};
+pub use measures::{
+    any_mixed_pair, cohesion_length, cohesive_groups, mixed_pairs, segregation_error,
+};
 pub use neighbors::{
     brute_force_pairs, BvhMode, NeighborSearch, Picked, ProximityPass, Radii, SearchMethod,
 };

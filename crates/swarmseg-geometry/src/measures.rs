@@ -76,6 +76,13 @@ pub fn mixed_pairs(comm: &NeighborLists, group: &[u32]) -> usize {
     }
 }
 
+/// Whether some pair of robots of different groups is closer than `c` (from the `C_i` lists):
+/// `mixed_pairs(..) > 0`, stopping at the first such pair — in a crowd, at once. The verdict
+/// needs no more than this.
+pub fn any_mixed_pair(comm: &NeighborLists, group: &[u32]) -> bool {
+    (0..comm.len()).any(|i| comm.of(i).iter().any(|&j| group[j as usize] != group[i]))
+}
+
 /// `ℓ`, the link length of SPEC §3's cohesion: `max(c, 2√D · W_max)`, the larger of the
 /// communication radius and the diagonal of the offset box (side `2 W_max`). With
 /// `W_max = c / (2√2)` this is `c · max(1, √(D/2))`: exactly `c` in 2D, `c·√1.5` in 3D.
@@ -248,5 +255,21 @@ mod tests {
         let comm = NeighborLists::from_pairs(4, &[(0, 1), (1, 2), (2, 3), (0, 3)]);
         assert_eq!(mixed_pairs(&comm, &[0, 0, 1, 1]), 2);
         assert_eq!(mixed_pairs(&comm, &[0, 0, 0, 0]), 0);
+    }
+
+    /// `any_mixed_pair` is `mixed_pairs > 0`, on every grouping of a small graph (the one
+    /// mixed pair anywhere: first row, last row, none).
+    #[test]
+    fn any_mixed_pair_is_a_positive_count() {
+        let comm = NeighborLists::from_pairs(5, &[(0, 1), (1, 2), (2, 3), (0, 3), (3, 4)]);
+        for code in 0..3u32.pow(5) {
+            let group: Vec<u32> = (0..5).map(|k| code / 3u32.pow(k) % 3).collect();
+            assert_eq!(
+                any_mixed_pair(&comm, &group),
+                mixed_pairs(&comm, &group) > 0,
+                "{group:?}"
+            );
+        }
+        assert!(!any_mixed_pair(&NeighborLists::from_pairs(0, &[]), &[]));
     }
 }

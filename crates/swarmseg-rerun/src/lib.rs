@@ -375,7 +375,7 @@ impl RerunObserver {
         let scalar = |path: &str, x: f64| rec.log(path, &Scalars::single(x));
         let values = [
             f.segregation_error(),
-            m.mixed_pairs as f64,
+            f.mixed_pairs() as f64,
             f.cohesive_groups() as f64,
             m.b_mean,
             m.b_spread,

@@ -7,7 +7,7 @@ use crate::summary::Summary;
 use swarmseg_core::NeighborLists;
 use swarmseg_core::{ControllerState, Dim, Model, Vector};
 use swarmseg_geometry::measures::{
-    centroid, cohesion_length, cohesive_groups, group_hulls, segregation_error,
+    centroid, cohesion_length, cohesive_groups, group_hulls, mixed_pairs, segregation_error,
 };
 use swarmseg_geometry::{NeighborSearch, ProximityPass, SearchMethod, Space};
 
@@ -20,13 +20,15 @@ pub struct StepMeasures {
     /// `M = Σ_{k≠l} |CH_k ∩ CH_l|`, when the verdict needed it (no mixed pair and every group
     /// one cluster); `None` otherwise — [`Frame::segregation_error`] has it at any step.
     pub segregation_error: Option<f64>,
-    /// Pairs of robots of different groups within `c`.
-    pub mixed_pairs: usize,
+    /// Pairs of robots of different groups within `c`, when the verdict needed the count: `0`
+    /// when there is none; `None` when there is one (the verdict needs no more: the run loop
+    /// stops at the first) — [`Frame::mixed_pairs`] has the count at any step.
+    pub mixed_pairs: Option<usize>,
     /// Groups that are one cluster (links shorter than `ℓ`, SPEC §3; `cohesive` when this is
     /// every group), when the verdict needed it (no mixed pair); `None` otherwise —
     /// [`Frame::cohesive_groups`] has it at any step.
     pub cohesive_groups: Option<usize>,
-    /// `M ≤ 1e-9`, `mixed_pairs = 0` and every group one cluster.
+    /// `M ≤ 1e-9`, no mixed pair and every group one cluster.
     pub segregated: bool,
     /// Every robot's rank equals its group's hierarchy position.
     pub ranks_correct: bool,
@@ -72,6 +74,8 @@ pub struct Frame<'a, const D: usize> {
     pub error: std::cell::OnceCell<f64>,
     /// The number of cohesive groups, likewise.
     pub cohesion: std::cell::OnceCell<usize>,
+    /// The number of mixed pairs, likewise.
+    pub mixed: std::cell::OnceCell<usize>,
 }
 
 impl<const D: usize> Frame<'_, D> {
@@ -86,6 +90,14 @@ impl<const D: usize> Frame<'_, D> {
             let mut search = NeighborSearch::new(SearchMethod::Grid);
             cohesion(self.positions, &self.pass.comm, self.group, c, &mut search)
         })
+    }
+
+    /// Pairs of robots of different groups within `c` now (SPEC §3), counted on first use at a
+    /// step where the run loop did not need the count.
+    pub fn mixed_pairs(&self) -> usize {
+        *self
+            .mixed
+            .get_or_init(|| mixed_pairs(&self.pass.comm, self.group))
     }
 
     /// `M = Σ_{k≠l} |CH_k ∩ CH_l|` now (SPEC §3), computed on first use at a step where the

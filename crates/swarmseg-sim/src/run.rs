@@ -30,7 +30,7 @@ use swarmseg_core::santos2014;
 use swarmseg_core::{ControllerKind, ControllerState, Dim, Exact, Model, NeighborLists, Vector};
 use swarmseg_geometry::neighbors::closest_pair_distance;
 use swarmseg_geometry::{
-    mixed_pairs, segregation_error, NeighborSearch, ProximityPass, Radii, SearchMethod,
+    any_mixed_pair, segregation_error, NeighborSearch, ProximityPass, Radii, SearchMethod,
 };
 
 /// Why a run stopped.
@@ -342,6 +342,10 @@ where
                 .measures
                 .cohesive_groups
                 .map_or_else(std::cell::OnceCell::new, std::cell::OnceCell::from),
+            mixed: self
+                .measures
+                .mixed_pairs
+                .map_or_else(std::cell::OnceCell::new, std::cell::OnceCell::from),
         }
     }
 
@@ -487,12 +491,12 @@ where
         };
         self.search.pass_into(q, radii, &mut self.pass);
         let groups = self.scene.groups().len();
-        // The verdict's tests from the cheapest on: a mixed pair decides it (not segregated),
-        // then cohesion, then the hulls. What the verdict did not need stays `None`; observers
+        // The verdict's tests from the cheapest on: a mixed pair decides it (not segregated; the
+        // first one found, not their count), then cohesion, then the hulls. What the verdict did not need stays `None`; observers
         // that show it compute it through `Frame::cohesive_groups` and
         // `Frame::segregation_error`.
-        let mixed = mixed_pairs(&self.pass.comm, &self.group);
-        let cohesive = (mixed == 0)
+        let mixed = (!any_mixed_pair(&self.pass.comm, &self.group)).then_some(0);
+        let cohesive = (mixed == Some(0))
             .then(|| cohesion(q, &self.pass.comm, &self.group, p.c, &mut self.link_search));
         let err = (cohesive == Some(groups)).then(|| segregation_error(q, &self.group, groups));
         let segregated = err.is_some_and(|e| e <= SEGREGATION_TOLERANCE);
@@ -561,7 +565,7 @@ where
             cohesive: frame.cohesive_groups() == self.scene.groups().len(),
             steps_to_segregation: t.segregated_since,
             segregation_error,
-            mixed_pairs: m.mixed_pairs,
+            mixed_pairs: frame.mixed_pairs(),
             // The baseline has neither ranks nor segregation distances: null, not 0.
             ranks_correct: curve.then_some(m.ranks_correct),
             b_mean: curve.then_some(m.b_mean),

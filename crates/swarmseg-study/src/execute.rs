@@ -35,12 +35,11 @@ impl SeriesRecorder {
     where
         Dim<D>: Space<D>,
     {
-        let m = &f.measures;
         self.rows.push(SeriesRow {
             run: self.run,
             step: f.step,
             segregation_error: f.segregation_error(),
-            mixed_pairs: m.mixed_pairs,
+            mixed_pairs: f.mixed_pairs(),
             cohesive_groups: f.cohesive_groups(),
         });
     }

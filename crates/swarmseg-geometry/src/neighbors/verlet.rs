@@ -92,11 +92,9 @@ fn filter_rows<const D: usize, const LINKS: bool>(
     radii: Radii,
     chunk: &mut Chunk,
 ) {
-    let (c2, c_out2, link2) = (
-        radii.c * radii.c,
-        radii.c_out * radii.c_out,
-        radii.link * radii.link,
-    );
+    // `K_i ⊆ C_i` whatever the radii (`c_out ≤ c` is the callers' rule, checked in debug).
+    let c_out = radii.c_out.min(radii.c);
+    let (c2, c_out2, link2) = (radii.c * radii.c, c_out * c_out, radii.link * radii.link);
     let candidates: usize = range.clone().map(|i| rows.of(i).len()).sum();
     chunk.comm.start(candidates);
     chunk.avoid.start(candidates);
