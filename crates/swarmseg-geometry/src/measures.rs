@@ -77,10 +77,19 @@ pub fn mixed_pairs(comm: &NeighborLists, group: &[u32]) -> usize {
 }
 
 /// Whether some pair of robots of different groups is closer than `c` (from the `C_i` lists):
-/// `mixed_pairs(..) > 0`, stopping at the first such pair — in a crowd, at once. The verdict
-/// needs no more than this.
+/// `mixed_pairs(..) > 0`, stopping at the first such pair — in a crowd, at once (rows searched
+/// on rayon's threads for large swarms, which stop together). The verdict needs no more.
 pub fn any_mixed_pair(comm: &NeighborLists, group: &[u32]) -> bool {
-    (0..comm.len()).any(|i| comm.of(i).iter().any(|&j| group[j as usize] != group[i]))
+    use rayon::prelude::*;
+    let mixed = |i: usize| comm.of(i).iter().any(|&j| group[j as usize] != group[i]);
+    if comm.len() >= crate::neighbors::PARALLEL_MIN {
+        (0..comm.len())
+            .into_par_iter()
+            .with_min_len(1024)
+            .any(mixed)
+    } else {
+        (0..comm.len()).any(mixed)
+    }
 }
 
 /// `ℓ`, the link length of SPEC §3's cohesion: `max(c, 2√D · W_max)`, the larger of the
@@ -257,8 +266,8 @@ mod tests {
         assert_eq!(mixed_pairs(&comm, &[0, 0, 0, 0]), 0);
     }
 
-    /// `any_mixed_pair` is `mixed_pairs > 0`, on every grouping of a small graph (the one
-    /// mixed pair anywhere: first row, last row, none).
+    /// `any_mixed_pair` is `mixed_pairs > 0` on every grouping of a small graph's 5 robots
+    /// into up to 3 groups (mixed pairs in the first row only, the last only, many, none).
     #[test]
     fn any_mixed_pair_is_a_positive_count() {
         let comm = NeighborLists::from_pairs(5, &[(0, 1), (1, 2), (2, 3), (0, 3), (3, 4)]);
@@ -271,5 +280,16 @@ mod tests {
             );
         }
         assert!(!any_mixed_pair(&NeighborLists::from_pairs(0, &[]), &[]));
+        // A chain long enough for the threads: the one mixed link at either end, or none.
+        let n = crate::neighbors::PARALLEL_MIN + 10;
+        let chain: Vec<(u32, u32)> = (0..n as u32 - 1).map(|i| (i, i + 1)).collect();
+        let comm = NeighborLists::from_pairs(n, &chain);
+        let mut group = vec![0u32; n];
+        assert!(!any_mixed_pair(&comm, &group));
+        group[n - 1] = 1;
+        assert!(any_mixed_pair(&comm, &group));
+        group[n - 1] = 0;
+        group[0] = 1;
+        assert!(any_mixed_pair(&comm, &group));
     }
 }

@@ -491,10 +491,10 @@ where
         };
         self.search.pass_into(q, radii, &mut self.pass);
         let groups = self.scene.groups().len();
-        // The verdict's tests from the cheapest on: a mixed pair decides it (not segregated; the
-        // first one found, not their count), then cohesion, then the hulls. What the verdict did not need stays `None`; observers
-        // that show it compute it through `Frame::cohesive_groups` and
-        // `Frame::segregation_error`.
+        // The verdict's tests from the cheapest on: a mixed pair decides it (not segregated: the
+        // first one found, not their count), then cohesion, then the hulls. What the verdict did
+        // not need stays `None`; observers that show it compute it through
+        // `Frame::mixed_pairs`, `Frame::cohesive_groups` and `Frame::segregation_error`.
         let mixed = (!any_mixed_pair(&self.pass.comm, &self.group)).then_some(0);
         let cohesive = (mixed == Some(0))
             .then(|| cohesion(q, &self.pass.comm, &self.group, p.c, &mut self.link_search));
