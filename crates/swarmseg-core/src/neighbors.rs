@@ -103,6 +103,11 @@ impl NeighborLists {
         (&self.offsets, &self.indices)
     }
 
+    /// The compressed rows, owned (to refill their buffers: [`Self::from_csr`]).
+    pub fn into_csr(self) -> (Vec<u32>, Vec<u32>) {
+        (self.offsets, self.indices)
+    }
+
     /// Replaces the lists by `n` rows given in consecutive pieces: each piece is a run of row
     /// lengths and those rows' entries, concatenated (so the allocation is reused).
     pub fn assign_rows<'a>(

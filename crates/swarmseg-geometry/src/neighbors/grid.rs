@@ -349,21 +349,16 @@ impl<const D: usize> Grid<D> {
         parts
     }
 
-    /// Every pair closer than `r`, `(i, j)` with `i < j`; `parallel` spreads the cells over
-    /// rayon's threads (binning stays serial; same pairs).
-    pub(crate) fn pairs(
+    /// Every pair closer than `r`, `(i, j)` with `i < j`, one vector per chunk of cells;
+    /// `parallel` spreads the cells over rayon's threads (binning stays serial; same pairs).
+    pub(crate) fn pair_parts(
         &mut self,
         points: &[Vector<D>],
         r: f64,
         parallel: bool,
-    ) -> Vec<(u32, u32)> {
-        let parts: Vec<Vec<(u32, u32)>> =
-            self.visit(points, r, parallel, |out: &mut Vec<(u32, u32)>, i, j, _| {
-                out.push((i, j))
-            });
-        if parts.len() == 1 {
-            return parts.into_iter().next().unwrap_or_default();
-        }
-        parts.concat()
+    ) -> Vec<Vec<(u32, u32)>> {
+        self.visit(points, r, parallel, |out: &mut Vec<(u32, u32)>, i, j, _| {
+            out.push((i, j))
+        })
     }
 }

@@ -228,21 +228,32 @@ where
         self.parallel_min.is_some_and(|min| n >= min)
     }
 
-    /// Every pair within `r`, `(i, j)`, `i < j`, by the method (no list).
-    fn search(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+    /// Every pair within `r`, `(i, j)`, `i < j`, by the method (no list), in the pieces the
+    /// method found them in (one per chunk of cells on rayon's threads): the Verlet list's
+    /// rebuild reads them where they are, without gathering them first.
+    fn search_parts(&mut self, points: &[Vector<D>], r: f64) -> Vec<Vec<(u32, u32)>> {
         let parallel = self.threads(points.len());
         self.rebuilds += 1;
         match self.method {
             SearchMethod::Bvh(_) => {
                 self.picked = Some(Picked::Bvh);
-                self.bvh.pairs(points, r, parallel)
+                vec![self.bvh.pairs(points, r, parallel)]
             }
             SearchMethod::Grid | SearchMethod::Auto => {
-                let pairs = self.grid.pairs(points, r, parallel);
+                let parts = self.grid.pair_parts(points, r, parallel);
                 self.picked = Some(Picked::Grid(self.grid.layout()));
-                pairs
+                parts
             }
         }
+    }
+
+    /// [`Self::search_parts`] in one vector.
+    fn search(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+        let mut parts = self.search_parts(points, r);
+        if parts.len() == 1 {
+            return parts.pop().unwrap_or_default();
+        }
+        parts.concat()
     }
 
     /// Brings the list to `points` for queries up to `r`: `true` if it serves them (kept or
@@ -276,9 +287,9 @@ where
             return false;
         }
         let radius = r + self.active_skin;
-        let pairs = self.search(points, radius);
+        let parts = self.search_parts(points, radius);
         let parallel = self.threads(points.len());
-        self.list.rebuild(points, &pairs, r, radius, parallel);
+        self.list.rebuild(points, &parts, r, radius, parallel);
         true
     }
 
@@ -599,6 +610,53 @@ mod tests {
             }
         }
         q.clear();
+    }
+
+    /// A swarm large enough for several chunks of rows and several pieces of pairs per
+    /// rebuild: the passes on rayon's threads (3 of them) are the serial ones, bit for bit,
+    /// along motion (rebuilds and re-tests of the list).
+    #[test]
+    fn threads_give_the_serial_passes_on_a_large_swarm() {
+        let mut rng = SmallRng::seed_from_u64(11);
+        let start = cloud::<2>(6_000, 20.0, 5);
+        let v: Vec<Vector<2>> = (0..start.len())
+            .map(|_| Vector::<2>::from_fn(|_, _| rng.random_range(-0.05..0.05)))
+            .collect();
+        let radii = Radii {
+            c: 1.5,
+            c_out: 0.5,
+            link: 1.8,
+        };
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(3)
+            .build()
+            .expect("a pool");
+        for method in [
+            SearchMethod::Auto,
+            SearchMethod::Grid,
+            SearchMethod::Bvh(BvhMode::Refit),
+        ] {
+            for skin in [0.0, 0.3] {
+                let mut serial = NeighborSearch::<2>::new(method).skin(skin);
+                let mut threads = NeighborSearch::<2>::new(method).skin(skin).parallel_from(0);
+                let (mut a, mut b) = (ProximityPass::default(), ProximityPass::default());
+                let mut p = start.clone();
+                for step in 0..15 {
+                    for (pi, vi) in p.iter_mut().zip(&v) {
+                        *pi += vi;
+                    }
+                    serial.pass_into(&p, radii, &mut a);
+                    pool.install(|| threads.pass_into(&p, radii, &mut b));
+                    assert_eq!(a, b, "{method:?} skin {skin} step {step}");
+                }
+                // Enough pairs for several pieces of a rebuild, rows for several chunks.
+                assert!(
+                    a.comm.pair_count() > 3 * verlet::PIECE,
+                    "{}",
+                    a.comm.pair_count()
+                );
+            }
+        }
     }
 
     #[test]

@@ -170,12 +170,12 @@ impl<const D: usize> VerletList<D> {
             .sqrt()
     }
 
-    /// Rebuilds the list from `pairs` (every pair within `radius` of `points`, `i < j`), to
-    /// serve queries up to `serves ≤ radius`.
+    /// Rebuilds the list from the pairs of `parts` (together every pair within `radius` of
+    /// `points`, `i < j`), to serve queries up to `serves ≤ radius`.
     pub(crate) fn rebuild(
         &mut self,
         points: &[Vector<D>],
-        pairs: &[(u32, u32)],
+        parts: &[Vec<(u32, u32)>],
         serves: f64,
         radius: f64,
         parallel: bool,
@@ -183,7 +183,8 @@ impl<const D: usize> VerletList<D> {
         self.radius = radius;
         self.serves = serves;
         self.anchor_at(points);
-        self.rows = lists_from_parts(points.len(), &[pairs], parallel);
+        let parts: Vec<&[(u32, u32)]> = parts.iter().map(Vec::as_slice).collect();
+        self.rows = lists_from_parts(points.len(), &parts, parallel);
     }
 
     /// Every listed pair `(i, j)`, `i < j`, closer than `r` at `points`, in row order (the rows
@@ -260,18 +261,53 @@ impl<const D: usize> VerletList<D> {
             }
         }
         let chunks = &self.chunks;
-        out.comm
-            .assign_rows(n, chunks.iter().map(|c| c.comm.kept()));
-        out.avoid
-            .assign_rows(n, chunks.iter().map(|c| c.avoid.kept()));
-        out.links
-            .assign_rows(n, chunks.iter().map(|c| c.links.kept()));
+        let rows = |part: fn(&Chunk) -> &Rows| -> Vec<(&[u32], &[u32])> {
+            chunks.iter().map(|c| part(c).kept()).collect()
+        };
+        assign_rows(&mut out.comm, n, &rows(|c| &c.comm), parallel);
+        assign_rows(&mut out.avoid, n, &rows(|c| &c.avoid), parallel);
+        assign_rows(&mut out.links, n, &rows(|c| &c.links), parallel);
         let min_sq = chunks
             .iter()
             .map(|c| c.min_sq)
             .fold(f64::INFINITY, f64::min);
         out.min_distance = min_sq.is_finite().then(|| min_sq.sqrt());
     }
+}
+
+/// [`NeighborLists::assign_rows`], the pieces copied on rayon's threads with `parallel` (each
+/// piece's place is known from the lengths before it; the same lists, buffers reused).
+fn assign_rows(lists: &mut NeighborLists, n: usize, pieces: &[(&[u32], &[u32])], parallel: bool) {
+    if !parallel || pieces.len() < 2 {
+        lists.assign_rows(n, pieces.iter().copied());
+        return;
+    }
+    let (mut offsets, mut indices) = std::mem::take(lists).into_csr();
+    let total: usize = pieces.iter().map(|(_, entries)| entries.len()).sum();
+    offsets.resize(n + 1, 0);
+    indices.resize(total, 0);
+    offsets[0] = 0;
+    let mut jobs = Vec::with_capacity(pieces.len());
+    let (mut lens_left, mut entries_left) = (&mut offsets[1..], &mut indices[..]);
+    let mut base = 0u32;
+    for &(lens, entries) in pieces {
+        let (o, rest) = std::mem::take(&mut lens_left).split_at_mut(lens.len());
+        lens_left = rest;
+        let (e, rest) = std::mem::take(&mut entries_left).split_at_mut(entries.len());
+        entries_left = rest;
+        jobs.push((o, e, lens, entries, base));
+        base += entries.len() as u32;
+    }
+    jobs.into_par_iter()
+        .for_each(|(o, e, lens, entries, base)| {
+            e.copy_from_slice(entries);
+            let mut at = base;
+            for (end, &len) in o.iter_mut().zip(lens) {
+                at += len;
+                *end = at;
+            }
+        });
+    *lists = NeighborLists::from_csr(offsets, indices);
 }
 
 /// Pairs sorted into `C_i`, `K_i` and the links by their distance (one chunk of a search).
@@ -350,8 +386,17 @@ fn lists_from_parts(n: usize, parts: &[&[(u32, u32)]], parallel: bool) -> Neighb
         }
         return NeighborLists::from_pairs(n, &parts.concat());
     }
+    // Pieces small enough to keep every thread busy whatever the parts' sizes (the BVH gives
+    // its pairs in one part).
+    let parts: Vec<&[(u32, u32)]> = parts.iter().flat_map(|p| p.chunks(PIECE)).collect();
     let total: usize = parts.iter().map(|p| p.len()).sum();
-    let counts: Vec<AtomicU32> = (0..n + 1).map(|_| AtomicU32::new(0)).collect();
+    let zeros = |len: usize| -> Vec<AtomicU32> {
+        (0..len)
+            .into_par_iter()
+            .map(|_| AtomicU32::new(0))
+            .collect()
+    };
+    let counts = zeros(n + 1);
     parts.par_iter().for_each(|part| {
         for &(i, j) in part.iter() {
             counts[i as usize + 1].fetch_add(1, Relaxed);
@@ -362,8 +407,11 @@ fn lists_from_parts(n: usize, parts: &[&[(u32, u32)]], parallel: bool) -> Neighb
     for k in 1..=n {
         offsets[k] += offsets[k - 1];
     }
-    let fill: Vec<AtomicU32> = offsets[..n].iter().map(|&o| AtomicU32::new(o)).collect();
-    let indices: Vec<AtomicU32> = (0..total * 2).map(|_| AtomicU32::new(0)).collect();
+    let fill: Vec<AtomicU32> = offsets[..n]
+        .par_iter()
+        .map(|&o| AtomicU32::new(o))
+        .collect();
+    let indices = zeros(total * 2);
     parts.par_iter().for_each(|part| {
         for &(i, j) in part.iter() {
             indices[fill[i as usize].fetch_add(1, Relaxed) as usize].store(j, Relaxed);
@@ -375,6 +423,9 @@ fn lists_from_parts(n: usize, parts: &[&[(u32, u32)]], parallel: bool) -> Neighb
     let indices = transpose_parallel(&offsets, &unsorted);
     NeighborLists::from_csr(offsets, indices)
 }
+
+/// Pairs per task of [`lists_from_parts`] on rayon's threads.
+pub(crate) const PIECE: usize = 1 << 14;
 
 /// The most ranges [`transpose_parallel`] splits the robots into: each holds a count per robot
 /// (4 bytes × N), and the transpose is memory-bound long before 8 threads.
@@ -418,7 +469,10 @@ pub(crate) fn transpose_parallel(offsets: &[u32], unsorted: &[u32]) -> Vec<u32> 
             at += count;
         }
     }
-    let out: Vec<AtomicU32> = (0..total).map(|_| AtomicU32::new(0)).collect();
+    let out: Vec<AtomicU32> = (0..total)
+        .into_par_iter()
+        .map(|_| AtomicU32::new(0))
+        .collect();
     cursors.par_iter_mut().enumerate().for_each(|(s, cursor)| {
         for m in bounds[s]..bounds[s + 1] {
             for &k in row(m) {
