@@ -172,6 +172,10 @@ fn threads_do_not_change_a_step() {
         one.install(|| b.step().unwrap());
         assert_eq!(a.positions(), b.positions());
         assert_eq!(a.state().distance, b.state().distance);
+        assert_eq!(a.state().rank, b.state().rank);
+        // The offsets drawn on the threads, each from its robot's own stream.
+        assert_eq!(a.state().offset, b.state().offset);
+        assert_eq!(a.state().half_width, b.state().half_width);
         assert_eq!(a.frame().pass.comm, b.frame().pass.comm);
     }
 }

@@ -56,7 +56,8 @@ where
     Dim<D>: Space<D>,
 {
     fn step(&mut self, frame: &Frame<'_, D>) -> Result<(), ObserverError> {
-        if frame.step % self.every == 0 {
+        // Hidden (stderr not a terminal): nothing to draw, no measures to take for it.
+        if frame.step % self.every == 0 && !self.bar.is_hidden() {
             self.bar.set_position(frame.step);
             let rate = robot_steps_rate(
                 frame.positions.len(),

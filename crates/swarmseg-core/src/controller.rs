@@ -26,6 +26,21 @@ use rand::{Rng, SeedableRng};
 pub trait Robots: Sync {
     /// `out[i] = f(i)` for every `i`.
     fn map<T: Send, F: Fn(usize) -> T + Sync>(&self, out: &mut [T], f: F);
+
+    /// `f(i, &mut a[i], &mut b[i])` for every `i` (`a` and `b` of one length): robot `i`'s
+    /// own state changed in place (e.g. drawing from its own random stream). In order unless
+    /// the executor overrides it.
+    fn update<A: Send, B: Send, F: Fn(usize, &mut A, &mut B) + Sync>(
+        &self,
+        a: &mut [A],
+        b: &mut [B],
+        f: F,
+    ) {
+        debug_assert_eq!(a.len(), b.len());
+        for (i, (ai, bi)) in a.iter_mut().zip(b.iter_mut()).enumerate() {
+            f(i, ai, bi);
+        }
+    }
 }
 
 /// Robot after robot, on the caller's thread.
@@ -179,9 +194,16 @@ pub fn update_estimates_heard<const D: usize>(
     }
     std::mem::swap(&mut state.rank, &mut state.scratch_rank);
     increment_and_agree(model, state, links, dt, robots);
-    for (i, &(_, _, conflict)) in scan.iter().enumerate() {
+    // Each conflicting robot draws from its own stream: the draws are independent.
+    let half_width = &state.half_width;
+    robots.update(&mut state.rngs, &mut state.offset, |i, rng, w| {
+        if scan[i].2 {
+            *w = draw_offset(&model.params, half_width[i], rng).1;
+        }
+    });
+    for (half, &(_, _, conflict)) in state.half_width.iter_mut().zip(&scan) {
         if conflict {
-            draw_offset(model, state, i);
+            *half = grown_half_width(&model.params, *half);
         }
     }
     state.scratch_scan = scan;
@@ -264,14 +286,24 @@ fn increment_and_agree<const D: usize>(
     std::mem::swap(&mut state.distance, &mut state.scratch_distance);
 }
 
-/// Step 3 for a robot whose offset conflicts (Algorithm 1, lines 16–17):
-/// `W_i ← min(W_i + δ_W, W_max)`, `w_i` uniform in `[−W_i, W_i]^D` from its own stream.
-fn draw_offset<const D: usize>(model: &Model<D>, state: &mut ControllerState<D>, i: usize) {
-    let p = &model.params;
-    let half = (state.half_width[i] + p.delta_w).min(p.w_max());
-    state.half_width[i] = half;
-    let rng = &mut state.rngs[i];
-    state.offset[i] = Vector::<D>::from_fn(|_, _| half * (2.0 * rng.random::<f64>() - 1.0));
+/// `min(W_i + δ_W, W_max)`: the half-width after a conflict.
+fn grown_half_width(p: &ControllerParams, half: f64) -> f64 {
+    (half + p.delta_w).min(p.w_max())
+}
+
+/// Step 3 for a robot whose offset conflicts (Algorithm 1, lines 16–17): from its `W_i`,
+/// the new `W_i ← min(W_i + δ_W, W_max)` and `w_i` uniform in `[−W_i, W_i]^D` drawn from its
+/// own stream.
+fn draw_offset<const D: usize>(
+    p: &ControllerParams,
+    half_width: f64,
+    rng: &mut SmallRng,
+) -> (f64, Vector<D>) {
+    let half = grown_half_width(p, half_width);
+    (
+        half,
+        Vector::<D>::from_fn(|_, _| half * (2.0 * rng.random::<f64>() - 1.0)),
+    )
 }
 
 /// Step 1, the rank `r_i` of every robot ([`rank_rule`]). Returns how many ranks changed.
@@ -331,7 +363,8 @@ pub fn update_offsets<const D: usize>(
     let mut draws = 0;
     for (i, &conflict) in flags.iter().enumerate() {
         if conflict {
-            draw_offset(model, state, i);
+            let (half, w) = draw_offset(&model.params, state.half_width[i], &mut state.rngs[i]);
+            (state.half_width[i], state.offset[i]) = (half, w);
             draws += 1;
         }
     }

@@ -396,11 +396,7 @@ where
                 &robots,
             );
             desired_points_with(&self.model, &self.state, &mut self.desired, &robots);
-            if let Some(robot) = self
-                .desired
-                .iter()
-                .position(|p| !p.iter().all(|c| c.is_finite()))
-            {
+            if let Some(robot) = robots.first_non_finite(&self.desired) {
                 // The curve (a user expression) is not finite where this robot's `d_i` is.
                 return Err(SimError::CurveNotFinite {
                     step,
@@ -430,7 +426,7 @@ where
             }
         }
         // A non-finite command never reaches the physics (rapier would choke on it).
-        if let Some(robot) = u.iter().position(|ui| !ui.iter().all(|c| c.is_finite())) {
+        if let Some(robot) = self.threads.first_non_finite(u) {
             return Err(SimError::NonFinite {
                 step,
                 robot,
@@ -461,7 +457,7 @@ where
     }
 
     fn check_finite(&self) -> Result<(), SimError> {
-        let bad = |xs: &[Vector<D>]| xs.iter().position(|x| !x.iter().all(|c| c.is_finite()));
+        let bad = |xs: &[Vector<D>]| self.threads.first_non_finite(xs);
         if let Some(robot) = bad(self.backend.positions()) {
             return Err(SimError::NonFinite {
                 step: self.step,

@@ -3,7 +3,7 @@
 //! threads, bit for bit; only the time changes.
 
 use rayon::prelude::*;
-use swarmseg_core::{InOrder, Robots};
+use swarmseg_core::{InOrder, Robots, Vector};
 
 /// Robots are split over rayon's threads from this many on (below, the threads cost more than
 /// they save: docs/benchmarks.md).
@@ -22,6 +22,17 @@ impl Threads {
             on: n >= PARALLEL_MIN,
         }
     }
+
+    /// The first robot whose vector in `xs` has a NaN or infinite coordinate (the same robot
+    /// on any number of threads).
+    pub fn first_non_finite<const D: usize>(&self, xs: &[Vector<D>]) -> Option<usize> {
+        let bad = |x: &Vector<D>| !x.iter().all(|c| c.is_finite());
+        if self.on {
+            xs.par_iter().with_min_len(4096).position_first(bad)
+        } else {
+            xs.iter().position(bad)
+        }
+    }
 }
 
 impl Robots for Threads {
@@ -33,6 +44,23 @@ impl Robots for Threads {
                 .for_each(|(i, o)| *o = f(i));
         } else {
             InOrder.map(out, f);
+        }
+    }
+
+    fn update<A: Send, B: Send, F: Fn(usize, &mut A, &mut B) + Sync>(
+        &self,
+        a: &mut [A],
+        b: &mut [B],
+        f: F,
+    ) {
+        if self.on {
+            a.par_iter_mut()
+                .zip(b.par_iter_mut())
+                .with_min_len(1024)
+                .enumerate()
+                .for_each(|(i, (ai, bi))| f(i, ai, bi));
+        } else {
+            InOrder.update(a, b, f);
         }
     }
 }
