@@ -96,7 +96,8 @@ pub struct ControllerState<const D: usize> {
     scratch_rank: Vec<u32>,
     scratch_distance: Vec<f64>,
     scratch_flags: Vec<bool>,
-    scratch_scan: Vec<(u32, bool, bool)>,
+    /// Per robot: (hears another group, offset conflicts), the triggers of steps 2 and 3.
+    scratch_triggers: Vec<(bool, bool)>,
 }
 
 /// Counts of what happened in [`update_estimates`], for reporting.
@@ -125,7 +126,7 @@ impl<const D: usize> ControllerState<D> {
             scratch_rank: vec![0; n],
             scratch_distance: vec![0.0; n],
             scratch_flags: vec![false; n],
-            scratch_scan: vec![(0, false, false); n],
+            scratch_triggers: vec![(false, false); n],
         }
     }
 
@@ -174,39 +175,39 @@ pub fn update_estimates_heard<const D: usize>(
     robots: &impl Robots,
 ) -> EstimateEvents {
     // The three rules read `C_i` once per robot, while its row is in cache; each applies its
-    // own change from the start-of-step values (synchronous), so the order is free.
-    let mut scan = std::mem::take(&mut state.scratch_scan);
+    // own change from the start-of-step values (synchronous), so the order is free. Every
+    // loop over the robots is the executor's (threads for large swarms); what is left in
+    // order are the counts.
+    let mut next = std::mem::take(&mut state.scratch_rank);
+    let mut triggers = std::mem::take(&mut state.scratch_triggers);
     let st = &*state;
-    robots.map(&mut scan, |i| {
-        (
-            rank_rule(model, st, comm, i),
+    robots.update(&mut next, &mut triggers, |i, rank, trigger| {
+        *rank = rank_rule(model, st, comm, i);
+        *trigger = (
             hears_another_group(model, comm, i),
             offset_conflict(model, st, comm, i),
-        )
+        );
     });
-    let mut events = EstimateEvents::default();
-    for (i, &(rank, other, conflict)) in scan.iter().enumerate() {
-        events.rank_changes += usize::from(rank != state.rank[i]);
-        state.scratch_rank[i] = rank;
-        state.scratch_flags[i] = other;
-        events.distance_increments += usize::from(other);
-        events.offset_draws += usize::from(conflict);
-    }
-    std::mem::swap(&mut state.rank, &mut state.scratch_rank);
-    increment_and_agree(model, state, links, dt, robots);
+    let events = EstimateEvents {
+        rank_changes: state.rank.iter().zip(&next).filter(|(a, b)| a != b).count(),
+        distance_increments: triggers.iter().filter(|t| t.0).count(),
+        offset_draws: triggers.iter().filter(|t| t.1).count(),
+    };
+    state.scratch_rank = std::mem::replace(&mut state.rank, next);
+    increment_and_agree(model, state, links, dt, robots, |i| triggers[i].0);
     // Each conflicting robot draws from its own stream: the draws are independent.
     let half_width = &state.half_width;
     robots.update(&mut state.rngs, &mut state.offset, |i, rng, w| {
-        if scan[i].2 {
+        if triggers[i].1 {
             *w = draw_offset(&model.params, half_width[i], rng).1;
         }
     });
-    for (half, &(_, _, conflict)) in state.half_width.iter_mut().zip(&scan) {
-        if conflict {
+    robots.update(&mut state.half_width, &mut triggers, |_, half, trigger| {
+        if trigger.1 {
             *half = grown_half_width(&model.params, *half);
         }
-    }
-    state.scratch_scan = scan;
+    });
+    state.scratch_triggers = triggers;
     events
 }
 
@@ -259,21 +260,26 @@ pub fn offset_conflict<const D: usize>(
         .any(|&j| h[j as usize] == h[i] && within(&w[j as usize], &w[i], model.params.c_out))
 }
 
-/// Step 2 once the triggers are known (`state.scratch_flags[i]`: robot `i` hears another
-/// group): `b_i += δ_b` where triggered, then one explicit-Euler step of the consensus eq. 7.
+/// Step 2 once the triggers are known (`hears(i)`: robot `i` hears another group):
+/// `b_i += δ_b` where triggered, then one explicit-Euler step of the consensus eq. 7.
 fn increment_and_agree<const D: usize>(
     model: &Model<D>,
     state: &mut ControllerState<D>,
     links: &NeighborLists,
     dt: f64,
     robots: &impl Robots,
+    hears: impl Fn(usize) -> bool + Sync,
 ) {
     let p = &model.params;
-    for (bi, &other) in state.distance.iter_mut().zip(&state.scratch_flags) {
-        if other {
-            *bi += p.delta_b;
+    let b = &state.distance;
+    robots.map(&mut state.scratch_distance, |i| {
+        if hears(i) {
+            b[i] + p.delta_b
+        } else {
+            b[i]
         }
-    }
+    });
+    std::mem::swap(&mut state.distance, &mut state.scratch_distance);
     let gain = dt * p.k_b;
     let b = &state.distance;
     robots.map(&mut state.scratch_distance, |i| {
@@ -338,11 +344,11 @@ pub fn update_segregation_distance<const D: usize>(
     dt: f64,
     robots: &impl Robots,
 ) -> usize {
-    robots.map(&mut state.scratch_flags, |i| {
-        hears_another_group(model, comm, i)
-    });
-    let increments = state.scratch_flags.iter().filter(|&&f| f).count();
-    increment_and_agree(model, state, links, dt, robots);
+    let mut flags = std::mem::take(&mut state.scratch_flags);
+    robots.map(&mut flags, |i| hears_another_group(model, comm, i));
+    let increments = flags.iter().filter(|&&f| f).count();
+    increment_and_agree(model, state, links, dt, robots, |i| flags[i]);
+    state.scratch_flags = flags;
     increments
 }
 

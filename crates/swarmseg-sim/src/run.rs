@@ -497,22 +497,16 @@ where
         let err = (cohesive == Some(groups)).then(|| segregation_error(q, &self.group, groups));
         let segregated = err.is_some_and(|e| e <= SEGREGATION_TOLERANCE);
         let b = &self.state.distance;
-        let (lo, hi, sum) = b.iter().fold(
-            (f64::INFINITY, f64::NEG_INFINITY, 0.0),
-            |(lo, hi, s), &x| (lo.min(x), hi.max(x), s + x),
-        );
+        // The sum in order (its rounding is the summary's); the extremes on the threads.
+        let sum = b.iter().fold(0.0, |s, &x| s + x);
+        let (lo, hi) = self.threads.min_max(b);
         let started = collisions + self.overlaps.check(q, self.pass.avoid.pairs());
         self.measures = StepMeasures {
             segregation_error: err,
             mixed_pairs: mixed,
             cohesive_groups: cohesive,
             segregated,
-            ranks_correct: self
-                .state
-                .rank
-                .iter()
-                .zip(&self.group)
-                .all(|(&r, &g)| r == g),
+            ranks_correct: self.threads.all_equal(&self.state.rank, &self.group),
             b_mean: sum / b.len().max(1) as f64,
             b_spread: if b.is_empty() { 0.0 } else { hi - lo },
             collisions_started: started,

@@ -23,6 +23,30 @@ impl Threads {
         }
     }
 
+    /// The smallest and largest of `xs` (∞ and −∞ when empty; exact on any number of threads).
+    pub fn min_max(&self, xs: &[f64]) -> (f64, f64) {
+        let fold = |(lo, hi): (f64, f64), &x: &f64| (f64::min(lo, x), f64::max(hi, x));
+        let join = |a: (f64, f64), b: (f64, f64)| (a.0.min(b.0), a.1.max(b.1));
+        let empty = (f64::INFINITY, f64::NEG_INFINITY);
+        if self.on {
+            xs.par_iter()
+                .with_min_len(4096)
+                .fold(|| empty, fold)
+                .reduce(|| empty, join)
+        } else {
+            xs.iter().fold(empty, fold)
+        }
+    }
+
+    /// Whether `a[i] == b[i]` for every robot.
+    pub fn all_equal<T: PartialEq + Sync>(&self, a: &[T], b: &[T]) -> bool {
+        if self.on {
+            a.par_iter().zip(b).with_min_len(4096).all(|(x, y)| x == y)
+        } else {
+            a.iter().zip(b).all(|(x, y)| x == y)
+        }
+    }
+
     /// The first robot whose vector in `xs` has a NaN or infinite coordinate (the same robot
     /// on any number of threads).
     pub fn first_non_finite<const D: usize>(&self, xs: &[Vector<D>]) -> Option<usize> {

@@ -261,7 +261,12 @@ where
     fn refresh(&mut self, points: &[Vector<D>], r: f64) -> bool {
         self.queries += 1;
         let probe = self.tunes() && self.tuner.probe_due();
-        if self.skin > 0.0 && self.active_skin > 0.0 && !probe && self.list.serves(points, r) {
+        let parallel = self.threads(points.len());
+        if self.skin > 0.0
+            && self.active_skin > 0.0
+            && !probe
+            && self.list.serves(points, r, parallel)
+        {
             return true;
         }
         if self.skin > 0.0 {
@@ -288,7 +293,6 @@ where
         }
         let radius = r + self.active_skin;
         let parts = self.search_parts(points, radius);
-        let parallel = self.threads(points.len());
         self.list.rebuild(points, &parts, r, radius, parallel);
         true
     }

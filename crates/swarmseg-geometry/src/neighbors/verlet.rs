@@ -137,17 +137,23 @@ impl<const D: usize> VerletList<D> {
     /// Whether the list answers a query of radius `r` at `points`: same swarm, `r` no larger
     /// than it was built for, and no robot moved more than half the skin since (with a hair of
     /// margin for the rounding of the distances).
-    pub(crate) fn serves(&self, points: &[Vector<D>], r: f64) -> bool {
+    pub(crate) fn serves(&self, points: &[Vector<D>], r: f64, parallel: bool) -> bool {
         if points.len() != self.anchor.len() || r > self.serves || self.anchor.is_empty() {
             return false;
         }
         let half_skin = 0.5 * (self.radius - self.serves);
         let limit = (half_skin - 1e-9 * self.radius).max(0.0);
         let limit2 = limit * limit;
-        points
-            .iter()
-            .zip(&self.anchor)
-            .all(|(p, a)| (p - a).norm_squared() <= limit2)
+        let near = |(p, a): (&Vector<D>, &Vector<D>)| (p - a).norm_squared() <= limit2;
+        if parallel {
+            points
+                .par_iter()
+                .zip(&self.anchor)
+                .with_min_len(4096)
+                .all(near)
+        } else {
+            points.iter().zip(&self.anchor).all(near)
+        }
     }
 
     /// Moves the anchor to `points`.
