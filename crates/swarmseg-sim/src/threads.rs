@@ -51,11 +51,16 @@ impl Threads {
     /// on any number of threads).
     pub fn first_non_finite<const D: usize>(&self, xs: &[Vector<D>]) -> Option<usize> {
         let bad = |x: &Vector<D>| !x.iter().all(|c| c.is_finite());
-        if self.on {
-            xs.par_iter().with_min_len(4096).position_first(bad)
-        } else {
-            xs.iter().position(bad)
+        if !self.on {
+            return xs.iter().position(bad);
         }
+        // By chunks: rayon's per-item search costs more than the test itself.
+        const CHUNK: usize = 4096;
+        let chunk = xs
+            .par_chunks(CHUNK)
+            .position_first(|chunk| chunk.iter().any(bad))?;
+        let within = xs[chunk * CHUNK..].iter().position(bad)?;
+        Some(chunk * CHUNK + within)
     }
 }
 
@@ -86,5 +91,38 @@ impl Robots for Threads {
         } else {
             InOrder.update(a, b, f);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The threads' searches and reductions answer as the loops in order do: the first bad
+    /// robot (chunk edges, two bad robots, none), the extremes, equality.
+    #[test]
+    fn threads_answer_as_the_loops_in_order() {
+        let n = PARALLEL_MIN + 5_000;
+        let (on, off) = (Threads::for_swarm(n), Threads { on: false });
+        let mut xs: Vec<Vector<2>> = (0..n).map(|i| Vector::<2>::new(i as f64, 1.0)).collect();
+        assert_eq!(on.first_non_finite(&xs), None);
+        for bad in [0, 4095, 4096, 17_000, n - 1] {
+            let mut ys = xs.clone();
+            ys[bad].y = f64::NAN;
+            if bad + 3 < n {
+                ys[bad + 3].x = f64::INFINITY;
+            }
+            assert_eq!(on.first_non_finite(&ys), Some(bad));
+            assert_eq!(off.first_non_finite(&ys), Some(bad));
+        }
+        let b: Vec<f64> = xs.iter().map(|x| (x.x * 0.37).sin()).collect();
+        assert_eq!(on.min_max(&b), off.min_max(&b));
+        assert_eq!(on.min_max(&[]), (f64::INFINITY, f64::NEG_INFINITY));
+        let ranks: Vec<u32> = (0..n as u32).collect();
+        let mut other = ranks.clone();
+        assert!(on.all_equal(&ranks, &other));
+        other[n - 2] += 1;
+        assert!(!on.all_equal(&ranks, &other) && !off.all_equal(&ranks, &other));
+        xs.clear();
     }
 }
