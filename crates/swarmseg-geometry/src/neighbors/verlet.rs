@@ -396,13 +396,7 @@ fn lists_from_parts(n: usize, parts: &[&[(u32, u32)]], parallel: bool) -> Neighb
     // its pairs in one part).
     let parts: Vec<&[(u32, u32)]> = parts.iter().flat_map(|p| p.chunks(PIECE)).collect();
     let total: usize = parts.iter().map(|p| p.len()).sum();
-    let zeros = |len: usize| -> Vec<AtomicU32> {
-        (0..len)
-            .into_par_iter()
-            .map(|_| AtomicU32::new(0))
-            .collect()
-    };
-    let counts = zeros(n + 1);
+    let counts = atomic_zeros(n + 1);
     parts.par_iter().for_each(|part| {
         for &(i, j) in part.iter() {
             counts[i as usize + 1].fetch_add(1, Relaxed);
@@ -417,7 +411,7 @@ fn lists_from_parts(n: usize, parts: &[&[(u32, u32)]], parallel: bool) -> Neighb
         .par_iter()
         .map(|&o| AtomicU32::new(o))
         .collect();
-    let indices = zeros(total * 2);
+    let indices = atomic_zeros(total * 2);
     parts.par_iter().for_each(|part| {
         for &(i, j) in part.iter() {
             indices[fill[i as usize].fetch_add(1, Relaxed) as usize].store(j, Relaxed);
@@ -428,6 +422,14 @@ fn lists_from_parts(n: usize, parts: &[&[(u32, u32)]], parallel: bool) -> Neighb
     // The fill order depends on the threads; the transpose makes the rows sorted, canonical.
     let indices = transpose_parallel(&offsets, &unsorted);
     NeighborLists::from_csr(offsets, indices)
+}
+
+/// `len` atomic counters at zero, written on rayon's threads.
+fn atomic_zeros(len: usize) -> Vec<std::sync::atomic::AtomicU32> {
+    (0..len)
+        .into_par_iter()
+        .map(|_| std::sync::atomic::AtomicU32::new(0))
+        .collect()
 }
 
 /// Pairs per task of [`lists_from_parts`] on rayon's threads.
@@ -475,10 +477,7 @@ pub(crate) fn transpose_parallel(offsets: &[u32], unsorted: &[u32]) -> Vec<u32> 
             at += count;
         }
     }
-    let out: Vec<AtomicU32> = (0..total)
-        .into_par_iter()
-        .map(|_| AtomicU32::new(0))
-        .collect();
+    let out = atomic_zeros(total);
     cursors.par_iter_mut().enumerate().for_each(|(s, cursor)| {
         for m in bounds[s]..bounds[s + 1] {
             for &k in row(m) {
