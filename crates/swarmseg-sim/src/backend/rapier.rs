@@ -21,7 +21,9 @@
 //! | rebuild rapier's broad phase once bodies drifted [`BROAD_PHASE_DRIFT_RADII`] radii on average | bare rapier step at 10⁴ in 2D: 69 ms → 7 ms while the crowded start disperses (rapier's incremental BVH degrades as bodies move away from where it was built) | yes |
 //! | contact bookkeeping over rapier's contact pairs, sorted, no hashing | the backend's own time per step at 10⁴: 9.9 ms → 3.9 ms | yes |
 //! | rapier's `parallel` feature (its solver on rayon) | 2× *slower* at 10⁴ on 2 cores | no |
-//! | CCD off, `prediction_distance`, solver iterations 1–4 | within noise at 10⁴ | rapier's defaults (CCD off, 4 iterations) |
+//! | `prediction_distance`, solver iterations 1–4 | within noise at 10⁴ | rapier's defaults (4 iterations) |
+//! | CCD off world-wide (`max_ccd_substeps = 0`): rapier 0.36's default (`1`) sweeps every fast dynamic body against the fixed colliders, and a swarm has none | CCD's frames were 7.3% (2D, 10⁴) and 8.1% (3D, 10⁵) of the samples in the backend's step, now none (`perf record` of `swarmseg bench step --only rapier-step`, before and after); the same summaries, contacts included | yes |
+//! | the speed cap reads each body through `Index`, and takes `IndexMut` (which marks the body modified for rapier's next step) only to cap it | `IndexMut` on the bodies 4.4% → 3.2% (2D, 10⁴) and 6.4% → 3.9% (3D, 10⁵) of the backend's step, same profiles | yes |
 //! | contact stiffness (`contact_natural_frequency` 30, 120, 480 Hz) | no consistent effect on `max_penetration` (N = 100 and 1,000 under the unsaturated collision potential: 0.065–0.088 m at every setting) | rapier's default, 30 Hz |
 //!
 //! Penetration: with actuators saturated (`scenes/saturated-contact.toml`, forces ≤ 0.4 N) the
@@ -116,6 +118,9 @@ macro_rules! rapier_physics {
                 let mut p = IntegrationParameters {
                     dt: h as f32,
                     num_solver_iterations: settings.solver_iterations as usize,
+                    // CCD off world-wide: rapier's default sweeps every fast dynamic body
+                    // against the fixed colliders, and a swarm has none (module docs).
+                    max_ccd_substeps: 0,
                     ..Default::default()
                 };
                 p.contact_softness.natural_frequency = settings.contact_frequency as f32;
@@ -151,11 +156,12 @@ macro_rules! rapier_physics {
                 b.add_force(to_rapier!($rapier, force), true);
             }
             fn cap_speed(world: &mut Self::World, body: Self::Body, max: f64) {
-                let b = &mut world.bodies[body];
-                let v = b.linvel();
+                // Read through `Index`: `IndexMut` marks the body modified for rapier's next
+                // step, which only a body over the cap is.
+                let v = world.bodies[body].linvel();
                 let speed = v.length() as f64;
                 if speed > max {
-                    b.set_linvel(v * (max / speed) as f32, true);
+                    world.bodies[body].set_linvel(v * (max / speed) as f32, true);
                 }
             }
             fn step(world: &mut Self::World) {
