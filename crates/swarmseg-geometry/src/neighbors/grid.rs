@@ -4,7 +4,9 @@
 //! that touch. Cells are numbered row by row over the swarm's bounding box (a linear key);
 //! points are sorted by key and their coordinates copied in cell order (locality); each cell is
 //! paired with itself and with the forward half of the cells around it (4 in 2D, 13 in 3D), so
-//! every pair is tested once.
+//! every pair is tested once. For the neighbour rows of a Verlet list ([`Grid::rows`]) each
+//! robot's cell is paired with the whole stencil instead, so every robot's row is found, and
+//! sorted, in one place.
 //!
 //! Memory is O(N) whatever the swarm's extent. Up to `16N + 64` cells the sort is a counting
 //! sort into an array of every cell ([`Layout::Dense`]); beyond (a swarm spread along a 100 m
@@ -13,7 +15,7 @@
 //! ([`Layout::Sparse`]): no hashing, no per-cell search.
 
 use rayon::prelude::*;
-use swarmseg_core::Vector;
+use swarmseg_core::{NeighborLists, Vector};
 
 /// The dense layout is used up to this many cells per robot.
 const DENSE_CELLS_PER_ROBOT: usize = 16;
@@ -43,6 +45,10 @@ pub(crate) struct Grid<const D: usize> {
     layout: Layout,
     /// Offsets (in cells) of the forward half of the neighbour stencil.
     forward: Vec<[i64; D]>,
+    /// Offsets (in cells) of the whole stencil, in increasing key order.
+    around: Vec<[i64; D]>,
+    /// The rows of [`Self::rows`] in cell order, one buffer per chunk of cells, kept.
+    row_chunks: Vec<RowChunk>,
     keys: Vec<(u64, u32)>,
     scratch: Vec<(u64, u32)>,
     /// The most pairs a search may find (beyond, it stops: [`Self::overflowed`]).
@@ -52,8 +58,9 @@ pub(crate) struct Grid<const D: usize> {
 
 impl<const D: usize> Default for Grid<D> {
     fn default() -> Self {
-        // Offsets in {-1, 0, 1}^D whose last non-zero component is +1: half of the stencil.
-        let forward = (0..3usize.pow(D as u32))
+        // Every offset in {-1, 0, 1}^D; the code counts with the first axis fastest, as the
+        // keys do, so these are in increasing key order.
+        let around: Vec<[i64; D]> = (0..3usize.pow(D as u32))
             .map(|code| {
                 let mut off = [0i64; D];
                 let mut c = code;
@@ -63,6 +70,11 @@ impl<const D: usize> Default for Grid<D> {
                 }
                 off
             })
+            .collect();
+        // Those whose last non-zero component is +1: half of the stencil.
+        let forward = around
+            .iter()
+            .copied()
             .filter(|off| off.iter().rev().find(|&&o| o != 0) == Some(&1))
             .collect();
         Self {
@@ -74,12 +86,27 @@ impl<const D: usize> Default for Grid<D> {
             strides: [1; D],
             layout: Layout::Dense,
             forward,
+            around,
+            row_chunks: Vec::new(),
             keys: Vec::new(),
             scratch: Vec::new(),
             limit: super::MAX_PAIRS,
             overflowed: false,
         }
     }
+}
+
+/// Entries a chunk of [`Grid::rows`] writes between two checks of the pair limit.
+const COUNT_EVERY: usize = 1 << 16;
+
+/// The rows of one chunk of cells ([`Grid::rows`]), in cell order: each robot's row length and
+/// the rows' entries (robot numbers, each row sorted). `entries` is scratch as long as the most
+/// candidates the chunk saw; the first `kept` are the rows'.
+#[derive(Default)]
+struct RowChunk {
+    lens: Vec<u32>,
+    entries: Vec<u32>,
+    kept: usize,
 }
 
 /// LSD radix sort of `(key, id)` by key, stable, 11 bits a pass (as many passes as `max_key`
@@ -217,6 +244,22 @@ impl<const D: usize> Grid<D> {
         Some(key)
     }
 
+    /// The cell at offset `off` from the cell at `at`, if it is inside the grid and (sparse)
+    /// occupied; `pointer` follows this offset through the sparse layout's occupied cells
+    /// (targets of one offset grow with the cell, so it only moves forward).
+    fn neighbour_cell(&self, at: &[i64; D], off: &[i64; D], pointer: &mut usize) -> Option<usize> {
+        let target = self.offset_key(at, off)?;
+        match self.layout {
+            Layout::Dense => Some(target as usize),
+            Layout::Sparse => {
+                while *pointer < self.occupied.len() && self.occupied[*pointer] < target {
+                    *pointer += 1;
+                }
+                (self.occupied.get(*pointer) == Some(&target)).then_some(*pointer)
+            }
+        }
+    }
+
     /// Number of cells to visit (dense: all; sparse: the occupied).
     fn cell_count(&self) -> usize {
         self.start.len().saturating_sub(1)
@@ -248,28 +291,10 @@ impl<const D: usize> Grid<D> {
                 pair(a, b);
             }
         }
-        let key = match self.layout {
-            Layout::Dense => c as u64,
-            Layout::Sparse => self.occupied[c],
-        };
-        let at = self.coords(key);
+        let at = self.coords(self.key_of(c));
         for (o, off) in self.forward.iter().enumerate() {
-            let Some(target) = self.offset_key(&at, off) else {
+            let Some(nb) = self.neighbour_cell(&at, off, &mut pointers[o]) else {
                 continue;
-            };
-            let nb = match self.layout {
-                Layout::Dense => target as usize,
-                Layout::Sparse => {
-                    // Targets of one offset grow with the cell: the pointer only moves forward.
-                    let p = &mut pointers[o];
-                    while *p < self.occupied.len() && self.occupied[*p] < target {
-                        *p += 1;
-                    }
-                    if self.occupied.get(*p) != Some(&target) {
-                        continue;
-                    }
-                    *p
-                }
             };
             let (b0, b1) = (self.start[nb] as usize, self.start[nb + 1] as usize);
             for a in a0..a1 {
@@ -360,5 +385,300 @@ impl<const D: usize> Grid<D> {
         self.visit(points, r, parallel, |out: &mut Vec<(u32, u32)>, i, j, _| {
             out.push((i, j))
         })
+    }
+
+    /// The key of cell `c` (dense: its index; sparse: the `c`-th occupied cell's).
+    fn key_of(&self, c: usize) -> u64 {
+        match self.layout {
+            Layout::Dense => c as u64,
+            Layout::Sparse => self.occupied[c],
+        }
+    }
+
+    /// The points of the cells around cell `c` and of `c` itself, as ranges of sorted points in
+    /// increasing key order, into `ranges`; `pointers[o]` follows the offset `around[o]` through
+    /// the sparse layout's occupied cells as in [`Self::cell_pairs`].
+    fn around_ranges(&self, c: usize, pointers: &mut [usize], ranges: &mut Vec<(usize, usize)>) {
+        ranges.clear();
+        let at = self.coords(self.key_of(c));
+        for (o, off) in self.around.iter().enumerate() {
+            let Some(nb) = self.neighbour_cell(&at, off, &mut pointers[o]) else {
+                continue;
+            };
+            let (b0, b1) = (self.start[nb] as usize, self.start[nb + 1] as usize);
+            if b0 < b1 {
+                ranges.push((b0, b1));
+            }
+        }
+    }
+
+    /// The rows of the robots of cells `cells` into `chunk` (see [`Self::rows`]), stopping once
+    /// `found` (entries, shared by all chunks) passes twice the pair limit.
+    fn range_rows(
+        &self,
+        cells: std::ops::Range<usize>,
+        r2: f64,
+        found: &std::sync::atomic::AtomicUsize,
+        chunk: &mut RowChunk,
+    ) {
+        use std::sync::atomic::Ordering::Relaxed;
+        chunk.lens.clear();
+        chunk.kept = 0;
+        if cells.is_empty() {
+            return;
+        }
+        // Every offset lands at most `Σ strides` keys below the cell: the sparse pointers may
+        // start at the first occupied cell from there.
+        let back: u64 = self.strides.iter().sum();
+        let low = self.key_of(cells.start).saturating_sub(back);
+        let first = match self.layout {
+            Layout::Dense => 0,
+            Layout::Sparse => self.occupied.partition_point(|&k| k < low),
+        };
+        let mut pointers = vec![first; self.around.len()];
+        let mut ranges = Vec::with_capacity(self.around.len());
+        let (mut kept, mut counted) = (0usize, 0usize);
+        // Adds the entries since the last call to `found`: whether the limit is passed.
+        let over = |kept: usize, counted: &mut usize| {
+            let here = kept - std::mem::replace(counted, kept);
+            found.fetch_add(here, Relaxed) + here > 2 * self.limit
+        };
+        'cells: for c in cells {
+            let (a0, a1) = (self.start[c] as usize, self.start[c + 1] as usize);
+            if a0 == a1 {
+                continue;
+            }
+            self.around_ranges(c, &mut pointers, &mut ranges);
+            let candidates: usize = ranges.iter().map(|&(b0, b1)| b1 - b0).sum();
+            for a in a0..a1 {
+                // Room for one row's candidates at a time, and the count checked every
+                // `COUNT_EVERY` entries: a swarm packed into a few cells stops at the limit
+                // with its memory bounded, not after writing every candidate of a cell.
+                if chunk.entries.len() < kept + candidates {
+                    chunk.entries.resize(kept + candidates, 0);
+                }
+                let entries = &mut chunk.entries[..];
+                let qa = self.sorted[a];
+                let row = kept;
+                // Branch-free, as the Verlet list's filter: every candidate written, kept by
+                // advancing the length if it is a neighbour.
+                for &(b0, b1) in &ranges {
+                    for b in b0..b1 {
+                        let d2 = (qa - self.sorted[b]).norm_squared();
+                        entries[kept] = self.ids[b];
+                        kept += usize::from(d2 < r2 && b != a);
+                    }
+                }
+                entries[row..kept].sort_unstable();
+                chunk.lens.push((kept - row) as u32);
+                if kept - counted >= COUNT_EVERY && over(kept, &mut counted) {
+                    break 'cells;
+                }
+            }
+            if over(kept, &mut counted) {
+                break;
+            }
+        }
+        chunk.kept = kept;
+    }
+
+    /// The symmetric neighbour rows of radius `r` at `points` into `out` (its buffers reused):
+    /// row `i` holds every `j ≠ i` closer than `r`, sorted — the lists
+    /// [`NeighborLists::from_pairs`] makes of [`Self::pair_parts`], built without the pairs.
+    ///
+    /// Each robot's row is found on its own, in cell order, over the whole stencil (twice the
+    /// distance tests of the half stencil, each a read of a neighbouring cell's points, which
+    /// sit together), and sorted there; then the rows are copied in robot order. A list of
+    /// pairs would be scattered into rows by robot number instead: random writes across the
+    /// whole list, then a transpose to sort them. On rayon's threads with `parallel`: the same
+    /// rows. Past the pair limit [`Self::overflowed`] says so and the rows are empty.
+    pub(crate) fn rows(
+        &mut self,
+        points: &[Vector<D>],
+        r: f64,
+        parallel: bool,
+        out: &mut NeighborLists,
+    ) {
+        use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+        let n = points.len();
+        self.overflowed = false;
+        if n < 2 {
+            *out = NeighborLists::empty(n);
+            return;
+        }
+        self.build(points, r, parallel);
+        let r2 = r * r;
+        let cells = self.cell_count();
+        let per = if parallel {
+            (cells / (rayon::current_num_threads() * 16)).max(256)
+        } else {
+            cells.max(1)
+        };
+        let count = cells.div_ceil(per).max(1);
+        let mut chunks = std::mem::take(&mut self.row_chunks);
+        chunks.resize_with(count, RowChunk::default);
+        let found = AtomicUsize::new(0);
+        let fill = |k: usize, chunk: &mut RowChunk| {
+            self.range_rows(k * per..((k + 1) * per).min(cells), r2, &found, chunk)
+        };
+        if parallel && count > 1 {
+            chunks
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(k, c)| fill(k, c));
+        } else {
+            for (k, c) in chunks.iter_mut().enumerate() {
+                fill(k, c);
+            }
+        }
+        let (mut offsets, mut indices) = std::mem::take(out).into_csr();
+        if found.load(Relaxed) > 2 * self.limit {
+            self.overflowed = true;
+            self.row_chunks = chunks;
+            *out = NeighborLists::empty(n);
+            return;
+        }
+        // Where each robot's row is (its chunk and its start there), and the row lengths in
+        // robot order.
+        let mut from = vec![(0u32, 0u32); n];
+        offsets.clear();
+        offsets.resize(n + 1, 0);
+        for (k, chunk) in chunks.iter().enumerate() {
+            // The chunk's rows are those of the points of its cells, in order.
+            let first = self.start[(k * per).min(cells)] as usize;
+            let mut at = 0u32;
+            for (&i, &len) in self.ids[first..].iter().zip(&chunk.lens) {
+                from[i as usize] = (k as u32, at);
+                offsets[i as usize + 1] = len;
+                at += len;
+            }
+        }
+        for i in 0..n {
+            offsets[i + 1] += offsets[i];
+        }
+        indices.clear();
+        indices.resize(offsets[n] as usize, 0);
+        let copy = |robots: std::ops::Range<usize>, into: &mut [u32]| {
+            let mut at = 0;
+            for i in robots {
+                let (k, start) = from[i];
+                let len = (offsets[i + 1] - offsets[i]) as usize;
+                let start = start as usize;
+                into[at..at + len].copy_from_slice(&chunks[k as usize].entries[start..start + len]);
+                at += len;
+            }
+        };
+        if parallel {
+            // Ranges of robots holding about equal numbers of entries, each copied on its own.
+            let ranges = rayon::current_num_threads() * 8;
+            let total = indices.len();
+            let mut bounds: Vec<usize> = (0..ranges)
+                .map(|s| offsets[..n].partition_point(|&o| (o as usize) < total * s / ranges))
+                .collect();
+            bounds.push(n);
+            bounds.dedup();
+            let mut jobs = Vec::with_capacity(bounds.len());
+            let mut rest = &mut indices[..];
+            for w in bounds.windows(2) {
+                let len = (offsets[w[1]] - offsets[w[0]]) as usize;
+                let (here, after) = std::mem::take(&mut rest).split_at_mut(len);
+                rest = after;
+                jobs.push((w[0]..w[1], here));
+            }
+            jobs.into_par_iter()
+                .for_each(|(robots, into)| copy(robots, into));
+        } else {
+            copy(0..n, &mut indices);
+        }
+        self.row_chunks = chunks;
+        *out = NeighborLists::from_csr(offsets, indices);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::rngs::SmallRng;
+    use rand::{Rng, SeedableRng};
+
+    /// The rows the grid writes itself are the lists of its pairs, in both layouts, on one
+    /// thread and on 1 to 4 of rayon's, ties at exactly `r` and 0, 1, 2 robots included; the
+    /// buffers of a previous, larger result are reused without leaking into the next.
+    #[test]
+    fn rows_are_the_lists_of_the_pairs() {
+        let mut rng = SmallRng::seed_from_u64(5);
+        let mut swarms: Vec<(Vec<Vector<2>>, f64)> = Vec::new();
+        for n in [0usize, 1, 2, 40, 3000] {
+            let cloud = (0..n)
+                .map(|_| Vector::<2>::from_fn(|_, _| rng.random_range(-8.0..8.0)))
+                .collect();
+            swarms.push((cloud, 0.7));
+        }
+        // Clumps far apart: the sparse layout.
+        let clumps: Vec<Vector<2>> = (0..3000)
+            .map(|k| {
+                let at = 1e5 * ((k % 30) as f64).sin();
+                Vector::<2>::from_fn(|_, _| at + rng.random_range(-1.0..1.0))
+            })
+            .collect();
+        swarms.push((clumps, 0.3));
+        // A lattice of spacing r: every axis neighbour at exactly r (not a neighbour).
+        let lattice: Vec<Vector<2>> = (0..900)
+            .map(|k| Vector::<2>::new((k % 30) as f64 * 0.5, (k / 30) as f64 * 0.5))
+            .collect();
+        swarms.push((lattice, 0.5));
+        let mut grid = Grid::<2>::default();
+        let mut out = NeighborLists::complete(50);
+        for (points, r) in &swarms {
+            let pairs: Vec<(u32, u32)> = grid.pair_parts(points, *r, false).concat();
+            let want = NeighborLists::from_pairs(points.len(), &pairs);
+            let layout = grid.layout();
+            grid.rows(points, *r, false, &mut out);
+            assert_eq!(out, want, "{} robots, one thread", points.len());
+            assert_eq!(grid.layout(), layout);
+            for threads in 1..=4 {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                pool.install(|| grid.rows(points, *r, true, &mut out));
+                assert_eq!(out, want, "{} robots, {threads} threads", points.len());
+            }
+        }
+        assert!(swarms.iter().any(|(p, r)| {
+            grid.rows(p, *r, false, &mut out);
+            grid.layout() == Layout::Sparse
+        }));
+    }
+
+    /// Past the pair limit the rows stop, come back empty and say so.
+    #[test]
+    fn rows_stop_at_the_pair_limit() {
+        let points: Vec<Vector<3>> = (0..200)
+            .map(|k| Vector::<3>::new(k as f64 * 1e-3, 0.0, 0.0))
+            .collect();
+        let mut grid = Grid::<3> {
+            limit: 100,
+            ..Grid::default()
+        };
+        let mut out = NeighborLists::default();
+        grid.rows(&points, 1.0, false, &mut out);
+        assert!(grid.overflowed());
+        assert_eq!(out, NeighborLists::empty(200));
+        grid.rows(&points[..10], 1.0, false, &mut out);
+        assert!(!grid.overflowed());
+        assert_eq!(out.pair_count(), 45);
+        // 2,000 robots in one cell, 4 million candidates: the rows stop a row or so past the
+        // limit, not at the end of the cell.
+        let packed: Vec<Vector<3>> = (0..2000)
+            .map(|k| Vector::<3>::new(k as f64 * 1e-4, 0.0, 0.0))
+            .collect();
+        grid.rows(&packed, 1.0, false, &mut out);
+        assert!(grid.overflowed());
+        let written: usize = grid.row_chunks.iter().map(|c| c.entries.len()).sum();
+        assert!(
+            written < 2 * 100 + COUNT_EVERY + 2 * 2000,
+            "{written} entries"
+        );
     }
 }

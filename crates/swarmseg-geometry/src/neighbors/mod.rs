@@ -8,7 +8,10 @@
 //! whatever the extent), parry's BVH ([`bvh`]), or `auto`: the cell list, whose layout (an
 //! array of every cell, or only the occupied ones for a swarm spread thin) is picked from the
 //! swarm's extent at each rebuild — on every workload of docs/benchmarks.md the cell list beats
-//! the BVH, so the BVH is used only when asked for. Every method ends with the same exact test
+//! the BVH, so the BVH is used only when asked for. The cell list writes the list's rows itself
+//! ([`grid::Grid::rows`]: each robot's row over the whole stencil, sorted where it is found),
+//! and a pass without a skin is such a list at `r`, re-tested at once (except in 3D on one
+//! thread, where the half stencil's pairs, sorted into rows, cost less). Every method ends with the same exact test
 //! ([`swarmseg_core::within`] on the `f64` positions, `‖a − b‖² < r²`: a pair at exactly `r` is
 //! not a neighbour), so the pairs are exactly the brute force's, whatever the method, the
 //! skin or the threads; the result rows are sorted, so nothing downstream depends on them.
@@ -292,8 +295,18 @@ where
             return false;
         }
         let radius = r + self.active_skin;
-        let parts = self.search_parts(points, radius);
-        self.list.rebuild(points, &parts, r, radius, parallel);
+        if matches!(self.method, SearchMethod::Bvh(_)) {
+            let parts = self.search_parts(points, radius);
+            self.list.rebuild(points, &parts, r, radius, parallel);
+        } else {
+            // The cell list writes the rows itself, without a list of pairs between.
+            self.rebuilds += 1;
+            let grid = &mut self.grid;
+            self.list.rebuild_rows(points, r, radius, |rows| {
+                grid.rows(points, radius, parallel, rows)
+            });
+            self.picked = Some(Picked::Grid(self.grid.layout()));
+        }
         true
     }
 
@@ -318,12 +331,25 @@ where
             return;
         }
         self.rebuilds += 1;
-        let parts = self.grid.visit(
-            points,
-            radii.max(),
-            parallel,
-            |c: &mut Classified, i, j, d2| c.push(&radii, i, j, d2),
-        );
+        let r = radii.max();
+        if parallel || D == 2 {
+            // A list without a skin, re-tested at once: the grid writes its rows, in parallel
+            // without atomics, for less than its pairs cost to sort into rows (a 10⁵-robot
+            // clumped swarm: 0.7× on one thread, 0.5× on two in 2D; 0.7× on two in 3D).
+            let grid = &mut self.grid;
+            self.list
+                .rebuild_rows(points, r, r, |rows| grid.rows(points, r, parallel, rows));
+            self.picked = Some(Picked::Grid(self.grid.layout()));
+            self.list.pass(points, radii, out, parallel);
+            return;
+        }
+        // In 3D on one thread the rows' whole stencil (27 cells against the pairs' 14) costs
+        // more than the sort saves on a sparse swarm (1.35× on a uniform cloud of 10⁵).
+        let parts = self
+            .grid
+            .visit(points, r, parallel, |c: &mut Classified, i, j, d2| {
+                c.push(&radii, i, j, d2)
+            });
         self.picked = Some(Picked::Grid(self.grid.layout()));
         verlet::assemble(points.len(), parts, out, parallel);
     }

@@ -193,6 +193,22 @@ impl<const D: usize> VerletList<D> {
         self.rows = lists_from_parts(points.len(), &parts, parallel);
     }
 
+    /// Rebuilds the list with the rows `fill` writes (every pair within `radius` of `points`,
+    /// as sorted symmetric rows; the buffers of the last list reused), to serve queries up to
+    /// `serves ≤ radius`.
+    pub(crate) fn rebuild_rows(
+        &mut self,
+        points: &[Vector<D>],
+        serves: f64,
+        radius: f64,
+        fill: impl FnOnce(&mut NeighborLists),
+    ) {
+        self.radius = radius;
+        self.serves = serves;
+        self.anchor_at(points);
+        fill(&mut self.rows);
+    }
+
     /// Every listed pair `(i, j)`, `i < j`, closer than `r` at `points`, in row order (the rows
     /// spread over rayon's threads with `parallel`).
     pub(crate) fn pairs(&self, points: &[Vector<D>], r: f64, parallel: bool) -> Vec<(u32, u32)> {
