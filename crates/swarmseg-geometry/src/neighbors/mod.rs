@@ -11,10 +11,11 @@
 //! the BVH, so the BVH is used only when asked for. The cell list writes the list's rows itself
 //! ([`grid::Grid::rows`]: each robot's row over the whole stencil, sorted where it is found),
 //! and a pass without a skin is such a list at `r`, re-tested at once (except in 3D on one
-//! thread, where the half stencil's pairs, sorted into rows, cost less). Every method ends with the same exact test
-//! ([`swarmseg_core::within`] on the `f64` positions, `‖a − b‖² < r²`: a pair at exactly `r` is
-//! not a neighbour), so the pairs are exactly the brute force's, whatever the method, the
-//! skin or the threads; the result rows are sorted, so nothing downstream depends on them.
+//! thread, where the half stencil's pairs, sorted into rows, cost less). Every method ends
+//! with the same exact test ([`swarmseg_core::within`] on the `f64` positions,
+//! `‖a − b‖² < r²`: a pair at exactly `r` is not a neighbour), so the pairs are exactly the
+//! brute force's, whatever the method, the skin or the threads; the result rows are sorted, so
+//! nothing downstream depends on them.
 
 pub mod bvh;
 pub mod grid;
