@@ -300,15 +300,26 @@ where
             let parts = self.search_parts(points, radius);
             self.list.rebuild(points, &parts, r, radius, parallel);
         } else {
-            // The cell list writes the rows itself, without a list of pairs between.
-            self.rebuilds += 1;
-            let grid = &mut self.grid;
-            self.list.rebuild_rows(points, r, radius, |rows| {
-                grid.rows(points, radius, parallel, rows)
-            });
-            self.picked = Some(Picked::Grid(self.grid.layout()));
+            self.rebuild_from_grid(points, r, radius, parallel);
         }
         true
+    }
+
+    /// Rebuilds the list from the cell list's rows within `radius` (written by the grid itself,
+    /// without a list of pairs between), to serve queries up to `serves`.
+    fn rebuild_from_grid(
+        &mut self,
+        points: &[Vector<D>],
+        serves: f64,
+        radius: f64,
+        parallel: bool,
+    ) {
+        self.rebuilds += 1;
+        let grid = &mut self.grid;
+        self.list.rebuild_rows(points, serves, radius, |rows| {
+            grid.rows(points, radius, parallel, rows)
+        });
+        self.picked = Some(Picked::Grid(self.grid.layout()));
     }
 
     /// `C_i`, `K_i` and the links of every robot at `points`, into `out` (its buffers reused).
@@ -331,19 +342,16 @@ where
             verlet::classify(points, &pairs, radii, out, parallel);
             return;
         }
-        self.rebuilds += 1;
         let r = radii.max();
         if parallel || D == 2 {
             // A list without a skin, re-tested at once: the grid writes its rows, in parallel
             // without atomics, for less than its pairs cost to sort into rows (a 10⁵-robot
             // clumped swarm: 0.7× on one thread, 0.5× on two in 2D; 0.7× on two in 3D).
-            let grid = &mut self.grid;
-            self.list
-                .rebuild_rows(points, r, r, |rows| grid.rows(points, r, parallel, rows));
-            self.picked = Some(Picked::Grid(self.grid.layout()));
+            self.rebuild_from_grid(points, r, r, parallel);
             self.list.pass(points, radii, out, parallel);
             return;
         }
+        self.rebuilds += 1;
         // In 3D on one thread the rows' whole stencil (27 cells against the pairs' 14) costs
         // more than the sort saves on a sparse swarm (1.35× on a uniform cloud of 10⁵).
         let parts = self
