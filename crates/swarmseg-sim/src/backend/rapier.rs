@@ -6,9 +6,11 @@
 //! Each control step: the controller's `u_i` is computed once (by the run loop) from the
 //! positions and velocities rapier reports; the force `m·u_i` (clamped to `max_force`)
 //! *replaces* the body's persistent user force and is held for the control period while rapier
-//! takes `substeps` steps of `dt / substeps`, capping speed at `max_speed` after each. rapier
-//! works in `f32` (positions resolve to about `1e-7` of their magnitude); values cross to the
-//! `f64` controller here and only here.
+//! takes `substeps` steps of `dt / substeps`. Under `max_speed` a body whose held force would
+//! take it past the cap within a step is given the smaller force that brings it to the cap (as
+//! the ideal backend caps `v + h·u` before it moves a robot), and every speed is capped again
+//! after each step (contacts push too). rapier works in `f32` (positions resolve to about
+//! `1e-7` of their magnitude); values cross to the `f64` controller here and only here.
 //!
 //! ## Configuration choices, and the measurement behind each
 //!
@@ -272,7 +274,10 @@ where
     bodies: Vec<<Dim<D> as Physics<D>>::Body>,
     q: Vec<Vector<D>>,
     v: Vec<Vector<D>>,
+    /// The force held for the control step (`m·u_i`, clamped at `max_force`), and the force
+    /// each body was last given (the held one, or less where the speed cap binds).
     forces: Vec<Vector<D>>,
+    applied: Vec<Vector<D>>,
     substeps: u32,
     h: f64,
     actuator: Actuator,
@@ -318,6 +323,7 @@ where
             q: positions.to_vec(),
             v: vec![Vector::<D>::zeros(); n],
             forces: vec![Vector::<D>::zeros(); n],
+            applied: vec![Vector::<D>::zeros(); n],
             substeps: scene.substeps(),
             h,
             actuator,
@@ -357,6 +363,39 @@ where
         if drift > self.rebuild_drift {
             <Dim<D>>::rebuild_broad_phase(&mut self.world, &self.bodies);
             self.built_at.clone_from(&self.q);
+        }
+    }
+
+    /// Gives each body its force for the next rapier step (every body at the first sub-step,
+    /// afterwards only those whose force changes): the held force, or, where that would take
+    /// the body past `max_speed` within the step, the force that brings it to the cap,
+    /// `F' = m (cap(v + h F/m) − v) / h` — as the ideal backend caps `v + h u` *before* moving
+    /// the robot (SPEC §2.6). Capping only after rapier's step would let the held force move
+    /// the body at the uncapped speed for the whole step: in the step bench's swarm (cap
+    /// 0.5 m/s) robots moved 2.4–3.3 cm per 10 ms step, 5–6.6 times the cap. `|F'| ≤ |F|`
+    /// (capping is the projection onto a ball, which `v` is in, and projections do not
+    /// lengthen differences), so `max_force` still holds. Contacts may push a body past the
+    /// cap within the step; its speed is capped again after it.
+    fn apply_forces(&mut self, first: bool) {
+        let (h, a) = (self.h, self.actuator);
+        for (((held, applied), v), b) in self
+            .forces
+            .iter()
+            .zip(&mut self.applied)
+            .zip(&self.v)
+            .zip(&self.bodies)
+        {
+            let mut f = *held;
+            if let Some(max) = a.max_speed {
+                let reached = v + f * (h / a.mass);
+                if reached.norm() > max {
+                    f = (a.cap_speed(reached) - v) * (a.mass / h);
+                }
+            }
+            if first || f != *applied {
+                <Dim<D>>::set_force(&mut self.world, *b, &f);
+                *applied = f;
+            }
         }
     }
 
@@ -411,13 +450,13 @@ where
     fn step(&mut self, u: &[Vector<D>], after_substep: &mut SubstepFn<'_, D>) -> StepReport {
         self.maybe_rebuild_broad_phase();
         let mut report = StepReport::default();
-        for ((f, u), b) in self.forces.iter_mut().zip(u).zip(&self.bodies) {
+        for (f, u) in self.forces.iter_mut().zip(u) {
             let (force, norm) = self.actuator.force(u);
             *f = force;
             report.max_applied = report.max_applied.max(norm);
-            <Dim<D>>::set_force(&mut self.world, *b, f);
         }
         for k in 1..=self.substeps {
+            self.apply_forces(k == 1);
             self.rapier_step(&mut report);
             if let Some(max) = self.actuator.max_speed {
                 for b in &self.bodies {
@@ -502,6 +541,70 @@ mod tests {
     #[test]
     fn mass_is_explicit_and_forces_are_replaced_3d() {
         constant_acceleration::<3>();
+    }
+
+    /// Under `max_speed` a robot pushed far harder than the cap allows moves as on the ideal
+    /// backend: at most `max_speed · h` per sub-step, along the same path (to rapier's `f32`).
+    /// Capping only after rapier's step, the held force moved it `h · (v + h·u)`: 10 cm per
+    /// 10 ms step here, 33 times the cap.
+    fn speed_cap_bounds_the_motion<const D: usize>(substeps: u32)
+    where
+        Dim<D>: Physics<D>,
+    {
+        let scene = lone_robot_scene(D, 1.0)
+            .edit(|r| r.substeps = Some(substeps))
+            .unwrap();
+        let act = Actuator {
+            mass: 1.0,
+            max_force: None,
+            max_speed: Some(0.3),
+        };
+        let mut rapier = RapierBackend::<D>::new(&[Vector::<D>::zeros()], &scene, act);
+        let mut ideal = super::super::ideal::IdealBackend::<D>::new(
+            vec![Vector::<D>::zeros()],
+            0.01,
+            substeps,
+            act,
+        );
+        let h = 0.01 / f64::from(substeps);
+        for step in 0..40 {
+            // Hard along the first axis, then hard back and sideways: the cap binds throughout.
+            let u = Vector::<D>::from_fn(|i, _| match (i, step < 20) {
+                (0, true) => 1000.0,
+                (0, false) => -1000.0,
+                (1, false) => 500.0,
+                _ => 0.0,
+            });
+            let before = rapier.positions()[0];
+            let mut worst = 0.0f64;
+            let mut last = before;
+            rapier.step(&[u], &mut |_, q| {
+                worst = worst.max((q[0] - last).norm());
+                last = q[0];
+            });
+            ideal.step(&[u], &mut |_, _| {});
+            assert!(
+                worst <= 0.3 * h * (1.0 + 1e-5),
+                "{D}D, {substeps} sub-steps, step {step}: moved {worst} m in a sub-step of {h} s"
+            );
+            let apart = (rapier.positions()[0] - ideal.positions()[0]).norm();
+            assert!(
+                apart < 1e-5,
+                "{D}D, step {step}: {apart} m from the ideal robot"
+            );
+        }
+        assert!(
+            (rapier.positions()[0] - Vector::<D>::zeros()).norm() > 0.01,
+            "the robot moved"
+        );
+    }
+
+    #[test]
+    fn speed_cap_bounds_the_motion_as_on_the_ideal_backend() {
+        for substeps in [1, 4] {
+            speed_cap_bounds_the_motion::<2>(substeps);
+            speed_cap_bounds_the_motion::<3>(substeps);
+        }
     }
 
     #[test]
