@@ -211,36 +211,41 @@ impl<const D: usize> VerletList<D> {
 
     /// Every listed pair `(i, j)`, `i < j`, closer than `r` at `points`, in row order (the rows
     /// spread over rayon's threads with `parallel`).
+    ///
+    /// Each pair is taken from the row of its lower end: the entries above `i`, a suffix of the
+    /// sorted row, tested branch-free as the pass's filter does (every candidate written, kept
+    /// by advancing the length), where a filter's branch per candidate mispredicted about as
+    /// often as it was taken on a clumped swarm.
     pub(crate) fn pairs(&self, points: &[Vector<D>], r: f64, parallel: bool) -> Vec<(u32, u32)> {
         let r2 = r * r;
         let rows = &self.rows;
-        let some = |from: usize, to: usize, out: &mut Vec<(u32, u32)>| {
+        let above = |i: usize| {
+            let row = rows.of(i);
+            &row[row.partition_point(|&j| j as usize <= i)..]
+        };
+        // The pairs of rows `from..to`, in a vector as long as their candidates (zeroed memory
+        // from the allocator, no reallocation), cut to the pairs found.
+        let some = |from: usize, to: usize| {
+            let mut out = vec![(0u32, 0u32); (from..to).map(|i| above(i).len()).sum()];
+            let mut kept = 0;
             for i in from..to {
                 let qi = points[i];
-                out.extend(
-                    rows.of(i)
-                        .iter()
-                        .filter(|&&j| {
-                            j as usize > i && (qi - points[j as usize]).norm_squared() < r2
-                        })
-                        .map(|&j| (i as u32, j)),
-                );
+                for &j in above(i) {
+                    out[kept] = (i as u32, j);
+                    kept += usize::from((qi - points[j as usize]).norm_squared() < r2);
+                }
             }
+            out.truncate(kept);
+            out
         };
         let n = rows.len();
         if !parallel {
-            let mut out = Vec::new();
-            some(0, n, &mut out);
-            return out;
+            return some(0, n);
         }
         let chunk = (n / (rayon::current_num_threads() * 8)).max(1024);
         let parts: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(chunk))
             .into_par_iter()
-            .map(|k| {
-                let mut out = Vec::new();
-                some(k * chunk, ((k + 1) * chunk).min(n), &mut out);
-                out
-            })
+            .map(|k| some(k * chunk, ((k + 1) * chunk).min(n)))
             .collect();
         parts.concat()
     }
