@@ -26,6 +26,7 @@
 //! | `prediction_distance`, solver iterations 1–4 | within noise at 10⁴ | rapier's defaults (4 iterations) |
 //! | CCD off world-wide (`max_ccd_substeps = 0`): rapier 0.36's default (`1`) sweeps every fast dynamic body against the fixed colliders, and a swarm has none | CCD's frames were 7.3% (2D, 10⁴) and 8.1% (3D, 10⁵) of the samples in the backend's step, now none (`perf record` of `swarmseg bench step --only rapier-step`, before and after); the same summaries, contacts included | yes |
 //! | the speed cap reads each body through `Index`, and takes `IndexMut` (which marks the body modified for rapier's next step) only to cap it | `IndexMut` on the bodies 4.4% → 3.2% (2D, 10⁴) and 6.4% → 3.9% (3D, 10⁵) of the backend's step, same profiles | yes |
+//! | after each rapier step, each body visited once (its speed capped and its state read together, where a capping pass and a reading pass visited every body twice), and the robots of a contact pair read from the collider handles (robot `i`'s collider is the world's `i`-th, asserted when it is added) instead of the colliders' `user_data` | the backend's own frames (`RapierBackend::step`, the body and collider lookups, the cap, reads and forces) 8.6% → 6.2% of the rapier step's samples (2D, 10⁵), 7.3% → 6.5% (3D, 10⁴; `perf record` of `swarmseg bench step --only rapier-step`, before and after); the same summaries | yes |
 //! | contact stiffness (`contact_natural_frequency` 30, 120, 480 Hz) | no consistent effect on `max_penetration` (N = 100 and 1,000 under the unsaturated collision potential: 0.065–0.088 m at every setting) | rapier's default, 30 Hz |
 //!
 //! Penetration: with actuators saturated (`scenes/saturated-contact.toml`, forces ≤ 0.4 N) the
@@ -56,8 +57,13 @@ pub trait Physics<const D: usize>: Space<D> {
     fn add_ball(world: &mut Self::World, at: &Vector<D>, ball: &Ball, index: u32) -> Self::Body;
     /// Replaces (does not add to) the body's persistent user force.
     fn set_force(world: &mut Self::World, body: Self::Body, force: &Vector<D>);
-    /// Caps the body's speed at `max`.
-    fn cap_speed(world: &mut Self::World, body: Self::Body, max: f64);
+    /// The body's position and velocity, its speed first capped at `max` (if any): one visit
+    /// of the body (the backend's pass after each rapier step).
+    fn read_capped(
+        world: &mut Self::World,
+        body: Self::Body,
+        max: Option<f64>,
+    ) -> (Vector<D>, Vector<D>);
     /// One rapier step.
     fn step(world: &mut Self::World);
     /// Calls `f(i, j, impulse, closest)` for every narrow-phase contact pair: the robots'
@@ -150,21 +156,42 @@ macro_rules! rapier_physics {
                     .restitution(ball.restitution as f32)
                     .friction(ball.friction as f32)
                     .user_data(index as u128);
-                world.insert(body, collider).0
+                let (body, collider) = world.insert(body, collider);
+                // Robot `i`'s collider is the `i`-th of the world's: `contact_pairs` reads the
+                // robots from the handles, without a visit to the colliders.
+                assert_eq!(
+                    collider.into_raw_parts().0,
+                    index,
+                    "colliders in robot order"
+                );
+                body
             }
             fn set_force(world: &mut Self::World, body: Self::Body, force: &Vector<$d>) {
                 let b = &mut world.bodies[body];
                 b.reset_forces(false);
                 b.add_force(to_rapier!($rapier, force), true);
             }
-            fn cap_speed(world: &mut Self::World, body: Self::Body, max: f64) {
+            fn read_capped(
+                world: &mut Self::World,
+                body: Self::Body,
+                max: Option<f64>,
+            ) -> (Vector<$d>, Vector<$d>) {
                 // Read through `Index`: `IndexMut` marks the body modified for rapier's next
                 // step, which only a body over the cap is.
-                let v = world.bodies[body].linvel();
-                let speed = v.length() as f64;
-                if speed > max {
-                    world.bodies[body].set_linvel(v * (max / speed) as f32, true);
+                let b = &world.bodies[body];
+                let (q, mut v) = (b.translation().to_array(), b.linvel());
+                if let Some(max) = max {
+                    let speed = v.length() as f64;
+                    if speed > max {
+                        v *= (max / speed) as f32;
+                        world.bodies[body].set_linvel(v, true);
+                    }
                 }
+                let v = v.to_array();
+                (
+                    Vector::<$d>::from_fn(|k, _| q[k] as f64),
+                    Vector::<$d>::from_fn(|k, _| v[k] as f64),
+                )
             }
             fn step(world: &mut Self::World) {
                 world.step();
@@ -176,8 +203,9 @@ macro_rules! rapier_physics {
                         .iter()
                         .flat_map(|m| m.points.iter().map(|p| p.dist as f64))
                         .fold(f64::INFINITY, f64::min);
-                    let a = world.colliders[pair.collider1].user_data as u32;
-                    let b = world.colliders[pair.collider2].user_data as u32;
+                    // The `i`-th collider is robot `i`'s (`add_ball`).
+                    let a = pair.collider1.into_raw_parts().0;
+                    let b = pair.collider2.into_raw_parts().0;
                     f(a, b, pair.total_impulse_magnitude() as f64, closest);
                 }
             }
@@ -458,12 +486,11 @@ where
         for k in 1..=self.substeps {
             self.apply_forces(k == 1);
             self.rapier_step(&mut report);
-            if let Some(max) = self.actuator.max_speed {
-                for b in &self.bodies {
-                    <Dim<D>>::cap_speed(&mut self.world, *b, max);
-                }
+            // Speeds capped and the state read in one visit of each body.
+            let max = self.actuator.max_speed;
+            for ((b, q), v) in self.bodies.iter().zip(&mut self.q).zip(&mut self.v) {
+                (*q, *v) = <Dim<D>>::read_capped(&mut self.world, *b, max);
             }
-            self.read_back();
             after_substep(k, &self.q);
         }
         report
