@@ -58,7 +58,7 @@ pub trait Physics<const D: usize>: Space<D> {
     /// Replaces (does not add to) the body's persistent user force.
     fn set_force(world: &mut Self::World, body: Self::Body, force: &Vector<D>);
     /// The body's position and velocity, its speed first capped at `max` (if any): one visit
-    /// of the body (the backend's pass after each rapier step).
+    /// of the body (`RapierBackend::read_back`).
     fn read_capped(
         world: &mut Self::World,
         body: Self::Body,
@@ -72,8 +72,6 @@ pub trait Physics<const D: usize>: Space<D> {
     fn contact_pairs(world: &Self::World, f: &mut impl FnMut(u32, u32, f64, f64));
     /// Puts the body at `q` with velocity `v`.
     fn teleport(world: &mut Self::World, body: Self::Body, q: &Vector<D>, v: &Vector<D>);
-    /// The body's position and velocity.
-    fn read(world: &Self::World, body: Self::Body) -> (Vector<D>, Vector<D>);
 
     /// Starts rapier's broad phase afresh: its BVH is built anew at the next step (every
     /// collider marked moved, so none is left out).
@@ -213,14 +211,6 @@ macro_rules! rapier_physics {
                 let b = &mut world.bodies[body];
                 b.set_translation(to_rapier!($rapier, q), true);
                 b.set_linvel(to_rapier!($rapier, v), true);
-            }
-            fn read(world: &Self::World, body: Self::Body) -> (Vector<$d>, Vector<$d>) {
-                let b = &world.bodies[body];
-                let (q, v) = (b.translation().to_array(), b.linvel().to_array());
-                (
-                    Vector::<$d>::from_fn(|k, _| q[k] as f64),
-                    Vector::<$d>::from_fn(|k, _| v[k] as f64),
-                )
             }
 
             fn rebuild_broad_phase(world: &mut Self::World, bodies: &[Self::Body]) {
@@ -362,7 +352,7 @@ where
             built_at: positions.to_vec(),
             rebuild_drift: BROAD_PHASE_DRIFT_RADII * ball.radius,
         };
-        backend.read_back();
+        backend.read_back(None);
         backend
     }
 
@@ -373,7 +363,7 @@ where
         for ((b, q), v) in self.bodies.iter().zip(positions).zip(velocities) {
             <Dim<D>>::teleport(&mut self.world, *b, q, v);
         }
-        self.read_back();
+        self.read_back(None);
     }
 
     /// Rebuilds rapier's broad phase once the bodies have moved, on average, `rebuild_drift`
@@ -427,9 +417,11 @@ where
         }
     }
 
-    fn read_back(&mut self) {
+    /// Reads every body's position and velocity, its speed first capped at `max` (if any):
+    /// one visit of each body.
+    fn read_back(&mut self, max: Option<f64>) {
         for ((b, q), v) in self.bodies.iter().zip(&mut self.q).zip(&mut self.v) {
-            (*q, *v) = <Dim<D>>::read(&self.world, *b);
+            (*q, *v) = <Dim<D>>::read_capped(&mut self.world, *b, max);
         }
     }
 
@@ -486,11 +478,7 @@ where
         for k in 1..=self.substeps {
             self.apply_forces(k == 1);
             self.rapier_step(&mut report);
-            // Speeds capped and the state read in one visit of each body.
-            let max = self.actuator.max_speed;
-            for ((b, q), v) in self.bodies.iter().zip(&mut self.q).zip(&mut self.v) {
-                (*q, *v) = <Dim<D>>::read_capped(&mut self.world, *b, max);
-            }
+            self.read_back(self.actuator.max_speed);
             after_substep(k, &self.q);
         }
         report
