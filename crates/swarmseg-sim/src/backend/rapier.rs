@@ -53,7 +53,8 @@ pub trait Physics<const D: usize>: Space<D> {
     /// An empty world without gravity stepping `h` seconds (see [`WorldSettings`]).
     fn world(h: f64, settings: &WorldSettings) -> Self::World;
     /// Inserts robot `index`: a dynamic ball at `at`, rotations locked, no damping, never
-    /// sleeping; `index` is the collider's user data.
+    /// sleeping. Robots are added in order, so its collider is the world's `index`-th
+    /// (asserted): [`Physics::contact_pairs`] reads the robots from the collider handles.
     fn add_ball(world: &mut Self::World, at: &Vector<D>, ball: &Ball, index: u32) -> Self::Body;
     /// Replaces (does not add to) the body's persistent user force.
     fn set_force(world: &mut Self::World, body: Self::Body, force: &Vector<D>);
@@ -152,8 +153,7 @@ macro_rules! rapier_physics {
                 let collider = ColliderBuilder::ball(ball.radius as f32)
                     .mass(ball.mass as f32)
                     .restitution(ball.restitution as f32)
-                    .friction(ball.friction as f32)
-                    .user_data(index as u128);
+                    .friction(ball.friction as f32);
                 let (body, collider) = world.insert(body, collider);
                 // Robot `i`'s collider is the `i`-th of the world's: `contact_pairs` reads the
                 // robots from the handles, without a visit to the colliders.
