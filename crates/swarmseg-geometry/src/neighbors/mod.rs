@@ -121,6 +121,8 @@ where
     picked: Option<Picked>,
     /// `auto`'s choice of skin, by measured cost.
     tuner: Tuner,
+    /// Seconds the query under way spent rebuilding the list (for the tuner).
+    build_seconds: f64,
 }
 
 impl<const D: usize> Default for NeighborSearch<D>
@@ -155,6 +157,7 @@ where
             rebuilds: 0,
             picked: None,
             tuner: Tuner::default(),
+            build_seconds: 0.0,
         }
     }
 
@@ -195,8 +198,25 @@ where
 
     fn clocked(&mut self, start: Option<Instant>) {
         if let Some(start) = start {
-            self.tuner.record(start.elapsed().as_secs_f64());
+            self.tuner
+                .record(start.elapsed().as_secs_f64(), self.build_seconds);
         }
+    }
+
+    /// On a tuned search's first query, times `fresh` (the query answered by a fresh search)
+    /// for the tuner ([`Tuner::wants_fresh_sample`]), and leaves no trace of it: the list it
+    /// may have written is forgotten and the rebuilds it counted uncounted, so the query then
+    /// builds the first list as it would have.
+    fn sample_fresh(&mut self, fresh: impl FnOnce(&mut Self)) {
+        if !(self.tunes() && self.tuner.wants_fresh_sample()) {
+            return;
+        }
+        let rebuilds = self.rebuilds;
+        let start = Instant::now();
+        fresh(self);
+        self.tuner.fresh_sample(start.elapsed().as_secs_f64());
+        self.rebuilds = rebuilds;
+        self.list.forget();
     }
 
     /// Spreads the work over rayon's threads for swarms of at least [`PARALLEL_MIN`] robots
@@ -264,7 +284,8 @@ where
     /// rebuilt with a skin), `false` if no skin is in use — then the query searches afresh.
     fn refresh(&mut self, points: &[Vector<D>], r: f64) -> bool {
         self.queries += 1;
-        let probe = self.tunes() && self.tuner.probe_due();
+        self.build_seconds = 0.0;
+        let probe = self.tunes() && (self.tuner.probe_due() || self.tuner.gives_up());
         let parallel = self.threads(points.len());
         if self.skin > 0.0
             && self.active_skin > 0.0
@@ -296,12 +317,14 @@ where
             return false;
         }
         let radius = r + self.active_skin;
+        let start = self.clock();
         if matches!(self.method, SearchMethod::Bvh(_)) {
             let parts = self.search_parts(points, radius);
             self.list.rebuild(points, &parts, r, radius, parallel);
         } else {
             self.rebuild_from_grid(points, r, radius, parallel);
         }
+        self.build_seconds = start.map_or(0.0, |t| t.elapsed().as_secs_f64());
         true
     }
 
@@ -324,6 +347,7 @@ where
 
     /// `C_i`, `K_i` and the links of every robot at `points`, into `out` (its buffers reused).
     pub fn pass_into(&mut self, points: &[Vector<D>], radii: Radii, out: &mut ProximityPass) {
+        self.sample_fresh(|s| s.pass_fresh(points, radii, out));
         let start = self.clock();
         self.pass_unclocked(points, radii, out);
         self.clocked(start);
@@ -336,7 +360,13 @@ where
             self.list.pass(points, radii, out, parallel);
             return;
         }
-        // No skin in use: this query's search is the pass, its pairs classified as found.
+        self.pass_fresh(points, radii, out);
+    }
+
+    /// The pass by a fresh search (no skin in use): the search is the pass, its pairs
+    /// classified as found.
+    fn pass_fresh(&mut self, points: &[Vector<D>], radii: Radii, out: &mut ProximityPass) {
+        let parallel = self.threads(points.len());
         if matches!(self.method, SearchMethod::Bvh(_)) {
             let pairs = self.search(points, radii.max());
             verlet::classify(points, &pairs, radii, out, parallel);
@@ -374,6 +404,7 @@ where
     /// Every unordered pair with `‖q_i − q_j‖ < r`, as `(i, j)` with `i < j`, in no particular
     /// order (the all-pairs query itself; [`Self::pairs_within`] sorts it).
     pub fn pairs_unsorted(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+        self.sample_fresh(|s| drop(std::hint::black_box(s.search(points, r))));
         let start = self.clock();
         let pairs = if self.refresh(points, r) {
             self.list.pairs(points, r, self.threads(points.len()))
@@ -594,6 +625,37 @@ mod tests {
         let mut s = NeighborSearch::<2>::new(SearchMethod::Grid);
         s.pairs_within(&cloud::<2>(500, 1.0, 3), 0.3);
         assert_eq!(s.picked(), Some(Picked::Grid(Layout::Dense)));
+    }
+
+    /// `auto`'s first query also times a fresh search and leaves no trace of it: one list
+    /// built (the whole skin), and the answer the brute force's, for the pass and the pairs.
+    #[test]
+    fn auto_times_a_fresh_search_beside_its_first_query() {
+        let p = cloud::<2>(3000, 10.0, 4);
+        for parallel in [false, true] {
+            let search = || {
+                NeighborSearch::<2>::new(SearchMethod::Auto)
+                    .skin(0.3)
+                    .parallel_from(if parallel { 0 } else { usize::MAX })
+            };
+            let mut s = search();
+            assert_eq!(s.pairs_within(&p, 0.5), brute_force_pairs(&p, 0.5));
+            assert_eq!((s.rebuilds(), s.active_skin()), (1, 0.3));
+            // Only the fresh search is measured yet (the list's epoch is under way).
+            let measured = s.skin_costs().map(|(_, c)| c.is_some());
+            assert_eq!(measured, [false, false, true]);
+            let mut s = search();
+            let pass = s.pass(&p, 0.5, 0.2);
+            assert_eq!(
+                pass.comm.pairs().collect::<Vec<_>>(),
+                brute_force_pairs(&p, 0.5)
+            );
+            assert_eq!(
+                pass.avoid.pairs().collect::<Vec<_>>(),
+                brute_force_pairs(&p, 0.2)
+            );
+            assert_eq!((s.rebuilds(), s.active_skin()), (1, 0.3));
+        }
     }
 
     /// Many steps of motion at up to 2 cm per step: the list is rebuilt now and then (some

@@ -14,6 +14,14 @@
 //! [`PROBE_MAX`]), and again after [`PROBE_EVERY`] when the choice in use turns dearer by
 //! half, so probing costs a few percent at most.
 //!
+//! A list can lose even before its build is counted: on a clumped cloud of 10⁶ robots its
+//! ~40–100 candidates a robot, read from all over memory, cost 1.3–1.7× a fresh search per
+//! query, and its epoch lasts ~20 queries of a second each. So the first query also times
+//! one fresh search ([`Tuner::wants_fresh_sample`]), and a list whose queries — its build
+//! left out — cost more than [`GIVE_UP`]× the fresh search's is given up at once
+//! ([`Tuner::gives_up`]) rather than at the end of its epoch; the smaller skins, not yet
+//! measured, are presumed to cost what it did until a probe measures them.
+//!
 //! The choice changes only the time a query takes: every choice finds exactly the pairs of the
 //! brute force, so results never depend on the clock.
 
@@ -26,6 +34,10 @@ pub const FRESH: usize = SKIN_FRACTIONS.len() - 1;
 
 /// Queries timed per epoch of fresh searches.
 pub const FRESH_EPOCH: u32 = 4;
+
+/// A list is given up, before its epoch ends, when its queries without its build cost more
+/// than this many times the fresh search's (above 1: a tie is no reason to switch).
+pub const GIVE_UP: f64 = 1.1;
 
 /// Queries between two measurements of a losing choice, at first.
 pub const PROBE_EVERY: u64 = 256;
@@ -52,6 +64,8 @@ pub(crate) struct Tuner {
     /// Whether the epoch under way measures a choice that was losing.
     probing: bool,
     epoch_seconds: f64,
+    /// The epoch's seconds but a list's build (what its queries cost once it is built).
+    epoch_kept_seconds: f64,
     epoch_queries: u32,
     queries: u64,
     since_probe: u64,
@@ -67,6 +81,7 @@ impl Default for Tuner {
             continues: false,
             probing: false,
             epoch_seconds: 0.0,
+            epoch_kept_seconds: 0.0,
             epoch_queries: 0,
             queries: 0,
             since_probe: 0,
@@ -93,9 +108,33 @@ impl Tuner {
             && (epoch >= self.probe_every || (self.probing && epoch >= u64::from(PROBE_LIST)))
     }
 
-    /// One query answered by the choice in use took `seconds`.
-    pub(crate) fn record(&mut self, seconds: f64) {
+    /// Whether the next query should also time a fresh search, for [`Self::fresh_sample`]: the
+    /// first query, once.
+    pub(crate) fn wants_fresh_sample(&self) -> bool {
+        self.queries == 0 && self.cost[FRESH].is_none()
+    }
+
+    /// A fresh search, timed beside the first query, took `seconds`: the fresh search's cost
+    /// until its own epoch measures it.
+    pub(crate) fn fresh_sample(&mut self, seconds: f64) {
+        self.cost[FRESH] = Some(seconds);
+    }
+
+    /// Whether the list in use costs more per query, its build left out, than [`GIVE_UP`]×
+    /// the fresh search as last measured: then it is given up before its epoch ends.
+    pub(crate) fn gives_up(&self) -> bool {
+        self.arm != FRESH
+            && self.epoch_queries > 0
+            && self.cost[FRESH].is_some_and(|fresh| {
+                self.epoch_kept_seconds > GIVE_UP * fresh * f64::from(self.epoch_queries)
+            })
+    }
+
+    /// One query answered by the choice in use took `seconds`, of which a list's build took
+    /// `build` (0 for a query the list served as it was).
+    pub(crate) fn record(&mut self, seconds: f64, build: f64) {
         self.epoch_seconds += seconds;
+        self.epoch_kept_seconds += (seconds - build).max(0.0);
         self.epoch_queries += 1;
         self.queries += 1;
         self.since_probe += 1;
@@ -115,6 +154,7 @@ impl Tuner {
             }
             return self.arm;
         }
+        let gave_up = self.gives_up();
         let x = self.epoch_seconds / f64::from(self.epoch_queries);
         let arm = self.arm;
         self.cost[arm] = Some(match self.cost[arm] {
@@ -129,7 +169,18 @@ impl Tuner {
         });
         self.measured_at[arm] = self.queries;
         self.epoch_seconds = 0.0;
+        self.epoch_kept_seconds = 0.0;
         self.epoch_queries = 0;
+        if gave_up {
+            // A list that lost without its build: the smaller skins are presumed to cost as
+            // much (a probe measures them, the stalest first).
+            for a in 0..FRESH {
+                if self.cost[a].is_none() {
+                    self.cost[a] = self.cost[arm];
+                    self.measured_at[a] = 0;
+                }
+            }
+        }
         let arms = (0..SKIN_FRACTIONS.len()).filter(|&a| allowed(a));
         if let Some(untried) = arms.clone().find(|&a| self.cost[a].is_none()) {
             self.switch(untried);
@@ -187,21 +238,47 @@ mod tests {
         let mut t = Tuner::default();
         let mut spent = [0; 3];
         let mut age = 0;
+        if t.wants_fresh_sample() {
+            t.fresh_sample(cost(FRESH));
+        }
         let mut arm = t.decide(|_| true);
         for _ in 0..queries {
-            if arm == FRESH || age == life || t.probe_due() {
+            if arm == FRESH || age == life || t.probe_due() || t.gives_up() {
                 arm = t.decide(|_| true);
                 age = 0;
             }
-            let mut s = cost(arm);
-            if age == 0 && arm != FRESH {
-                s += build(arm);
-            }
+            let built = if age == 0 && arm != FRESH {
+                build(arm)
+            } else {
+                0.0
+            };
             age += 1;
-            t.record(s);
+            t.record(cost(arm) + built, built);
             spent[arm] += 1;
         }
         spent
+    }
+
+    #[test]
+    fn a_list_dearer_than_the_fresh_search_without_its_build_is_given_up_at_once() {
+        // The fresh search, timed beside the first query, is cheaper than the list's queries
+        // even without its build: the list serves one query, the smaller skin none.
+        let spent = drive(20, 20, |a| [1.7, 1.6, 1.0][a], |_| 4.0);
+        assert_eq!(spent, [1, 0, 19]);
+        // Within GIVE_UP of it, the list keeps its epoch (and wins: no build after the first).
+        let spent = drive(20, 20, |a| [1.05, 1.6, 1.0][a], |_| 4.0);
+        assert_eq!(spent, [20, 0, 0]);
+        // Without the fresh sample, nothing is given up before the epoch ends.
+        let mut t = Tuner::default();
+        assert_eq!(t.decide(|_| true), 0);
+        t.record(5.0, 4.0);
+        t.record(1.7, 0.0);
+        assert!(!t.gives_up());
+        t.fresh_sample(1.0);
+        assert!(t.gives_up());
+        // Given up: the untried half skin is presumed as dear, so the fresh search is next.
+        assert_eq!(t.decide(|_| true), FRESH);
+        assert_eq!(t.costs()[1], t.costs()[0]);
     }
 
     #[test]
@@ -237,7 +314,7 @@ mod tests {
             while queries < 100_000 {
                 let a = t.decide(|_| true);
                 for _ in 0..if a == FRESH { 1 } else { 10 } {
-                    t.record(cost(a));
+                    t.record(cost(a), 0.0);
                     queries += 1;
                     if phase == 1 {
                         spent[a] += 1;
@@ -252,13 +329,13 @@ mod tests {
     fn a_choice_the_motion_rules_out_is_left_at_once() {
         let mut t = Tuner::default();
         assert_eq!(t.decide(|_| true), 0);
-        t.record(1.0);
+        t.record(1.0, 0.0);
         assert_eq!(t.decide(|a| a == FRESH), FRESH);
-        t.record(1.0);
+        t.record(1.0, 0.0);
         // Still ruled out: the fresh search, whatever the costs.
         for _ in 0..100 {
             assert_eq!(t.decide(|a| a == FRESH), FRESH);
-            t.record(5.0);
+            t.record(5.0, 0.0);
         }
         assert!(t.costs()[FRESH].is_some());
     }
