@@ -203,20 +203,21 @@ where
         }
     }
 
-    /// On a tuned search's first query, times `fresh` (the query answered by a fresh search)
-    /// for the tuner ([`Tuner::wants_fresh_sample`]), and leaves no trace of it: the list it
-    /// may have written is forgotten and the rebuilds it counted uncounted, so the query then
-    /// builds the first list as it would have.
+    /// Right after a tuned search's first query, times `fresh` (the query answered again by a
+    /// fresh search, with the cell list's buffers warm from the first list's build) for the
+    /// tuner ([`Tuner::wants_fresh_sample`]), and leaves no trace of it: the first list is set
+    /// aside meanwhile, and the rebuilds the search counted are uncounted.
     fn sample_fresh(&mut self, fresh: impl FnOnce(&mut Self)) {
         if !(self.tunes() && self.tuner.wants_fresh_sample()) {
             return;
         }
-        let rebuilds = self.rebuilds;
+        let (rebuilds, picked) = (self.rebuilds, self.picked);
+        let list = std::mem::take(&mut self.list);
         let start = Instant::now();
         fresh(self);
         self.tuner.fresh_sample(start.elapsed().as_secs_f64());
-        self.rebuilds = rebuilds;
-        self.list.forget();
+        self.list = list;
+        (self.rebuilds, self.picked) = (rebuilds, picked);
     }
 
     /// Spreads the work over rayon's threads for swarms of at least [`PARALLEL_MIN`] robots
@@ -347,10 +348,11 @@ where
 
     /// `C_i`, `K_i` and the links of every robot at `points`, into `out` (its buffers reused).
     pub fn pass_into(&mut self, points: &[Vector<D>], radii: Radii, out: &mut ProximityPass) {
-        self.sample_fresh(|s| s.pass_fresh(points, radii, out));
         let start = self.clock();
         self.pass_unclocked(points, radii, out);
         self.clocked(start);
+        // The same pass again (its result is the same, exactly), timed for the tuner.
+        self.sample_fresh(|s| s.pass_fresh(points, radii, out));
     }
 
     fn pass_unclocked(&mut self, points: &[Vector<D>], radii: Radii, out: &mut ProximityPass) {
@@ -404,7 +406,6 @@ where
     /// Every unordered pair with `‖q_i − q_j‖ < r`, as `(i, j)` with `i < j`, in no particular
     /// order (the all-pairs query itself; [`Self::pairs_within`] sorts it).
     pub fn pairs_unsorted(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
-        self.sample_fresh(|s| drop(std::hint::black_box(s.search(points, r))));
         let start = self.clock();
         let pairs = if self.refresh(points, r) {
             self.list.pairs(points, r, self.threads(points.len()))
@@ -412,6 +413,7 @@ where
             self.search(points, r)
         };
         self.clocked(start);
+        self.sample_fresh(|s| drop(std::hint::black_box(s.search(points, r))));
         pairs
     }
 
@@ -627,7 +629,7 @@ mod tests {
         assert_eq!(s.picked(), Some(Picked::Grid(Layout::Dense)));
     }
 
-    /// `auto`'s first query also times a fresh search and leaves no trace of it: one list
+    /// `auto` times a fresh search after its first query and leaves no trace of it: one list
     /// built (the whole skin), and the answer the brute force's, for the pass and the pairs.
     #[test]
     fn auto_times_a_fresh_search_beside_its_first_query() {

@@ -16,8 +16,9 @@
 //!
 //! A list can lose even before its build is counted: on a clumped cloud of 10⁶ robots its
 //! ~40–100 candidates a robot, read from all over memory, cost 1.3–1.7× a fresh search per
-//! query, and its epoch lasts ~20 queries of a second each. So the first query also times
-//! one fresh search ([`Tuner::wants_fresh_sample`]), and a list whose queries — its build
+//! query, and its epoch lasts ~20 queries of a second each. So the first query is followed by
+//! one fresh search, timed ([`Tuner::wants_fresh_sample`]; after the first query, the cell
+//! list's buffers are allocated and warm, as they are for every fresh search after it), and a list whose queries — its build
 //! left out — cost more than [`GIVE_UP`]× the fresh search's is given up at once
 //! ([`Tuner::gives_up`]) rather than at the end of its epoch; the smaller skins, not yet
 //! measured, are presumed to cost what it did until a probe measures them.
@@ -108,13 +109,13 @@ impl Tuner {
             && (epoch >= self.probe_every || (self.probing && epoch >= u64::from(PROBE_LIST)))
     }
 
-    /// Whether the next query should also time a fresh search, for [`Self::fresh_sample`]: the
-    /// first query, once.
+    /// Whether a fresh search should be timed now, for [`Self::fresh_sample`]: once, right
+    /// after the first query.
     pub(crate) fn wants_fresh_sample(&self) -> bool {
-        self.queries == 0 && self.cost[FRESH].is_none()
+        self.queries == 1 && self.cost[FRESH].is_none()
     }
 
-    /// A fresh search, timed beside the first query, took `seconds`: the fresh search's cost
+    /// A fresh search, timed after the first query, took `seconds`: the fresh search's cost
     /// until its own epoch measures it.
     pub(crate) fn fresh_sample(&mut self, seconds: f64) {
         self.cost[FRESH] = Some(seconds);
@@ -238,9 +239,6 @@ mod tests {
         let mut t = Tuner::default();
         let mut spent = [0; 3];
         let mut age = 0;
-        if t.wants_fresh_sample() {
-            t.fresh_sample(cost(FRESH));
-        }
         let mut arm = t.decide(|_| true);
         for _ in 0..queries {
             if arm == FRESH || age == life || t.probe_due() || t.gives_up() {
@@ -255,13 +253,16 @@ mod tests {
             age += 1;
             t.record(cost(arm) + built, built);
             spent[arm] += 1;
+            if t.wants_fresh_sample() {
+                t.fresh_sample(cost(FRESH));
+            }
         }
         spent
     }
 
     #[test]
     fn a_list_dearer_than_the_fresh_search_without_its_build_is_given_up_at_once() {
-        // The fresh search, timed beside the first query, is cheaper than the list's queries
+        // The fresh search, timed after the first query, is cheaper than the list's queries
         // even without its build: the list serves one query, the smaller skin none.
         let spent = drive(20, 20, |a| [1.7, 1.6, 1.0][a], |_| 4.0);
         assert_eq!(spent, [1, 0, 19]);

@@ -156,11 +156,6 @@ impl<const D: usize> VerletList<D> {
         }
     }
 
-    /// Forgets the list: it serves nothing until rebuilt.
-    pub(crate) fn forget(&mut self) {
-        self.anchor.clear();
-    }
-
     /// Moves the anchor to `points`.
     pub(crate) fn anchor_at(&mut self, points: &[Vector<D>]) {
         self.anchor.clear();
