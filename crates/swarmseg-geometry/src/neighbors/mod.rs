@@ -295,12 +295,19 @@ where
         {
             return true;
         }
+        // Whether the motion was measured (a pass over every robot, so only when a decision
+        // asks: on most queries of `auto`'s fresh searches none does).
+        let mut measured = false;
         if self.skin > 0.0 {
-            // How far robots moved per query since the last build rules out the skins they
+            // How far robots moved per query since the list's anchor rules out the skins they
             // would outrun (the first list gets one: nothing has moved yet).
-            let moved = self.list.moved(points);
-            let per_query = moved / (self.queries - self.built_at).max(1) as f64;
-            let lasts = |skin: f64| moved == f64::INFINITY || per_query < 0.25 * skin;
+            let moved = std::cell::OnceCell::new();
+            let queries = (self.queries - self.built_at).max(1) as f64;
+            let list = &self.list;
+            let lasts = |skin: f64| {
+                let moved = *moved.get_or_init(|| list.moved(points));
+                moved == f64::INFINITY || moved / queries < 0.25 * skin
+            };
             let skin = self.skin;
             self.active_skin = if self.tunes() {
                 skin * SKIN_FRACTIONS[self.tuner.decide(|a| lasts(SKIN_FRACTIONS[a] * skin))]
@@ -309,14 +316,18 @@ where
             } else {
                 0.0
             };
+            measured = moved.get().is_some();
         }
-        self.built_at = self.queries;
         if self.active_skin == 0.0 {
-            if self.skin > 0.0 {
-                self.list.anchor_at(points); // to see when the motion slows
+            if measured {
+                // To see when the motion slows (unmeasured, the anchor stays where it was and
+                // the next measure spans the queries since).
+                self.list.anchor_at(points);
+                self.built_at = self.queries;
             }
             return false;
         }
+        self.built_at = self.queries;
         let radius = r + self.active_skin;
         let start = self.clock();
         if matches!(self.method, SearchMethod::Bvh(_)) {
