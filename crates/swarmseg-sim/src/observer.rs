@@ -221,10 +221,12 @@ impl<const D: usize> Observer<D> for Observers<'_, D> {
     }
 }
 
-/// The colour every reporter (Rerun, the PNG plots) gives group `k`: a fixed palette of ten,
-/// then golden-angle hues.
+/// The colour every reporter (Rerun, the PNG plots) gives group `k`: a fixed palette of
+/// fifteen (Trubetskoy's distinct colours, the pale ones left out: they vanish on a white
+/// plot), then golden-angle hues. Fifteen so that every method of a `swarmseg bench` plot has
+/// its own colour; golden-angle hues past ten came close to the palette's own.
 pub fn group_rgb(k: usize) -> [u8; 3] {
-    const PALETTE: [(u8, u8, u8); 10] = [
+    const PALETTE: [(u8, u8, u8); 15] = [
         (230, 25, 75),
         (60, 180, 75),
         (0, 130, 200),
@@ -235,6 +237,11 @@ pub fn group_rgb(k: usize) -> [u8; 3] {
         (240, 50, 230),
         (128, 128, 0),
         (0, 128, 128),
+        (128, 0, 0),
+        (0, 0, 128),
+        (170, 110, 40),
+        (128, 128, 128),
+        (170, 220, 0),
     ];
     if let Some(&(r, g, b)) = PALETTE.get(k) {
         return [r, g, b];
@@ -250,4 +257,23 @@ pub fn group_rgb(k: usize) -> [u8; 3] {
         _ => (240.0, 40.0, x),
     };
     [r as u8, g as u8, b as u8]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::group_rgb;
+
+    /// Every method of a bench plot (fifteen) and every group up to fifteen gets a colour
+    /// well apart from the others' (the golden-angle hues once came within 44 of the palette).
+    #[test]
+    fn the_first_fifteen_colours_are_far_apart() {
+        let rgb = |k: usize| group_rgb(k).map(f64::from);
+        for a in 0..15 {
+            for b in 0..a {
+                let (x, y) = (rgb(a), rgb(b));
+                let d = (0..3).map(|c| (x[c] - y[c]).powi(2)).sum::<f64>().sqrt();
+                assert!(d > 55.0, "colours {b} and {a}: {:?} {:?}", y, x);
+            }
+        }
+    }
 }
