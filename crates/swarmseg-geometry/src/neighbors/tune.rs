@@ -37,8 +37,9 @@ pub const FRESH: usize = SKIN_FRACTIONS.len() - 1;
 pub const FRESH_EPOCH: u32 = 4;
 
 /// A list is given up, before its epoch ends, when its queries without its build cost more
-/// than this many times the fresh search's (above 1: a tie is no reason to switch).
-pub const GIVE_UP: f64 = 1.1;
+/// than this many times the fresh search's. 1: such a list cannot pay, since its builds only
+/// add to that (with a margin of 1.1, a list up to 1.1× dearer per query was kept).
+pub const GIVE_UP: f64 = 1.0;
 
 /// Queries between two measurements of a losing choice, at first.
 pub const PROBE_EVERY: u64 = 256;
@@ -266,9 +267,12 @@ mod tests {
         // even without its build: the list serves one query, the smaller skin none.
         let spent = drive(20, 20, |a| [1.7, 1.6, 1.0][a], |_| 4.0);
         assert_eq!(spent, [1, 0, 19]);
-        // Within GIVE_UP of it, the list keeps its epoch (and wins: no build after the first).
-        let spent = drive(20, 20, |a| [1.05, 1.6, 1.0][a], |_| 4.0);
+        // Cheaper per query, the list keeps its epoch (and wins: no build after the first).
+        let spent = drive(20, 20, |a| [0.95, 1.6, 1.0][a], |_| 4.0);
         assert_eq!(spent, [20, 0, 0]);
+        // Dearer by a hair, it is given up too: its builds would only add to that.
+        let spent = drive(20, 20, |a| [1.05, 1.6, 1.0][a], |_| 4.0);
+        assert_eq!(spent, [1, 0, 19]);
         // Without the fresh sample, nothing is given up before the epoch ends.
         let mut t = Tuner::default();
         assert_eq!(t.decide(|_| true), 0);
