@@ -121,8 +121,8 @@ where
     picked: Option<Picked>,
     /// `auto`'s choice of skin, by measured cost.
     tuner: Tuner,
-    /// Seconds the query under way spent rebuilding the list (for the tuner).
-    build_seconds: f64,
+    /// Whether the query under way rebuilt the list (for the tuner).
+    built: bool,
 }
 
 impl<const D: usize> Default for NeighborSearch<D>
@@ -157,7 +157,7 @@ where
             rebuilds: 0,
             picked: None,
             tuner: Tuner::default(),
-            build_seconds: 0.0,
+            built: false,
         }
     }
 
@@ -198,8 +198,7 @@ where
 
     fn clocked(&mut self, start: Option<Instant>) {
         if let Some(start) = start {
-            self.tuner
-                .record(start.elapsed().as_secs_f64(), self.build_seconds);
+            self.tuner.record(start.elapsed().as_secs_f64(), self.built);
         }
     }
 
@@ -285,7 +284,7 @@ where
     /// rebuilt with a skin), `false` if no skin is in use — then the query searches afresh.
     fn refresh(&mut self, points: &[Vector<D>], r: f64) -> bool {
         self.queries += 1;
-        self.build_seconds = 0.0;
+        self.built = false;
         let probe = self.tunes() && (self.tuner.probe_due() || self.tuner.gives_up());
         let parallel = self.threads(points.len());
         if self.skin > 0.0
@@ -329,14 +328,13 @@ where
         }
         self.built_at = self.queries;
         let radius = r + self.active_skin;
-        let start = self.clock();
+        self.built = true;
         if matches!(self.method, SearchMethod::Bvh(_)) {
             let parts = self.search_parts(points, radius);
             self.list.rebuild(points, &parts, r, radius, parallel);
         } else {
             self.rebuild_from_grid(points, r, radius, parallel);
         }
-        self.build_seconds = start.map_or(0.0, |t| t.elapsed().as_secs_f64());
         true
     }
 

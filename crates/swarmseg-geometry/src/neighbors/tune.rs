@@ -17,11 +17,13 @@
 //! A list can lose even before its build is counted: on a clumped cloud of 10⁶ robots its
 //! ~40–100 candidates a robot, read from all over memory, cost 1.3–1.7× a fresh search per
 //! query, and its epoch lasts ~20 queries of a second each. So the first query is followed by
-//! one fresh search, timed ([`Tuner::wants_fresh_sample`]; after the first query, the cell
-//! list's buffers are allocated and warm, as they are for every fresh search after it), and a list whose queries — its build
-//! left out — cost more than [`GIVE_UP`]× the fresh search's is given up at once
-//! ([`Tuner::gives_up`]) rather than at the end of its epoch; the smaller skins, not yet
-//! measured, are presumed to cost what it did until a probe measures them.
+//! one fresh search, timed ([`Tuner::wants_fresh_sample`]; the cell list's buffers are then
+//! allocated and warm, as for every fresh search after it), and a list that costs more than
+//! [`GIVE_UP`]× that on a query it serves as it is is given up at once ([`Tuner::gives_up`])
+//! rather than at the end of its epoch. (Not on the query of its build: at 10⁶ robots its
+//! answer there also pays the build's first touches of memory: 1.4× a later one's or more.)
+//! The smaller skins, not yet measured, are presumed to cost what it did until a probe
+//! measures them.
 //!
 //! The choice changes only the time a query takes: every choice finds exactly the pairs of the
 //! brute force, so results never depend on the clock.
@@ -66,8 +68,10 @@ pub(crate) struct Tuner {
     /// Whether the epoch under way measures a choice that was losing.
     probing: bool,
     epoch_seconds: f64,
-    /// The epoch's seconds but a list's build (what its queries cost once it is built).
+    /// The seconds of the epoch's queries that a list served as it was (no build in them: the
+    /// query after a build pays for the build's first touches of memory too), and how many.
     epoch_kept_seconds: f64,
+    epoch_kept: u32,
     epoch_queries: u32,
     queries: u64,
     since_probe: u64,
@@ -84,6 +88,7 @@ impl Default for Tuner {
             probing: false,
             epoch_seconds: 0.0,
             epoch_kept_seconds: 0.0,
+            epoch_kept: 0,
             epoch_queries: 0,
             queries: 0,
             since_probe: 0,
@@ -122,21 +127,23 @@ impl Tuner {
         self.cost[FRESH] = Some(seconds);
     }
 
-    /// Whether the list in use costs more per query, its build left out, than [`GIVE_UP`]×
-    /// the fresh search as last measured: then it is given up before its epoch ends.
+    /// Whether the list in use costs more per query it serves as it is than [`GIVE_UP`]× the
+    /// fresh search as last measured: then it is given up before its epoch ends.
     pub(crate) fn gives_up(&self) -> bool {
         self.arm != FRESH
-            && self.epoch_queries > 0
+            && self.epoch_kept > 0
             && self.cost[FRESH].is_some_and(|fresh| {
-                self.epoch_kept_seconds > GIVE_UP * fresh * f64::from(self.epoch_queries)
+                self.epoch_kept_seconds > GIVE_UP * fresh * f64::from(self.epoch_kept)
             })
     }
 
-    /// One query answered by the choice in use took `seconds`, of which a list's build took
-    /// `build` (0 for a query the list served as it was).
-    pub(crate) fn record(&mut self, seconds: f64, build: f64) {
+    /// One query answered by the choice in use took `seconds`; `built`: a list was built for it.
+    pub(crate) fn record(&mut self, seconds: f64, built: bool) {
         self.epoch_seconds += seconds;
-        self.epoch_kept_seconds += (seconds - build).max(0.0);
+        if !built {
+            self.epoch_kept_seconds += seconds;
+            self.epoch_kept += 1;
+        }
         self.epoch_queries += 1;
         self.queries += 1;
         self.since_probe += 1;
@@ -172,6 +179,7 @@ impl Tuner {
         self.measured_at[arm] = self.queries;
         self.epoch_seconds = 0.0;
         self.epoch_kept_seconds = 0.0;
+        self.epoch_kept = 0;
         self.epoch_queries = 0;
         if gave_up {
             // A list that lost without its build: the smaller skins are presumed to cost as
@@ -252,7 +260,7 @@ mod tests {
                 0.0
             };
             age += 1;
-            t.record(cost(arm) + built, built);
+            t.record(cost(arm) + built, built > 0.0);
             spent[arm] += 1;
             if t.wants_fresh_sample() {
                 t.fresh_sample(cost(FRESH));
@@ -264,22 +272,29 @@ mod tests {
     #[test]
     fn a_list_dearer_than_the_fresh_search_without_its_build_is_given_up_at_once() {
         // The fresh search, timed after the first query, is cheaper than the list's queries
-        // even without its build: the list serves one query, the smaller skin none.
+        // even without its build: the list serves its build's query and one more, the
+        // smaller skin none.
         let spent = drive(20, 20, |a| [1.7, 1.6, 1.0][a], |_| 4.0);
-        assert_eq!(spent, [1, 0, 19]);
+        assert_eq!(spent, [2, 0, 18]);
         // Cheaper per query, the list keeps its epoch (and wins: no build after the first).
         let spent = drive(20, 20, |a| [0.95, 1.6, 1.0][a], |_| 4.0);
         assert_eq!(spent, [20, 0, 0]);
         // Dearer by a hair, it is given up too: its builds would only add to that.
         let spent = drive(20, 20, |a| [1.05, 1.6, 1.0][a], |_| 4.0);
-        assert_eq!(spent, [1, 0, 19]);
+        assert_eq!(spent, [2, 0, 18]);
         // Without the fresh sample, nothing is given up before the epoch ends.
         let mut t = Tuner::default();
         assert_eq!(t.decide(|_| true), 0);
-        t.record(5.0, 4.0);
-        t.record(1.7, 0.0);
+        t.record(5.0, true);
+        t.record(1.7, false);
         assert!(!t.gives_up());
+        // With it, only after a query the list served as it was (not the build's own).
+        let mut t = Tuner::default();
+        assert_eq!(t.decide(|_| true), 0);
+        t.record(5.0, true);
         t.fresh_sample(1.0);
+        assert!(!t.gives_up());
+        t.record(1.7, false);
         assert!(t.gives_up());
         // Given up: the untried half skin is presumed as dear, so the fresh search is next.
         assert_eq!(t.decide(|_| true), FRESH);
@@ -319,7 +334,7 @@ mod tests {
             while queries < 100_000 {
                 let a = t.decide(|_| true);
                 for _ in 0..if a == FRESH { 1 } else { 10 } {
-                    t.record(cost(a), 0.0);
+                    t.record(cost(a), false);
                     queries += 1;
                     if phase == 1 {
                         spent[a] += 1;
@@ -334,13 +349,13 @@ mod tests {
     fn a_choice_the_motion_rules_out_is_left_at_once() {
         let mut t = Tuner::default();
         assert_eq!(t.decide(|_| true), 0);
-        t.record(1.0, 0.0);
+        t.record(1.0, false);
         assert_eq!(t.decide(|a| a == FRESH), FRESH);
-        t.record(1.0, 0.0);
+        t.record(1.0, false);
         // Still ruled out: the fresh search, whatever the costs.
         for _ in 0..100 {
             assert_eq!(t.decide(|a| a == FRESH), FRESH);
-            t.record(5.0, 0.0);
+            t.record(5.0, false);
         }
         assert!(t.costs()[FRESH].is_some());
     }
