@@ -641,7 +641,7 @@ mod tests {
     /// `auto` times a fresh search after its first query and leaves no trace of it: one list
     /// built (the whole skin), and the answer the brute force's, for the pass and the pairs.
     #[test]
-    fn auto_times_a_fresh_search_beside_its_first_query() {
+    fn auto_times_a_fresh_search_after_its_first_query() {
         let p = cloud::<2>(3000, 10.0, 4);
         for parallel in [false, true] {
             let search = || {
