@@ -21,7 +21,8 @@
 //! allocated and warm, as for every fresh search after it), and a list that costs more than
 //! [`GIVE_UP`]× that on a query it serves as it is is given up at once ([`Tuner::gives_up`])
 //! rather than at the end of its epoch. (Not on the query of its build: at 10⁶ robots its
-//! answer there also pays the build's first touches of memory: 1.4× a later one's or more.)
+//! answer there also pays the build's first touches of memory, and cost more than a fresh
+//! search where the list's later queries cost less.)
 //! The smaller skins, not yet measured, are presumed to cost what it did until a probe
 //! measures them.
 //!
