@@ -121,8 +121,6 @@ where
     picked: Option<Picked>,
     /// `auto`'s choice of skin, by measured cost.
     tuner: Tuner,
-    /// Whether the query under way rebuilt the list (for the tuner).
-    built: bool,
 }
 
 impl<const D: usize> Default for NeighborSearch<D>
@@ -157,7 +155,6 @@ where
             rebuilds: 0,
             picked: None,
             tuner: Tuner::default(),
-            built: false,
         }
     }
 
@@ -198,7 +195,9 @@ where
 
     fn clocked(&mut self, start: Option<Instant>) {
         if let Some(start) = start {
-            self.tuner.record(start.elapsed().as_secs_f64(), self.built);
+            // A list built at this query: it is in use and its anchor is this query's.
+            let built = self.active_skin > 0.0 && self.built_at == self.queries;
+            self.tuner.record(start.elapsed().as_secs_f64(), built);
         }
     }
 
@@ -284,7 +283,6 @@ where
     /// rebuilt with a skin), `false` if no skin is in use — then the query searches afresh.
     fn refresh(&mut self, points: &[Vector<D>], r: f64) -> bool {
         self.queries += 1;
-        self.built = false;
         let probe = self.tunes() && (self.tuner.probe_due() || self.tuner.gives_up());
         let parallel = self.threads(points.len());
         if self.skin > 0.0
@@ -328,7 +326,6 @@ where
         }
         self.built_at = self.queries;
         let radius = r + self.active_skin;
-        self.built = true;
         if matches!(self.method, SearchMethod::Bvh(_)) {
             let parts = self.search_parts(points, radius);
             self.list.rebuild(points, &parts, r, radius, parallel);

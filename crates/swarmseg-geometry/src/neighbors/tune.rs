@@ -39,7 +39,7 @@ pub const FRESH: usize = SKIN_FRACTIONS.len() - 1;
 /// Queries timed per epoch of fresh searches.
 pub const FRESH_EPOCH: u32 = 4;
 
-/// A list is given up, before its epoch ends, when its queries without its build cost more
+/// A list is given up, before its epoch ends, when the queries it serves as it is cost more
 /// than this many times the fresh search's. 1: such a list cannot pay, since its builds only
 /// add to that (with a margin of 1.1, a list up to 1.1× dearer per query was kept).
 pub const GIVE_UP: f64 = 1.0;
@@ -69,8 +69,8 @@ pub(crate) struct Tuner {
     /// Whether the epoch under way measures a choice that was losing.
     probing: bool,
     epoch_seconds: f64,
-    /// The seconds of the epoch's queries that a list served as it was (no build in them: the
-    /// query after a build pays for the build's first touches of memory too), and how many.
+    /// The seconds of the epoch's queries that a list served as it was (not its build's query,
+    /// whose answer also pays for the build's first touches of memory), and how many.
     epoch_kept_seconds: f64,
     epoch_kept: u32,
     epoch_queries: u32,
