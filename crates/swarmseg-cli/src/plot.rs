@@ -329,7 +329,11 @@ pub fn loglog_figure(
         chart
             .draw_series(LineSeries::new(line.clone(), style))?
             .label(name.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+            // A swatch thicker than the line, so fifteen colours can be told apart in it.
+            .legend(move |(x, y)| {
+                let width = if dashed { 2 } else { 4 };
+                PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(width))
+            });
         chart.draw_series(line.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
     }
     legend!(chart, 14, SeriesLabelPosition::UpperLeft);
