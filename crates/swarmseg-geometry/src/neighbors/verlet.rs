@@ -216,6 +216,13 @@ impl<const D: usize> VerletList<D> {
     /// sorted row, tested branch-free as the pass's filter does (every candidate written, kept
     /// by advancing the length), where a filter's branch per candidate mispredicted about as
     /// often as it was taken on a clumped swarm.
+    ///
+    /// The pairs are written into one vector as long as the candidates (zeroed memory from the
+    /// allocator, whose pages are touched only as far as pairs are kept), each thread's rows
+    /// into their own stretch of it, and the stretches then closed up in place. Written into a
+    /// vector per chunk of rows and concatenated, at 10⁶ robots two threads took 1.2–1.3× one
+    /// thread's time: the pieces' allocations, zeroed, and the concatenation's, faulted in page
+    /// by page, cost more than the second thread saved.
     pub(crate) fn pairs(&self, points: &[Vector<D>], r: f64, parallel: bool) -> Vec<(u32, u32)> {
         let r2 = r * r;
         let rows = &self.rows;
@@ -223,10 +230,10 @@ impl<const D: usize> VerletList<D> {
             let row = rows.of(i);
             &row[row.partition_point(|&j| j as usize <= i)..]
         };
-        // The pairs of rows `from..to`, in a vector as long as their candidates (zeroed memory
-        // from the allocator, no reallocation), cut to the pairs found.
-        let some = |from: usize, to: usize| {
-            let mut out = vec![(0u32, 0u32); (from..to).map(|i| above(i).len()).sum()];
+        let candidates = |from: usize, to: usize| (from..to).map(|i| above(i).len()).sum();
+        // The pairs of rows `from..to` written at the start of `out` (as long as their
+        // candidates); returns how many.
+        let fill = |out: &mut [(u32, u32)], from: usize, to: usize| {
             let mut kept = 0;
             for i in from..to {
                 let qi = points[i];
@@ -235,19 +242,44 @@ impl<const D: usize> VerletList<D> {
                     kept += usize::from((qi - points[j as usize]).norm_squared() < r2);
                 }
             }
-            out.truncate(kept);
-            out
+            kept
         };
         let n = rows.len();
         if !parallel {
-            return some(0, n);
+            let mut out = vec![(0u32, 0u32); candidates(0, n)];
+            let kept = fill(&mut out, 0, n);
+            out.truncate(kept);
+            return out;
         }
         let chunk = (n / (rayon::current_num_threads() * 8)).max(1024);
-        let parts: Vec<Vec<(u32, u32)>> = (0..n.div_ceil(chunk))
-            .into_par_iter()
-            .map(|k| some(k * chunk, ((k + 1) * chunk).min(n)))
+        let ranges: Vec<(usize, usize)> = (0..n.div_ceil(chunk))
+            .map(|k| (k * chunk, ((k + 1) * chunk).min(n)))
             .collect();
-        parts.concat()
+        let lens: Vec<usize> = ranges
+            .par_iter()
+            .map(|&(from, to)| candidates(from, to))
+            .collect();
+        let mut out = vec![(0u32, 0u32); lens.iter().sum()];
+        let mut stretches = Vec::with_capacity(ranges.len());
+        let mut rest = out.as_mut_slice();
+        for &len in &lens {
+            let (stretch, tail) = rest.split_at_mut(len);
+            stretches.push(stretch);
+            rest = tail;
+        }
+        let kept: Vec<usize> = stretches
+            .into_par_iter()
+            .zip(&ranges)
+            .map(|(stretch, &(from, to))| fill(stretch, from, to))
+            .collect();
+        let (mut at, mut start) = (0, 0);
+        for (&len, &kept) in lens.iter().zip(&kept) {
+            out.copy_within(start..start + kept, at);
+            at += kept;
+            start += len;
+        }
+        out.truncate(at);
+        out
     }
 
     /// The pass at `points` (which the list [`Self::serves`] at `radii.max()`) into `out`.
