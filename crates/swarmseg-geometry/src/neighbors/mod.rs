@@ -270,13 +270,28 @@ where
         }
     }
 
-    /// [`Self::search_parts`] in one vector.
+    /// [`Self::search_parts`] in one vector. The pieces of several threads are copied into it
+    /// on rayon's threads, each into its own stretch: at 10⁶ robots the serial copy (and the
+    /// page faults of its fresh vector) made two threads' search slower than one's.
     fn search(&mut self, points: &[Vector<D>], r: f64) -> Vec<(u32, u32)> {
+        use rayon::prelude::*;
         let mut parts = self.search_parts(points, r);
         if parts.len() == 1 {
             return parts.pop().unwrap_or_default();
         }
-        parts.concat()
+        let mut out = vec![(0u32, 0u32); parts.iter().map(Vec::len).sum()];
+        let mut stretches = Vec::with_capacity(parts.len());
+        let mut rest = out.as_mut_slice();
+        for part in &parts {
+            let (stretch, tail) = rest.split_at_mut(part.len());
+            stretches.push(stretch);
+            rest = tail;
+        }
+        stretches
+            .into_par_iter()
+            .zip(&parts)
+            .for_each(|(stretch, part)| stretch.copy_from_slice(part));
+        out
     }
 
     /// Brings the list to `points` for queries up to `r`: `true` if it serves them (kept or
