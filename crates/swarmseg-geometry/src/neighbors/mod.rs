@@ -201,21 +201,29 @@ where
         }
     }
 
-    /// Right after a tuned search's first query, times `fresh` (the query answered again by a
-    /// fresh search, with the cell list's buffers warm from the first list's build) for the
-    /// tuner ([`Tuner::wants_fresh_sample`]), and leaves no trace of it: the first list is set
-    /// aside meanwhile, and the rebuilds the search counted are uncounted.
-    fn sample_fresh(&mut self, fresh: impl FnOnce(&mut Self)) {
+    /// Right after a tuned search's first query, times `answer(self, true)` (the query answered
+    /// again by a fresh search, with the cell list's buffers warm from the first list's build)
+    /// for the tuner ([`Tuner::wants_fresh_sample`]), and leaves no trace of it: the first list
+    /// is set aside meanwhile, and the rebuilds the search counted are uncounted. Then times
+    /// `answer(self, false)` (the query answered a third time, by the first list as it is,
+    /// without its build), so that a list dearer than the fresh search is given up before the
+    /// second query ([`Tuner::kept_sample`]).
+    fn sample_fresh(&mut self, mut answer: impl FnMut(&mut Self, bool)) {
         if !(self.tunes() && self.tuner.wants_fresh_sample()) {
             return;
         }
         let (rebuilds, picked) = (self.rebuilds, self.picked);
         let list = std::mem::take(&mut self.list);
         let start = Instant::now();
-        fresh(self);
+        answer(self, true);
         self.tuner.fresh_sample(start.elapsed().as_secs_f64());
         self.list = list;
         (self.rebuilds, self.picked) = (rebuilds, picked);
+        if self.active_skin > 0.0 {
+            let start = Instant::now();
+            answer(self, false);
+            self.tuner.kept_sample(start.elapsed().as_secs_f64());
+        }
     }
 
     /// Spreads the work over rayon's threads for swarms of at least [`PARALLEL_MIN`] robots
@@ -373,7 +381,14 @@ where
         self.pass_unclocked(points, radii, out);
         self.clocked(start);
         // The same pass again (its result is the same, exactly), timed for the tuner.
-        self.sample_fresh(|s| s.pass_fresh(points, radii, out));
+        self.sample_fresh(|s, fresh| {
+            if fresh {
+                s.pass_fresh(points, radii, out);
+            } else {
+                let parallel = s.threads(points.len());
+                s.list.pass(points, radii, out, parallel);
+            }
+        });
     }
 
     fn pass_unclocked(&mut self, points: &[Vector<D>], radii: Radii, out: &mut ProximityPass) {
@@ -434,7 +449,14 @@ where
             self.search(points, r)
         };
         self.clocked(start);
-        self.sample_fresh(|s| drop(std::hint::black_box(s.search(points, r))));
+        self.sample_fresh(|s, fresh| {
+            let pairs = if fresh {
+                s.search(points, r)
+            } else {
+                s.list.pairs(points, r, s.threads(points.len()))
+            };
+            drop(std::hint::black_box(pairs));
+        });
         pairs
     }
 

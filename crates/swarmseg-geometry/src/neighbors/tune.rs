@@ -18,13 +18,14 @@
 //! ~40–100 candidates a robot, read from all over memory, cost 1.3–1.7× a fresh search per
 //! query, and its epoch lasts ~20 queries of a second each. So the first query is followed by
 //! one fresh search, timed ([`Tuner::wants_fresh_sample`]; the cell list's buffers are then
-//! allocated and warm, as for every fresh search after it), and a list that costs more than
-//! [`GIVE_UP`]× that on a query it serves as it is is given up at once ([`Tuner::gives_up`])
-//! rather than at the end of its epoch. (Not on the query of its build: at 10⁶ robots its
-//! answer there also pays the build's first touches of memory, and cost more than a fresh
-//! search where the list's later queries cost less.)
-//! The smaller skins, not yet measured, are presumed to cost what it did until a probe
-//! measures them.
+//! allocated and warm, as for every fresh search after it), and by the first list answering
+//! the first query again as it is, timed too ([`Tuner::kept_sample`]). A list that costs more
+//! than [`GIVE_UP`]× the fresh search on the queries it serves as it is is given up at once
+//! ([`Tuner::gives_up`]), before the second query, rather than at the end of its epoch. (Not
+//! judged on the query of its build: at 10⁶ robots its answer there also pays the build's
+//! first touches of memory, and cost more than a fresh search where the list's later queries
+//! cost less.) The smaller skins, not yet measured, are presumed to cost what it did until a
+//! probe measures them.
 //!
 //! The choice changes only the time a query takes: every choice finds exactly the pairs of the
 //! brute force, so results never depend on the clock.
@@ -40,9 +41,19 @@ pub const FRESH: usize = SKIN_FRACTIONS.len() - 1;
 pub const FRESH_EPOCH: u32 = 4;
 
 /// A list is given up, before its epoch ends, when the queries it serves as it is cost more
-/// than this many times the fresh search's. 1: such a list cannot pay, since its builds only
-/// add to that (with a margin of 1.1, a list up to 1.1× dearer per query was kept).
-pub const GIVE_UP: f64 = 1.0;
+/// than this many times the fresh search's. A list dearer than 1× cannot pay, since its builds
+/// only add to that, but the first judgment is of one timing against one, and on a shared
+/// 2-core VM single timings at 10⁶ robots moved by 20%: with no margin, a list 1.2× faster on
+/// two threads was given up in one run of three. A list within the margin is judged at the
+/// end of its epoch, on all its queries.
+pub const GIVE_UP: f64 = 1.2;
+
+/// The most queries a choice's cost averages over. Its cost is the seconds of the queries it
+/// answered over their count, so an epoch weighs by the queries it lasted: a list outrun after
+/// one query (its build and one answer) moves the average of a list that served twenty a query
+/// at a time by a twenty-first, where an equal-weight average of epochs moved it by half. Past
+/// this many, the oldest queries weigh less, so the cost follows a swarm that changes.
+pub const MEMORY: f64 = 64.0;
 
 /// Queries between two measurements of a losing choice, at first.
 pub const PROBE_EVERY: u64 = 256;
@@ -61,6 +72,8 @@ pub(crate) struct Tuner {
     arm: usize,
     /// Seconds per query of each choice, as last measured.
     cost: [Option<f64>; SKIN_FRACTIONS.len()],
+    /// The queries each cost averages over (at most [`MEMORY`]).
+    weight: [f64; SKIN_FRACTIONS.len()],
     /// When each choice was last measured (queries seen so far then).
     measured_at: [u64; SKIN_FRACTIONS.len()],
     /// Whether the epoch under way continues one of the same choice (its cost is then averaged
@@ -84,6 +97,7 @@ impl Default for Tuner {
         Self {
             arm: 0,
             cost: [None; SKIN_FRACTIONS.len()],
+            weight: [0.0; SKIN_FRACTIONS.len()],
             measured_at: [0; SKIN_FRACTIONS.len()],
             continues: false,
             probing: false,
@@ -126,6 +140,16 @@ impl Tuner {
     /// until its own epoch measures it.
     pub(crate) fn fresh_sample(&mut self, seconds: f64) {
         self.cost[FRESH] = Some(seconds);
+        self.weight[FRESH] = 1.0;
+    }
+
+    /// The list in use, built for the first query, answered it again in `seconds` (right
+    /// after [`Self::fresh_sample`]): a query it served as it is, for [`Self::gives_up`], so
+    /// that a list dearer than the fresh search is given up before the second query. (It is
+    /// not a query of the epoch: its cost per query is what the real queries took.)
+    pub(crate) fn kept_sample(&mut self, seconds: f64) {
+        self.epoch_kept_seconds += seconds;
+        self.epoch_kept += 1;
     }
 
     /// Whether the list in use costs more per query it serves as it is than [`GIVE_UP`]× the
@@ -165,18 +189,21 @@ impl Tuner {
             return self.arm;
         }
         let gave_up = self.gives_up();
-        let x = self.epoch_seconds / f64::from(self.epoch_queries);
+        let n = f64::from(self.epoch_queries);
+        let x = self.epoch_seconds / n;
         let arm = self.arm;
-        self.cost[arm] = Some(match self.cost[arm] {
+        let (c, w) = match self.cost[arm] {
             Some(c) if self.continues => {
                 if x > 1.5 * c {
                     // The swarm changed: what lost before may win now.
                     self.probe_every = PROBE_EVERY;
                 }
-                0.5 * (c + x)
+                (c, self.weight[arm])
             }
-            _ => x,
-        });
+            _ => (0.0, 0.0),
+        };
+        self.cost[arm] = Some((w * c + self.epoch_seconds) / (w + n));
+        self.weight[arm] = (w + n).min(MEMORY);
         self.measured_at[arm] = self.queries;
         self.epoch_seconds = 0.0;
         self.epoch_kept_seconds = 0.0;
@@ -246,14 +273,27 @@ mod tests {
         cost: impl Fn(usize) -> f64,
         build: impl Fn(usize) -> f64,
     ) -> [u64; 3] {
+        drive_lives(0..queries, |_| life, cost, build)
+    }
+
+    /// [`drive`] over the queries `queries` (the spent counts start at the range's start), a
+    /// list built at query `q` lasting `life(q)` queries.
+    fn drive_lives(
+        queries: std::ops::Range<u64>,
+        life: impl Fn(u64) -> u32,
+        cost: impl Fn(usize) -> f64,
+        build: impl Fn(usize) -> f64,
+    ) -> [u64; 3] {
         let mut t = Tuner::default();
         let mut spent = [0; 3];
         let mut age = 0;
+        let mut lasts = life(0);
         let mut arm = t.decide(|_| true);
-        for _ in 0..queries {
-            if arm == FRESH || age == life || t.probe_due() || t.gives_up() {
+        for q in 0..queries.end {
+            if arm == FRESH || age == lasts || t.probe_due() || t.gives_up() {
                 arm = t.decide(|_| true);
                 age = 0;
+                lasts = life(q);
             }
             let built = if age == 0 && arm != FRESH {
                 build(arm)
@@ -262,9 +302,14 @@ mod tests {
             };
             age += 1;
             t.record(cost(arm) + built, built > 0.0);
-            spent[arm] += 1;
+            if queries.contains(&q) {
+                spent[arm] += 1;
+            }
             if t.wants_fresh_sample() {
                 t.fresh_sample(cost(FRESH));
+                if arm != FRESH {
+                    t.kept_sample(cost(arm));
+                }
             }
         }
         spent
@@ -273,16 +318,20 @@ mod tests {
     #[test]
     fn a_list_dearer_than_the_fresh_search_without_its_build_is_given_up_at_once() {
         // The fresh search, timed after the first query, is cheaper than the list's queries
-        // even without its build: the list serves its build's query and one more, the
-        // smaller skin none.
+        // even without its build (the list timed then too, answering the first query again):
+        // the list serves its build's query only, the smaller skin none.
         let spent = drive(20, 20, |a| [1.7, 1.6, 1.0][a], |_| 4.0);
-        assert_eq!(spent, [2, 0, 18]);
+        assert_eq!(spent, [1, 0, 19]);
         // Cheaper per query, the list keeps its epoch (and wins: no build after the first).
         let spent = drive(20, 20, |a| [0.95, 1.6, 1.0][a], |_| 4.0);
         assert_eq!(spent, [20, 0, 0]);
-        // Dearer by a hair, it is given up too: its builds would only add to that.
-        let spent = drive(20, 20, |a| [1.05, 1.6, 1.0][a], |_| 4.0);
-        assert_eq!(spent, [2, 0, 18]);
+        // Dearer by more than the margin, it is given up too.
+        let spent = drive(20, 20, |a| [1.3, 1.6, 1.0][a], |_| 4.0);
+        assert_eq!(spent, [1, 0, 19]);
+        // Dearer by less, it is judged at the end of its epoch, with its build: it loses then
+        // (and the half skin, untried, is measured next and given up after one served query).
+        let spent = drive(40, 20, |a| [1.1, 1.6, 1.0][a], |_| 4.0);
+        assert_eq!(spent, [20, 2, 18]);
         // Without the fresh sample, nothing is given up before the epoch ends.
         let mut t = Tuner::default();
         assert_eq!(t.decide(|_| true), 0);
@@ -296,6 +345,13 @@ mod tests {
         t.fresh_sample(1.0);
         assert!(!t.gives_up());
         t.record(1.7, false);
+        assert!(t.gives_up());
+        // Or after the list, timed answering its build's query again, was dearer.
+        let mut t = Tuner::default();
+        assert_eq!(t.decide(|_| true), 0);
+        t.record(5.0, true);
+        t.fresh_sample(1.0);
+        t.kept_sample(1.7);
         assert!(t.gives_up());
         // Given up: the untried half skin is presumed as dear, so the fresh search is next.
         assert_eq!(t.decide(|_| true), FRESH);
@@ -316,6 +372,27 @@ mod tests {
         // A swarm at rest: no list ever has to be rebuilt, and the others are measured anyway.
         let spent = drive(20_000, u32::MAX, |a| [1.2, 1.0, 2.0][a], |_| 2.0);
         assert!(spent[1] > 19_000, "{spent:?}");
+    }
+
+    #[test]
+    fn a_list_outrun_after_one_query_weighs_as_one_query() {
+        // Half the skin is cheapest (1.1 a query with its build spread over 20), then, once,
+        // the swarm outruns its list after one query (3.0: the build and the answer). Averaged
+        // by epochs that list would cost 2.05 and lose to the fresh search's 1.3 until the next
+        // probe; by queries it costs 1.19 and is kept.
+        let cost = |a: usize| [1.8, 1.0, 1.3][a];
+        let outrun = std::cell::Cell::new(false);
+        let life = |q: u64| {
+            if q >= 3000 && !outrun.replace(true) {
+                1
+            } else {
+                20
+            }
+        };
+        let before = drive_lives(2000..3000, life, cost, |_| 2.0);
+        assert!(before[1] > 990, "{before:?}");
+        let after = drive_lives(3000..3300, life, cost, |_| 2.0);
+        assert!(after[1] > 290, "{after:?}");
     }
 
     #[test]
