@@ -143,6 +143,7 @@ fn bench_neighbors_prints_a_table_with_ratios() {
         "uniform,clumped",
         "--budget",
         "0.05",
+        "--interleave",
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("3D, N = 500, uniform"), "{out}");
@@ -160,8 +161,9 @@ fn bench_neighbors_prints_a_table_with_ratios() {
 
 #[test]
 fn bench_rejects_bad_arguments_with_exit_2() {
-    let cases: [&[&str]; 6] = [
+    let cases: [&[&str]; 7] = [
         &["bench", "neighbors", "--n", "1"],
+        &["bench", "step", "--interleave"],
         &["bench", "neighbors", "--workload", "galaxy"],
         &["bench", "step", "--n", "1000,100000000000"],
         &["bench", "neighbors", "--only", "octree"],

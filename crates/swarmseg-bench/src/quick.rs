@@ -30,30 +30,80 @@ pub struct Row {
     pub pairs: Option<usize>,
 }
 
+/// How `swarmseg bench neighbors` times its methods.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Order {
+    /// One method after the other, each for its budget: one method's structures in memory
+    /// at a time.
+    #[default]
+    InTurn,
+    /// Round-robin, one query of each method per round (the first method of a round moving
+    /// on by one each round), for as many rounds as the methods' budgets add up to: every
+    /// method's structures are in memory at once, but a machine that slows for a minute slows
+    /// every method alike, so the ratios are side by side in time as well as in one run.
+    Interleaved,
+}
+
+/// One method being timed: its query, its own copy of the moving swarm and its times.
+struct Timed<const D: usize> {
+    method: Method,
+    query: Box<dyn crate::PairQuery<D>>,
+    motion: crate::Motion<D>,
+    samples: Vec<Duration>,
+}
+
+impl<const D: usize> Timed<D> {
+    /// Times the method's next query of its moving swarm.
+    fn sample(&mut self) -> Duration {
+        let r = self.motion.r;
+        let p = self.motion.next_positions();
+        let t = Instant::now();
+        std::hint::black_box(self.query.pairs(p, r));
+        t.elapsed()
+    }
+}
+
 /// Times the all-pairs query of every method in `methods` on the workload `shape` of `n`
 /// robots in `D` dimensions, after checking that all of them return the same pair set.
 /// Each method answers the same sequence of queries of the moving swarm ([`Motion`]): its
-/// [`Row::mean`] is the cost per query with the rebuilds that motion causes. `progress` is
-/// told each method before it runs.
+/// [`Row::mean`] is the cost per query with the rebuilds that motion causes. `order` says
+/// whether the methods are timed in turn or interleaved. `progress` is told each method
+/// before it runs (interleaved: before its pair set is checked, and then once for all).
+///
+/// [`Motion`]: crate::Motion
 pub fn neighbors<const D: usize>(
     n: usize,
     shape: Shape,
     methods: &[Method],
     min_samples: usize,
     budget: Duration,
+    order: Order,
     progress: &mut dyn FnMut(&str),
 ) -> Result<Vec<Row>, String>
 where
     Dim<D>: SimDim<D>,
 {
     let mut reference: Option<(Method, Vec<(u32, u32)>)> = None;
+    let mut timed = Vec::new();
     let mut rows = Vec::new();
+    let row = |m: Method, samples: Vec<Duration>, pairs: Option<usize>| {
+        let (median, mean, samples) = summary(samples);
+        Row {
+            name: m.name().to_string(),
+            multi_threaded: m.multi_threaded(),
+            dim: D,
+            n,
+            median,
+            mean,
+            samples,
+            pairs,
+        }
+    };
     for &m in methods.iter().filter(|m| m.runs_at(n)) {
         progress(m.name());
-        let mut motion = motion::<D>(shape, n);
-        let r = motion.r;
-        let mut q = m.build::<D>();
-        let got = canonical(q.pairs(motion.first(), r));
+        let motion = motion::<D>(shape, n);
+        let mut query = m.build::<D>();
+        let got = canonical(query.pairs(motion.first(), motion.r));
         match &reference {
             None => reference = Some((m, got)),
             Some((first, want)) if *want != got => {
@@ -68,45 +118,68 @@ where
             }
             Some(_) => {}
         }
-        let (median, mean, samples) = time_calls(
-            || {
-                let p = motion.next_positions();
-                let t = Instant::now();
-                std::hint::black_box(q.pairs(p, r));
-                t.elapsed()
-            },
-            min_samples,
-            budget,
-        );
-        rows.push(Row {
-            name: m.name().to_string(),
-            multi_threaded: m.multi_threaded(),
-            dim: D,
-            n,
-            median,
-            mean,
-            samples,
-            pairs: reference.as_ref().map(|(_, p)| p.len()),
-        });
+        let mut t = Timed {
+            method: m,
+            query,
+            motion,
+            samples: Vec::new(),
+        };
+        match order {
+            Order::InTurn => {
+                let samples = time_calls(|| t.sample(), min_samples, budget);
+                rows.push(row(m, samples, reference.as_ref().map(|(_, p)| p.len())));
+            }
+            Order::Interleaved => timed.push(t),
+        }
+    }
+    if !timed.is_empty() {
+        progress("all methods, interleaved");
+        let start = Instant::now();
+        let total = budget * timed.len() as u32;
+        let mut round = 0;
+        while timed[0].samples.len() < min_samples
+            || (start.elapsed() < total && timed[0].samples.len() < MAX_SAMPLES)
+        {
+            let k = timed.len();
+            for i in 0..k {
+                let t = &mut timed[(round + i) % k];
+                let d = t.sample();
+                t.samples.push(d);
+            }
+            round += 1;
+        }
+        let pairs = reference.as_ref().map(|(_, p)| p.len());
+        rows = timed
+            .into_iter()
+            .map(|t| row(t.method, t.samples, pairs))
+            .collect();
     }
     Ok(rows)
 }
 
+/// The most calls a method (or step workload) is timed.
+const MAX_SAMPLES: usize = 1000;
+
+/// The median and the mean of `samples`, and how many.
+fn summary(mut samples: Vec<Duration>) -> (Duration, Duration, usize) {
+    let mean = samples.iter().sum::<Duration>() / samples.len() as u32;
+    samples.sort_unstable();
+    (samples[samples.len() / 2], mean, samples.len())
+}
+
 /// Calls `sample` (which times one call) at least `min_samples` times and while `budget`
-/// lasts (at most 1000): the median and the mean of the times, and how many.
+/// lasts (at most [`MAX_SAMPLES`]): the times.
 fn time_calls(
     mut sample: impl FnMut() -> Duration,
     min_samples: usize,
     budget: Duration,
-) -> (Duration, Duration, usize) {
+) -> Vec<Duration> {
     let start = Instant::now();
     let mut samples = Vec::new();
-    while samples.len() < min_samples || (start.elapsed() < budget && samples.len() < 1000) {
+    while samples.len() < min_samples || (start.elapsed() < budget && samples.len() < MAX_SAMPLES) {
         samples.push(sample());
     }
-    let mean = samples.iter().sum::<Duration>() / samples.len() as u32;
-    samples.sort_unstable();
-    (samples[samples.len() / 2], mean, samples.len())
+    samples
 }
 
 /// Times each workload of `kinds` for `n` robots in `D` dimensions.
@@ -126,7 +199,7 @@ where
             progress(k.name());
             let mut w = Workload::<D>::new(k, n);
             w.sample(); // warm-up
-            let (median, mean, samples) = time_calls(|| w.sample(), min_samples, budget);
+            let (median, mean, samples) = summary(time_calls(|| w.sample(), min_samples, budget));
             Row {
                 name: k.name().to_string(),
                 multi_threaded: false,
@@ -139,4 +212,32 @@ where
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interleaved_methods_are_timed_in_whole_rounds_and_agree() {
+        let methods = [Method::Auto, Method::Grid, Method::BruteForce];
+        let budget = Duration::from_millis(30);
+        for order in [Order::InTurn, Order::Interleaved] {
+            let rows = neighbors::<2>(400, Shape::Clumped, &methods, 5, budget, order, &mut |_| {})
+                .expect("every method finds the brute force's pairs");
+            let names: Vec<_> = rows.iter().map(|r| r.name.as_str()).collect();
+            assert_eq!(names, ["auto", "grid", "brute-force"], "{order:?}");
+            assert!(rows.iter().all(|r| r.samples >= 5), "{order:?}: {rows:?}");
+            assert!(rows
+                .iter()
+                .all(|r| r.pairs == rows[0].pairs && r.pairs > Some(0)));
+            if order == Order::Interleaved {
+                // One query of each method a round: as many of each.
+                assert!(
+                    rows.iter().all(|r| r.samples == rows[0].samples),
+                    "{rows:?}"
+                );
+            }
+        }
+    }
 }

@@ -49,6 +49,11 @@ struct QuickArgs {
     /// Time budget per method and size, seconds (at least 5 calls are timed regardless).
     #[arg(long, default_value_t = 1.0)]
     budget: f64,
+    /// neighbors: time the methods round-robin, one query of each per round, instead of one
+    /// after the other; every method's structures are then in memory at once (at 10⁶ robots,
+    /// several GB), but a machine that slows for a while slows them all alike.
+    #[arg(long)]
+    interleave: bool,
 }
 
 #[derive(Args, Debug)]
@@ -144,6 +149,7 @@ struct Neighbors<'a> {
     shape: Shape,
     methods: &'a [Method],
     budget: Duration,
+    order: quick::Order,
     tell: &'a mut dyn FnMut(&str),
 }
 
@@ -153,7 +159,15 @@ impl InDimension for Neighbors<'_> {
     where
         Dim<D>: SimDim<D>,
     {
-        quick::neighbors::<D>(self.n, self.shape, self.methods, 5, self.budget, self.tell)
+        quick::neighbors::<D>(
+            self.n,
+            self.shape,
+            self.methods,
+            5,
+            self.budget,
+            self.order,
+            self.tell,
+        )
     }
 }
 
@@ -189,6 +203,11 @@ fn neighbors(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
                 shape,
                 methods: &methods,
                 budget,
+                order: if q.interleave {
+                    quick::Order::Interleaved
+                } else {
+                    quick::Order::InTurn
+                },
                 tell: &mut tell,
             };
             let rows = dispatch(dimension(&q)?, task).map_err(|e| Failure {
@@ -204,6 +223,11 @@ fn neighbors(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
 
 fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let budget = check_quick(&q)?;
+    if q.interleave {
+        return Err(bad(
+            "--interleave: only `bench neighbors` interleaves what it times".to_string(),
+        ));
+    }
     let kinds = pick(&q.only, &StepKind::ALL, StepKind::name, "workload")?;
     let bar = spinner();
     for &n in &q.sizes {
