@@ -144,6 +144,8 @@ fn bench_neighbors_prints_a_table_with_ratios() {
         "--budget",
         "0.05",
         "--interleave",
+        "--warmup",
+        "2",
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("3D, N = 500, uniform"), "{out}");
@@ -161,9 +163,11 @@ fn bench_neighbors_prints_a_table_with_ratios() {
 
 #[test]
 fn bench_rejects_bad_arguments_with_exit_2() {
-    let cases: [&[&str]; 7] = [
+    let cases: [&[&str]; 9] = [
         &["bench", "neighbors", "--n", "1"],
         &["bench", "step", "--interleave"],
+        &["bench", "step", "--warmup", "3"],
+        &["bench", "neighbors", "--warmup", "1000000"],
         &["bench", "neighbors", "--workload", "galaxy"],
         &["bench", "step", "--n", "1000,100000000000"],
         &["bench", "neighbors", "--only", "octree"],

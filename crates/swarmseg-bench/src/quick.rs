@@ -44,6 +44,22 @@ pub enum Order {
     Interleaved,
 }
 
+/// How [`neighbors`] times each method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Timing {
+    /// Calls timed at least.
+    pub min_samples: usize,
+    /// Time per method (interleaved: the methods' budgets added up, for all of them).
+    pub budget: Duration,
+    /// Calls made after the pair-set check and before the timed ones, untimed. With `auto`
+    /// these hold its first measurements of each choice (the first list's epoch lasts ~20
+    /// queries at 10⁶ robots), which a run of thousands of steps spreads over all of them and
+    /// a handful of timed calls cannot.
+    pub warmup: usize,
+    /// In turn or interleaved.
+    pub order: Order,
+}
+
 /// One method being timed: its query, its own copy of the moving swarm and its times.
 struct Timed<const D: usize> {
     method: Method,
@@ -66,23 +82,28 @@ impl<const D: usize> Timed<D> {
 /// Times the all-pairs query of every method in `methods` on the workload `shape` of `n`
 /// robots in `D` dimensions, after checking that all of them return the same pair set.
 /// Each method answers the same sequence of queries of the moving swarm ([`Motion`]): its
-/// [`Row::mean`] is the cost per query with the rebuilds that motion causes. `order` says
-/// whether the methods are timed in turn or interleaved. `progress` is told each method
-/// before it runs (interleaved: before its pair set is checked, and then once for all).
+/// [`Row::mean`] is the cost per query with the rebuilds that motion causes. `timing` says
+/// how many calls, for how long, after how many untimed ones, in turn or interleaved.
+/// `progress` is told each method before it runs (interleaved: before its pair set is
+/// checked, and then once for all).
 ///
 /// [`Motion`]: crate::Motion
 pub fn neighbors<const D: usize>(
     n: usize,
     shape: Shape,
     methods: &[Method],
-    min_samples: usize,
-    budget: Duration,
-    order: Order,
+    timing: Timing,
     progress: &mut dyn FnMut(&str),
 ) -> Result<Vec<Row>, String>
 where
     Dim<D>: SimDim<D>,
 {
+    let Timing {
+        min_samples,
+        budget,
+        warmup,
+        order,
+    } = timing;
     let mut reference: Option<(Method, Vec<(u32, u32)>)> = None;
     let mut timed = Vec::new();
     let mut rows = Vec::new();
@@ -126,6 +147,9 @@ where
         };
         match order {
             Order::InTurn => {
+                for _ in 0..warmup {
+                    t.sample();
+                }
                 let samples = time_calls(|| t.sample(), min_samples, budget);
                 rows.push(row(m, samples, reference.as_ref().map(|(_, p)| p.len())));
             }
@@ -134,6 +158,12 @@ where
     }
     if !timed.is_empty() {
         progress("all methods, interleaved");
+        for round in 0..warmup {
+            let k = timed.len();
+            for i in 0..k {
+                timed[(round + i) % k].sample();
+            }
+        }
         let start = Instant::now();
         let total = budget * timed.len() as u32;
         let mut round = 0;
@@ -223,7 +253,13 @@ mod tests {
         let methods = [Method::Auto, Method::Grid, Method::BruteForce];
         let budget = Duration::from_millis(30);
         for order in [Order::InTurn, Order::Interleaved] {
-            let rows = neighbors::<2>(400, Shape::Clumped, &methods, 5, budget, order, &mut |_| {})
+            let timing = Timing {
+                min_samples: 5,
+                budget,
+                warmup: 3,
+                order,
+            };
+            let rows = neighbors::<2>(400, Shape::Clumped, &methods, timing, &mut |_| {})
                 .expect("every method finds the brute force's pairs");
             let names: Vec<_> = rows.iter().map(|r| r.name.as_str()).collect();
             assert_eq!(names, ["auto", "grid", "brute-force"], "{order:?}");

@@ -54,6 +54,10 @@ struct QuickArgs {
     /// several GB), but a machine that slows for a while slows them all alike.
     #[arg(long)]
     interleave: bool,
+    /// neighbors: calls made before the timed ones, untimed (after the pair-set check): with
+    /// `auto`, its first measurements of each choice, which a long run spreads thin.
+    #[arg(long, default_value_t = 0)]
+    warmup: usize,
 }
 
 #[derive(Args, Debug)]
@@ -101,8 +105,17 @@ fn check_quick(q: &QuickArgs) -> Result<Duration, Failure> {
             q.budget
         )));
     }
+    if q.warmup > MAX_WARMUP {
+        return Err(bad(format!(
+            "--warmup: at most {MAX_WARMUP} untimed calls, got {}",
+            q.warmup
+        )));
+    }
     Ok(Duration::from_secs_f64(q.budget))
 }
+
+/// The most untimed calls `--warmup` takes.
+const MAX_WARMUP: usize = 10_000;
 
 /// The entries of `all` named in `only` (all of them when `only` is empty); an unknown name is
 /// an error listing the known ones.
@@ -148,8 +161,7 @@ struct Neighbors<'a> {
     n: usize,
     shape: Shape,
     methods: &'a [Method],
-    budget: Duration,
-    order: quick::Order,
+    timing: quick::Timing,
     tell: &'a mut dyn FnMut(&str),
 }
 
@@ -159,15 +171,7 @@ impl InDimension for Neighbors<'_> {
     where
         Dim<D>: SimDim<D>,
     {
-        quick::neighbors::<D>(
-            self.n,
-            self.shape,
-            self.methods,
-            5,
-            self.budget,
-            self.order,
-            self.tell,
-        )
+        quick::neighbors::<D>(self.n, self.shape, self.methods, self.timing, self.tell)
     }
 }
 
@@ -202,11 +206,15 @@ fn neighbors(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
                 n,
                 shape,
                 methods: &methods,
-                budget,
-                order: if q.interleave {
-                    quick::Order::Interleaved
-                } else {
-                    quick::Order::InTurn
+                timing: quick::Timing {
+                    min_samples: 5,
+                    budget,
+                    warmup: q.warmup,
+                    order: if q.interleave {
+                        quick::Order::Interleaved
+                    } else {
+                        quick::Order::InTurn
+                    },
                 },
                 tell: &mut tell,
             };
@@ -223,9 +231,9 @@ fn neighbors(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
 
 fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let budget = check_quick(&q)?;
-    if q.interleave {
+    if q.interleave || q.warmup > 0 {
         return Err(bad(
-            "--interleave: only `bench neighbors` interleaves what it times".to_string(),
+            "--interleave, --warmup: only `bench neighbors` takes them".to_string(),
         ));
     }
     let kinds = pick(&q.only, &StepKind::ALL, StepKind::name, "workload")?;
