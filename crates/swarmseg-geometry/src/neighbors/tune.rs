@@ -43,8 +43,8 @@ pub const FRESH_EPOCH: u32 = 4;
 /// A list is given up, before its epoch ends, when the queries it serves as it is cost more
 /// than this many times the fresh search's. A list dearer than 1× cannot pay, since its builds
 /// only add to that, but the first judgment is of one timing against one, and on a shared
-/// 2-core VM single timings at 10⁶ robots moved by 20%: with no margin, a list 1.2× faster on
-/// two threads was given up in one run of three. A list within the margin is judged at the
+/// 2-core VM single timings at 10⁶ robots moved by 20%: with no margin, a list 1.2–1.4× faster
+/// on two threads was given up in one of two runs. A list within the margin is judged at the
 /// end of its epoch, on all its queries.
 pub const GIVE_UP: f64 = 1.2;
 
