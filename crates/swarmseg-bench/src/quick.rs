@@ -158,11 +158,20 @@ where
     }
     if !timed.is_empty() {
         progress("all methods, interleaved");
-        for round in 0..warmup {
+        // One query of each method, the first of round `round` moving on by one each round;
+        // the times kept with `keep`.
+        let round_robin = |timed: &mut [Timed<D>], round: usize, keep: bool| {
             let k = timed.len();
             for i in 0..k {
-                timed[(round + i) % k].sample();
+                let t = &mut timed[(round + i) % k];
+                let d = t.sample();
+                if keep {
+                    t.samples.push(d);
+                }
             }
+        };
+        for round in 0..warmup {
+            round_robin(&mut timed, round, false);
         }
         let start = Instant::now();
         let total = budget * timed.len() as u32;
@@ -170,12 +179,7 @@ where
         while timed[0].samples.len() < min_samples
             || (start.elapsed() < total && timed[0].samples.len() < MAX_SAMPLES)
         {
-            let k = timed.len();
-            for i in 0..k {
-                let t = &mut timed[(round + i) % k];
-                let d = t.sample();
-                t.samples.push(d);
-            }
+            round_robin(&mut timed, round, true);
             round += 1;
         }
         let pairs = reference.as_ref().map(|(_, p)| p.len());

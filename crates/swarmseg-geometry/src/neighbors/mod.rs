@@ -288,14 +288,7 @@ where
             return parts.pop().unwrap_or_default();
         }
         let mut out = vec![(0u32, 0u32); parts.iter().map(Vec::len).sum()];
-        let mut stretches = Vec::with_capacity(parts.len());
-        let mut rest = out.as_mut_slice();
-        for part in &parts {
-            let (stretch, tail) = rest.split_at_mut(part.len());
-            stretches.push(stretch);
-            rest = tail;
-        }
-        stretches
+        verlet::cut_into(&mut out, parts.iter().map(Vec::len))
             .into_par_iter()
             .zip(&parts)
             .for_each(|(stretch, part)| stretch.copy_from_slice(part));

@@ -260,14 +260,7 @@ impl<const D: usize> VerletList<D> {
             .map(|&(from, to)| candidates(from, to))
             .collect();
         let mut out = vec![(0u32, 0u32); lens.iter().sum()];
-        let mut stretches = Vec::with_capacity(ranges.len());
-        let mut rest = out.as_mut_slice();
-        for &len in &lens {
-            let (stretch, tail) = rest.split_at_mut(len);
-            stretches.push(stretch);
-            rest = tail;
-        }
-        let kept: Vec<usize> = stretches
+        let kept: Vec<usize> = cut_into(&mut out, lens.iter().copied())
             .into_par_iter()
             .zip(&ranges)
             .map(|(stretch, &(from, to))| fill(stretch, from, to))
@@ -332,6 +325,21 @@ impl<const D: usize> VerletList<D> {
             .fold(f64::INFINITY, f64::min);
         out.min_distance = min_sq.is_finite().then(|| min_sq.sqrt());
     }
+}
+
+/// `buf` cut into consecutive stretches of the lengths `lens` (together at most its length),
+/// for rayon's threads to write one each.
+pub(crate) fn cut_into<T>(
+    mut buf: &mut [T],
+    lens: impl IntoIterator<Item = usize>,
+) -> Vec<&mut [T]> {
+    lens.into_iter()
+        .map(|len| {
+            let (stretch, rest) = std::mem::take(&mut buf).split_at_mut(len);
+            buf = rest;
+            stretch
+        })
+        .collect()
 }
 
 /// [`NeighborLists::assign_rows`], the pieces copied on rayon's threads with `parallel` (each
