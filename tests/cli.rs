@@ -159,14 +159,57 @@ fn bench_neighbors_prints_a_table_with_ratios() {
         out.contains("ideal-step") && out.contains("rapier-bare-step"),
         "{out}"
     );
+    // Interleaved, the rapier step beside the bare one: the overhead line (issue 14's measure)
+    // follows the table; without the bare step there is nothing to print it from.
+    let (code, out, err) = common::cli(&[
+        "bench",
+        "step",
+        "--n",
+        "200",
+        "--budget",
+        "0.05",
+        "--only",
+        "rapier-step,rapier-bare-step",
+        "--interleave",
+        "--warmup",
+        "2",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let overhead = "(rapier-step − rapier-bare-step) / rapier-bare-step: ";
+    let line = out.lines().find(|l| l.starts_with(overhead));
+    let values: Vec<f64> = line
+        .unwrap_or_else(|| panic!("no overhead line in\n{out}"))
+        .trim_start_matches(overhead)
+        .split(',')
+        .map(|v| v.split_whitespace().next().unwrap().parse().unwrap())
+        .collect();
+    assert!(
+        values.len() == 2 && values.iter().all(|v| v.is_finite() && *v > -1.0),
+        "{out}"
+    );
+    let (code, out, err) = common::cli(&[
+        "bench",
+        "step",
+        "--n",
+        "200",
+        "--budget",
+        "0.05",
+        "--only",
+        "rapier-step",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("rapier-step") && !out.contains(overhead),
+        "{out}"
+    );
 }
 
 #[test]
 fn bench_rejects_bad_arguments_with_exit_2() {
     let cases: [&[&str]; 9] = [
         &["bench", "neighbors", "--n", "1"],
-        &["bench", "step", "--interleave"],
-        &["bench", "step", "--warmup", "3"],
+        &["bench", "step", "--workload", "clumped"],
+        &["bench", "step", "--warmup", "1000000"],
         &["bench", "neighbors", "--warmup", "1000000"],
         &["bench", "neighbors", "--workload", "galaxy"],
         &["bench", "step", "--n", "1000,100000000000"],

@@ -65,7 +65,6 @@ struct Timed<const D: usize> {
     method: Method,
     query: Box<dyn crate::PairQuery<D>>,
     motion: crate::Motion<D>,
-    samples: Vec<Duration>,
 }
 
 impl<const D: usize> Timed<D> {
@@ -143,7 +142,6 @@ where
             method: m,
             query,
             motion,
-            samples: Vec::new(),
         };
         match order {
             Order::InTurn => {
@@ -158,34 +156,12 @@ where
     }
     if !timed.is_empty() {
         progress("all methods, interleaved");
-        // One query of each method, the first of round `round` moving on by one each round;
-        // the times kept with `keep`.
-        let round_robin = |timed: &mut [Timed<D>], round: usize, keep: bool| {
-            let k = timed.len();
-            for i in 0..k {
-                let t = &mut timed[(round + i) % k];
-                let d = t.sample();
-                if keep {
-                    t.samples.push(d);
-                }
-            }
-        };
-        for round in 0..warmup {
-            round_robin(&mut timed, round, false);
-        }
-        let start = Instant::now();
-        let total = budget * timed.len() as u32;
-        let mut round = 0;
-        while timed[0].samples.len() < min_samples
-            || (start.elapsed() < total && timed[0].samples.len() < MAX_SAMPLES)
-        {
-            round_robin(&mut timed, round, true);
-            round += 1;
-        }
+        let times = interleaved(&mut timed, Timed::sample, warmup, min_samples, budget, None);
         let pairs = reference.as_ref().map(|(_, p)| p.len());
         rows = timed
             .into_iter()
-            .map(|t| row(t.method, t.samples, pairs))
+            .zip(times)
+            .map(|(t, samples)| row(t.method, samples, pairs))
             .collect();
     }
     Ok(rows)
@@ -216,36 +192,126 @@ fn time_calls(
     samples
 }
 
-/// Times each workload of `kinds` for `n` robots in `D` dimensions.
+/// Times `items` round-robin (the first of a round moving on by one each round): `warmup`
+/// rounds of one untimed call each, then rounds while `budget` per item lasts (at least
+/// `min_samples` of them, and until the first item has [`MAX_SAMPLES`] times). Each item's
+/// times, in order.
+///
+/// Without `turn`, a round is one timed call of each. With it, an item's turn is one untimed
+/// call, which brings its data back into the caches the others' turns took, then timed calls
+/// until their times add up to `turn`: what a run of one swarm sees, where one call at a time
+/// would time every call cold (at 10⁴ robots, 1.7× slower).
+fn interleaved<T>(
+    items: &mut [T],
+    mut sample: impl FnMut(&mut T) -> Duration,
+    warmup: usize,
+    min_samples: usize,
+    budget: Duration,
+    turn: Option<Duration>,
+) -> Vec<Vec<Duration>> {
+    let k = items.len();
+    let mut times = vec![Vec::new(); k];
+    let mut round_robin = |round: usize, times: Option<&mut [Vec<Duration>]>| {
+        let mut times = times;
+        for i in 0..k {
+            let j = (round + i) % k;
+            let item = &mut items[j];
+            let (Some(turn), Some(times)) = (turn, times.as_deref_mut()) else {
+                // One call: a timed round without turns, or a warm-up round.
+                let d = sample(item);
+                if let Some(times) = times.as_deref_mut() {
+                    times[j].push(d);
+                }
+                continue;
+            };
+            sample(item);
+            let mut spent = Duration::ZERO;
+            while spent < turn {
+                let d = sample(item);
+                spent += d;
+                times[j].push(d);
+            }
+        }
+    };
+    for round in 0..warmup {
+        round_robin(round, None);
+    }
+    let start = Instant::now();
+    let total = budget * k as u32;
+    let mut round = 0;
+    while round < min_samples || (start.elapsed() < total && times[0].len() < MAX_SAMPLES) {
+        round_robin(round, Some(&mut times));
+        round += 1;
+    }
+    times
+}
+
+/// An item's turn in [`steps`]' interleaved rounds: long enough that the untimed call that
+/// starts it is a small share of the time, short enough that every workload gets several turns
+/// within a slow minute of the machine.
+const STEP_TURN: Duration = Duration::from_millis(100);
+
+/// Times each workload of `kinds` for `n` robots in `D` dimensions, after one untimed call of
+/// each (and `timing.warmup` more), in turn or interleaved.
 pub fn steps<const D: usize>(
     n: usize,
     kinds: &[StepKind],
-    min_samples: usize,
-    budget: Duration,
+    timing: Timing,
     progress: &mut dyn FnMut(&str),
 ) -> Vec<Row>
 where
     Dim<D>: SimDim<D>,
 {
-    kinds
-        .iter()
-        .map(|&k| {
-            progress(k.name());
-            let mut w = Workload::<D>::new(k, n);
-            w.sample(); // warm-up
-            let (median, mean, samples) = summary(time_calls(|| w.sample(), min_samples, budget));
-            Row {
-                name: k.name().to_string(),
-                multi_threaded: false,
-                dim: D,
-                n,
-                median,
-                mean,
-                samples,
-                pairs: None,
-            }
-        })
-        .collect()
+    let Timing {
+        min_samples,
+        budget,
+        warmup,
+        order,
+    } = timing;
+    let row = |k: StepKind, samples: Vec<Duration>| {
+        let (median, mean, samples) = summary(samples);
+        Row {
+            name: k.name().to_string(),
+            multi_threaded: false,
+            dim: D,
+            n,
+            median,
+            mean,
+            samples,
+            pairs: None,
+        }
+    };
+    let mut set_up = |k: StepKind| {
+        progress(k.name());
+        let mut w = Workload::<D>::new(k, n);
+        w.sample(); // warm-up
+        w
+    };
+    match order {
+        Order::InTurn => kinds
+            .iter()
+            .map(|&k| {
+                let mut w = set_up(k);
+                for _ in 0..warmup {
+                    w.sample();
+                }
+                row(k, time_calls(|| w.sample(), min_samples, budget))
+            })
+            .collect(),
+        Order::Interleaved => {
+            let mut all: Vec<_> = kinds.iter().map(|&k| set_up(k)).collect();
+            progress("all workloads, interleaved");
+            let times = interleaved(
+                &mut all,
+                Workload::sample,
+                warmup,
+                min_samples,
+                budget,
+                Some(STEP_TURN),
+            );
+            kinds.iter().zip(times).map(|(&k, t)| row(k, t)).collect()
+        }
+    }
 }
 
 #[cfg(test)]
@@ -279,5 +345,57 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn interleaved_step_workloads_are_timed_in_warm_turns() {
+        let kinds = [StepKind::Ideal, StepKind::Rapier, StepKind::RapierBare];
+        for order in [Order::InTurn, Order::Interleaved] {
+            let timing = Timing {
+                min_samples: 4,
+                budget: Duration::from_millis(20),
+                warmup: 2,
+                order,
+            };
+            let mut told = Vec::new();
+            let rows = steps::<2>(300, &kinds, timing, &mut |m| told.push(m.to_string()));
+            let names: Vec<_> = rows.iter().map(|r| r.name.as_str()).collect();
+            assert_eq!(names, ["ideal-step", "rapier-step", "rapier-bare-step"]);
+            assert!(rows.iter().all(|r| r.samples >= 4), "{order:?}: {rows:?}");
+            assert!(rows.iter().all(|r| r.mean > Duration::ZERO), "{rows:?}");
+            if order == Order::Interleaved {
+                assert_eq!(
+                    told.last().map(String::as_str),
+                    Some("all workloads, interleaved")
+                );
+            }
+        }
+    }
+
+    /// Turns: one untimed call, then timed calls until their times reach the turn; without a
+    /// turn, one timed call of each a round. Fake calls of 10 and 40 ms (no clock involved
+    /// but the budget's, which 0 ends at `min_samples` rounds).
+    #[test]
+    fn a_turn_starts_untimed_and_lasts_its_time() {
+        let ms = Duration::from_millis;
+        let mut items = [(0, ms(10)), (1, ms(40))];
+        let mut calls = [0usize; 2];
+        let mut fake = |item: &mut (usize, Duration)| {
+            calls[item.0] += 1;
+            item.1
+        };
+        let times = interleaved(&mut items, &mut fake, 1, 3, ms(0), Some(ms(50)));
+        // 1 warm-up call, then 3 rounds: the 10 ms item 1 + 5 calls a turn, the 40 ms 1 + 2.
+        assert_eq!(times[0], vec![ms(10); 15]);
+        assert_eq!(times[1], vec![ms(40); 6]);
+        assert_eq!(calls, [1 + 3 * 6, 1 + 3 * 3]);
+        let mut calls = [0usize; 2];
+        let mut fake = |item: &mut (usize, Duration)| {
+            calls[item.0] += 1;
+            item.1
+        };
+        let times = interleaved(&mut items, &mut fake, 1, 3, ms(0), None);
+        assert_eq!(times, [vec![ms(10); 3], vec![ms(40); 3]]);
+        assert_eq!(calls, [4, 4]);
     }
 }

@@ -49,13 +49,13 @@ struct QuickArgs {
     /// Time budget per method and size, seconds (at least 5 calls are timed regardless).
     #[arg(long, default_value_t = 1.0)]
     budget: f64,
-    /// neighbors: time the methods round-robin, one query of each per round, instead of one
-    /// after the other; every method's structures are then in memory at once (at 10⁶ robots,
+    /// Time the methods (or step workloads) round-robin, one call of each per round, instead
+    /// of one after the other; all their structures are then in memory at once (at 10⁶ robots,
     /// several GB), but a machine that slows for a while slows them all alike.
     #[arg(long)]
     interleave: bool,
-    /// neighbors: calls made before the timed ones, untimed (after the pair-set check): with
-    /// `auto`, its first measurements of each choice, which a long run spreads thin.
+    /// Calls made before the timed ones, untimed (neighbors: after the pair-set check; with
+    /// `auto`, its first measurements of each choice, which a long run spreads thin).
     #[arg(long, default_value_t = 0)]
     warmup: usize,
 }
@@ -179,7 +179,7 @@ impl InDimension for Neighbors<'_> {
 struct Steps<'a> {
     n: usize,
     kinds: &'a [StepKind],
-    budget: Duration,
+    timing: quick::Timing,
     tell: &'a mut dyn FnMut(&str),
 }
 
@@ -189,7 +189,7 @@ impl InDimension for Steps<'_> {
     where
         Dim<D>: SimDim<D>,
     {
-        quick::steps::<D>(self.n, self.kinds, 3, self.budget, self.tell)
+        quick::steps::<D>(self.n, self.kinds, self.timing, self.tell)
     }
 }
 
@@ -206,16 +206,7 @@ fn neighbors(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
                 n,
                 shape,
                 methods: &methods,
-                timing: quick::Timing {
-                    min_samples: 5,
-                    budget,
-                    warmup: q.warmup,
-                    order: if q.interleave {
-                        quick::Order::Interleaved
-                    } else {
-                        quick::Order::InTurn
-                    },
-                },
+                timing: timing(&q, 5, budget),
                 tell: &mut tell,
             };
             let rows = dispatch(dimension(&q)?, task).map_err(|e| Failure {
@@ -229,11 +220,45 @@ fn neighbors(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
     Ok(())
 }
 
+/// The timing `--budget`, `--warmup` and `--interleave` ask for, with at least `min_samples`
+/// calls timed.
+fn timing(q: &QuickArgs, min_samples: usize, budget: Duration) -> quick::Timing {
+    quick::Timing {
+        min_samples,
+        budget,
+        warmup: q.warmup,
+        order: if q.interleave {
+            quick::Order::Interleaved
+        } else {
+            quick::Order::InTurn
+        },
+    }
+}
+
+/// Below a step table holding both `rapier-step` and `rapier-bare-step`: what the backend and
+/// the run loop add to rapier's own work, `(step − bare) / bare`, from the means and from the
+/// medians (issue 14's measure).
+fn rapier_overhead(out: &mut dyn Write, rows: &[Row]) -> Result<(), Failure> {
+    let find = |k: StepKind| rows.iter().find(|r| r.name == k.name());
+    if let (Some(step), Some(bare)) = (find(StepKind::Rapier), find(StepKind::RapierBare)) {
+        let over = |s: Duration, b: Duration| (s.as_secs_f64() - b.as_secs_f64()) / b.as_secs_f64();
+        writeln!(
+            out,
+            "(rapier-step − rapier-bare-step) / rapier-bare-step: {:.2} (means), {:.2} (medians)",
+            over(step.mean, bare.mean),
+            over(step.median, bare.median)
+        )
+        .map_err(|e| Failure::from(anyhow::Error::new(e).context("writing the table")))?;
+    }
+    Ok(())
+}
+
 fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let budget = check_quick(&q)?;
-    if q.interleave || q.warmup > 0 {
+    if !q.workload.is_empty() {
         return Err(bad(
-            "--interleave, --warmup: only `bench neighbors` takes them".to_string(),
+            "--workload: only `bench neighbors` takes it (`bench step` picks with --only)"
+                .to_string(),
         ));
     }
     let kinds = pick(&q.only, &StepKind::ALL, StepKind::name, "workload")?;
@@ -243,11 +268,14 @@ fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
         let task = Steps {
             n,
             kinds: &kinds,
-            budget,
+            timing: timing(&q, 3, budget),
             tell: &mut tell,
         };
         let rows = dispatch(dimension(&q)?, task);
-        bar.suspend(|| table(out, &rows, "neighbour-pass", None))?;
+        bar.suspend(|| {
+            table(out, &rows, "neighbour-pass", None)?;
+            rapier_overhead(out, &rows)
+        })?;
     }
     bar.finish_and_clear();
     Ok(())
