@@ -156,7 +156,15 @@ where
     }
     if !timed.is_empty() {
         progress("all methods, interleaved");
-        let times = interleaved(&mut timed, Timed::sample, warmup, min_samples, budget, None);
+        let times = interleaved(
+            &mut timed,
+            Timed::sample,
+            warmup,
+            min_samples,
+            budget,
+            None,
+            |_| true,
+        );
         let pairs = reference.as_ref().map(|(_, p)| p.len());
         rows = timed
             .into_iter()
@@ -197,6 +205,8 @@ fn time_calls(
 /// `min_samples` of them, and until the first item has [`MAX_SAMPLES`] times). Each item's
 /// times, in order.
 ///
+/// Then each item for which `finished` is false is called (timed) until it is.
+///
 /// Without `turn`, a round is one timed call of each. With it, an item's turn is one untimed
 /// call, which brings its data back into the caches the others' turns took, then timed calls
 /// until their times add up to `turn`: what a run of one swarm sees, where one call at a time
@@ -208,6 +218,7 @@ fn interleaved<T>(
     min_samples: usize,
     budget: Duration,
     turn: Option<Duration>,
+    finished: impl Fn(&T) -> bool,
 ) -> Vec<Vec<Duration>> {
     let k = items.len();
     let mut times = vec![Vec::new(); k];
@@ -243,6 +254,11 @@ fn interleaved<T>(
         round_robin(round, Some(&mut times));
         round += 1;
     }
+    for (item, times) in items.iter_mut().zip(&mut times) {
+        while !finished(item) {
+            times.push(sample(item));
+        }
+    }
     times
 }
 
@@ -252,7 +268,9 @@ fn interleaved<T>(
 const STEP_TURN: Duration = Duration::from_millis(100);
 
 /// Times each workload of `kinds` for `n` robots in `D` dimensions, after one untimed call of
-/// each (and `timing.warmup` more), in turn or interleaved.
+/// each (and `timing.warmup` more), in turn or interleaved; each workload's timing ends with
+/// a window of steps ([`Workload::window_done`]), so all of them cover whole windows but the
+/// first calls.
 pub fn steps<const D: usize>(
     n: usize,
     kinds: &[StepKind],
@@ -295,7 +313,11 @@ where
                 for _ in 0..warmup {
                     w.sample();
                 }
-                row(k, time_calls(|| w.sample(), min_samples, budget))
+                let mut times = time_calls(|| w.sample(), min_samples, budget);
+                while !w.window_done() {
+                    times.push(w.sample());
+                }
+                row(k, times)
             })
             .collect(),
         Order::Interleaved => {
@@ -308,6 +330,7 @@ where
                 min_samples,
                 budget,
                 Some(STEP_TURN),
+                Workload::window_done,
             );
             kinds.iter().zip(times).map(|(&k, t)| row(k, t)).collect()
         }
@@ -363,7 +386,14 @@ mod tests {
             assert_eq!(names, ["ideal-step", "rapier-step", "rapier-bare-step"]);
             assert!(rows.iter().all(|r| r.samples >= 4), "{order:?}: {rows:?}");
             assert!(rows.iter().all(|r| r.mean > Duration::ZERO), "{rows:?}");
-            if order == Order::Interleaved {
+            if order == Order::InTurn {
+                // Whole windows: the untimed calls (1 + 2) and the timed ones end one.
+                let window = crate::steps::WINDOW as usize;
+                assert!(
+                    rows.iter().all(|r| (r.samples + 3) % window == 0),
+                    "{rows:?}"
+                );
+            } else {
                 assert_eq!(
                     told.last().map(String::as_str),
                     Some("all workloads, interleaved")
@@ -373,29 +403,31 @@ mod tests {
     }
 
     /// Turns: one untimed call, then timed calls until their times reach the turn; without a
-    /// turn, one timed call of each a round. Fake calls of 10 and 40 ms (no clock involved
-    /// but the budget's, which 0 ends at `min_samples` rounds).
+    /// turn, one timed call of each a round; then calls until each item is `finished`. Fake
+    /// calls of 10 and 40 ms (no clock involved but the budget's, which 0 ends at
+    /// `min_samples` rounds), each counting its calls.
     #[test]
     fn a_turn_starts_untimed_and_lasts_its_time() {
         let ms = Duration::from_millis;
-        let mut items = [(0, ms(10)), (1, ms(40))];
-        let mut calls = [0usize; 2];
-        let mut fake = |item: &mut (usize, Duration)| {
-            calls[item.0] += 1;
-            item.1
+        let fake = |item: &mut (Duration, usize)| {
+            item.1 += 1;
+            item.0
         };
-        let times = interleaved(&mut items, &mut fake, 1, 3, ms(0), Some(ms(50)));
+        let mut items = [(ms(10), 0), (ms(40), 0)];
+        let times = interleaved(&mut items, fake, 1, 3, ms(0), Some(ms(50)), |_| true);
         // 1 warm-up call, then 3 rounds: the 10 ms item 1 + 5 calls a turn, the 40 ms 1 + 2.
         assert_eq!(times[0], vec![ms(10); 15]);
         assert_eq!(times[1], vec![ms(40); 6]);
-        assert_eq!(calls, [1 + 3 * 6, 1 + 3 * 3]);
-        let mut calls = [0usize; 2];
-        let mut fake = |item: &mut (usize, Duration)| {
-            calls[item.0] += 1;
-            item.1
-        };
-        let times = interleaved(&mut items, &mut fake, 1, 3, ms(0), None);
+        assert_eq!(items.map(|i| i.1), [1 + 3 * 6, 1 + 3 * 3]);
+        let mut items = [(ms(10), 0), (ms(40), 0)];
+        let times = interleaved(&mut items, fake, 1, 3, ms(0), None, |_| true);
         assert_eq!(times, [vec![ms(10); 3], vec![ms(40); 3]]);
-        assert_eq!(calls, [4, 4]);
+        assert_eq!(items.map(|i| i.1), [4, 4]);
+        // Finished at a multiple of 7 calls: 19 → 21 and 10 → 14, the extra calls timed.
+        let mut items = [(ms(10), 0), (ms(40), 0)];
+        let whole = |item: &(Duration, usize)| item.1 % 7 == 0;
+        let times = interleaved(&mut items, fake, 1, 3, ms(0), Some(ms(50)), whole);
+        assert_eq!(items.map(|i| i.1), [21, 14]);
+        assert_eq!((times[0].len(), times[1].len()), (17, 10));
     }
 }

@@ -138,6 +138,14 @@ where
         }
     }
 
+    /// Whether the last call ended a window of [`WINDOW`] steps (the next starts the run
+    /// over). The cost of a step moves along a window (at 10⁵ robots in 2D the bare rapier
+    /// step goes from ~70 ms in its first ten steps to ~90 ms in its last ten, the controlled
+    /// one less), so two workloads compare alike only over whole windows.
+    pub fn window_done(&self) -> bool {
+        self.sim.steps_done() >= WINDOW
+    }
+
     /// One timed unit.
     pub fn sample(&mut self) -> Duration {
         if self.sim.steps_done() >= WINDOW {
