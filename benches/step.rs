@@ -2,8 +2,10 @@
 //! ideal and rapier backends, the bare rapier step of the same bodies (zero control), and the
 //! neighbour pass alone, in 2D and 3D: the controller's share of a step is the difference.
 //! Every sample is one of the first `swarmseg_bench::steps::WINDOW` steps of a run from the
-//! same start (the simulation starts over, untimed, after that), so all four workloads time
-//! the same configurations.
+//! same start (the simulation starts over, untimed, after that), so all the workloads time
+//! the same configurations, though criterion picks how many calls of each, and so which parts
+//! of the window: a step's cost moves along it (docs/benchmarks.md). `swarmseg bench step`
+//! times whole windows, and `--interleave` side by side.
 //!
 //! `cargo bench -p swarmseg --no-default-features --bench step`; sizes from
 //! `SWARMSEG_BENCH_SIZES` (default 10³, 10⁴, 10⁵).

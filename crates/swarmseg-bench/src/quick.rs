@@ -202,8 +202,8 @@ fn time_calls(
 
 /// Times `items` round-robin (the first of a round moving on by one each round): `warmup`
 /// rounds of one untimed call each, then rounds while `budget` per item lasts (at least
-/// `min_samples` of them, and until the first item has [`MAX_SAMPLES`] times). Each item's
-/// times, in order.
+/// `min_samples` of them, and until every item has [`MAX_SAMPLES`] times). Each item's times,
+/// in order.
 ///
 /// Then each item for which `finished` is false is called (timed) until it is.
 ///
@@ -250,7 +250,8 @@ fn interleaved<T>(
     let start = Instant::now();
     let total = budget * k as u32;
     let mut round = 0;
-    while round < min_samples || (start.elapsed() < total && times[0].len() < MAX_SAMPLES) {
+    let more = |times: &[Vec<Duration>]| times.iter().any(|t| t.len() < MAX_SAMPLES);
+    while round < min_samples || (start.elapsed() < total && more(&times)) {
         round_robin(round, Some(&mut times));
         round += 1;
     }
