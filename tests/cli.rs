@@ -153,7 +153,13 @@ fn bench_neighbors_prints_a_table_with_ratios() {
     for m in ["auto", "bvh-refit", "grid", "brute-force", "× auto"] {
         assert!(out.contains(m), "{m} missing from\n{out}");
     }
-    let (code, out, err) = common::cli(&["bench", "step", "--n", "200", "--budget", "0.05"]);
+    // A short step bench of 200 robots, with `extra` arguments.
+    let step = |extra: &[&str]| {
+        let mut args = vec!["bench", "step", "--n", "200", "--budget", "0.05"];
+        args.extend_from_slice(extra);
+        common::cli(&args)
+    };
+    let (code, out, err) = step(&[]);
     assert_eq!(code, 0, "{err}");
     assert!(
         out.contains("ideal-step") && out.contains("rapier-bare-step"),
@@ -161,13 +167,7 @@ fn bench_neighbors_prints_a_table_with_ratios() {
     );
     // Interleaved, the rapier step beside the bare one: the overhead line (issue 14's measure)
     // follows the table; without the bare step there is nothing to print it from.
-    let (code, out, err) = common::cli(&[
-        "bench",
-        "step",
-        "--n",
-        "200",
-        "--budget",
-        "0.05",
+    let (code, out, err) = step(&[
         "--only",
         "rapier-step,rapier-bare-step",
         "--interleave",
@@ -187,16 +187,7 @@ fn bench_neighbors_prints_a_table_with_ratios() {
         values.len() == 2 && values.iter().all(|v| v.is_finite() && *v > -1.0),
         "{out}"
     );
-    let (code, out, err) = common::cli(&[
-        "bench",
-        "step",
-        "--n",
-        "200",
-        "--budget",
-        "0.05",
-        "--only",
-        "rapier-step",
-    ]);
+    let (code, out, err) = step(&["--only", "rapier-step"]);
     assert_eq!(code, 0, "{err}");
     assert!(
         out.contains("rapier-step") && !out.contains(overhead),

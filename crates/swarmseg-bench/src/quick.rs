@@ -30,6 +30,30 @@ pub struct Row {
     pub pairs: Option<usize>,
 }
 
+impl Row {
+    /// The row of `samples` (not empty): their median, mean and count.
+    fn of(
+        name: &str,
+        multi_threaded: bool,
+        dim: usize,
+        n: usize,
+        samples: Vec<Duration>,
+        pairs: Option<usize>,
+    ) -> Self {
+        let (median, mean, samples) = summary(samples);
+        Row {
+            name: name.to_string(),
+            multi_threaded,
+            dim,
+            n,
+            median,
+            mean,
+            samples,
+            pairs,
+        }
+    }
+}
+
 /// How `swarmseg bench neighbors` times its methods.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Order {
@@ -107,17 +131,7 @@ where
     let mut timed = Vec::new();
     let mut rows = Vec::new();
     let row = |m: Method, samples: Vec<Duration>, pairs: Option<usize>| {
-        let (median, mean, samples) = summary(samples);
-        Row {
-            name: m.name().to_string(),
-            multi_threaded: m.multi_threaded(),
-            dim: D,
-            n,
-            median,
-            mean,
-            samples,
-            pairs,
-        }
+        Row::of(m.name(), m.multi_threaded(), D, n, samples, pairs)
     };
     for &m in methods.iter().filter(|m| m.runs_at(n)) {
         progress(m.name());
@@ -287,19 +301,7 @@ where
         warmup,
         order,
     } = timing;
-    let row = |k: StepKind, samples: Vec<Duration>| {
-        let (median, mean, samples) = summary(samples);
-        Row {
-            name: k.name().to_string(),
-            multi_threaded: false,
-            dim: D,
-            n,
-            median,
-            mean,
-            samples,
-            pairs: None,
-        }
-    };
+    let row = |k: StepKind, samples: Vec<Duration>| Row::of(k.name(), false, D, n, samples, None);
     let mut set_up = |k: StepKind| {
         progress(k.name());
         let mut w = Workload::<D>::new(k, n);
