@@ -46,12 +46,15 @@ struct QuickArgs {
     /// run-end; default all).
     #[arg(long, value_delimiter = ',')]
     workload: Vec<String>,
-    /// Time budget per method and size, seconds (at least 5 calls are timed regardless).
+    /// Time budget per method and size, seconds (at least 5 calls are timed regardless;
+    /// step: each workload then goes on to the end of its 50-step window, so that all of them
+    /// are compared over whole windows).
     #[arg(long, default_value_t = 1.0)]
     budget: f64,
-    /// Time the methods (or step workloads) round-robin, one call of each per round, instead
-    /// of one after the other; all their structures are then in memory at once (at 10⁶ robots,
-    /// several GB), but a machine that slows for a while slows them all alike.
+    /// Time the methods round-robin, one call of each per round (step: the workloads, in
+    /// turns of 100 ms that start with an untimed call), instead of one after the other; all
+    /// their structures are then in memory at once (at 10⁶ robots, several GB), but a machine
+    /// that slows for a while slows them all alike.
     #[arg(long)]
     interleave: bool,
     /// Calls made before the timed ones, untimed (neighbors: after the pair-set check; with
