@@ -219,12 +219,12 @@ fn time_calls(
 /// `min_samples` of them, and until every item has [`MAX_SAMPLES`] times). Each item's times,
 /// in order.
 ///
-/// Then each item for which `finished` is false is called (timed) until it is.
-///
 /// Without `turn`, a round is one timed call of each. With it, an item's turn is one untimed
 /// call, which brings its data back into the caches the others' turns took, then timed calls
-/// until their times add up to `turn`: what a run of one swarm sees, where one call at a time
-/// would time every call cold (at 10⁴ robots, 1.7× slower).
+/// until their times add up to `turn` (or [`MAX_SAMPLES`] calls): what a run of one swarm
+/// sees, where one call at a time would time every call cold (at 10⁴ robots, 1.7× slower).
+///
+/// Then each item for which `finished` is false is called (timed) until it is.
 fn interleaved<T>(
     items: &mut [T],
     mut sample: impl FnMut(&mut T) -> Duration,
@@ -250,10 +250,10 @@ fn interleaved<T>(
                 continue;
             };
             sample(item);
-            let mut spent = Duration::ZERO;
-            while spent < turn {
+            let (mut spent, mut calls) = (Duration::ZERO, 0);
+            while spent < turn && calls < MAX_SAMPLES {
                 let d = sample(item);
-                spent += d;
+                (spent, calls) = (spent + d, calls + 1);
                 times[j].push(d);
             }
         }
