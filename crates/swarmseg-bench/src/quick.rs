@@ -236,25 +236,27 @@ fn interleaved<T>(
 ) -> Vec<Vec<Duration>> {
     let k = items.len();
     let mut times = vec![Vec::new(); k];
-    let mut round_robin = |round: usize, times: Option<&mut [Vec<Duration>]>| {
-        let mut times = times;
+    let mut round_robin = |round: usize, mut times: Option<&mut [Vec<Duration>]>| {
         for i in 0..k {
             let j = (round + i) % k;
             let item = &mut items[j];
-            let (Some(turn), Some(times)) = (turn, times.as_deref_mut()) else {
-                // One call: a timed round without turns, or a warm-up round.
-                let d = sample(item);
-                if let Some(times) = times.as_deref_mut() {
-                    times[j].push(d);
+            match (turn, times.as_deref_mut()) {
+                (Some(turn), Some(times)) => {
+                    sample(item);
+                    let (mut spent, mut calls) = (Duration::ZERO, 0);
+                    while spent < turn && calls < MAX_SAMPLES {
+                        let d = sample(item);
+                        (spent, calls) = (spent + d, calls + 1);
+                        times[j].push(d);
+                    }
                 }
-                continue;
-            };
-            sample(item);
-            let (mut spent, mut calls) = (Duration::ZERO, 0);
-            while spent < turn && calls < MAX_SAMPLES {
-                let d = sample(item);
-                (spent, calls) = (spent + d, calls + 1);
-                times[j].push(d);
+                // One call: a timed round without turns, or a warm-up round.
+                (_, times) => {
+                    let d = sample(item);
+                    if let Some(times) = times {
+                        times[j].push(d);
+                    }
+                }
             }
         }
     };
@@ -295,12 +297,6 @@ pub fn steps<const D: usize>(
 where
     Dim<D>: SimDim<D>,
 {
-    let Timing {
-        min_samples,
-        budget,
-        warmup,
-        order,
-    } = timing;
     let row = |k: StepKind, samples: Vec<Duration>| Row::of(k.name(), false, D, n, samples, None);
     let mut set_up = |k: StepKind| {
         progress(k.name());
@@ -308,15 +304,15 @@ where
         w.sample(); // warm-up
         w
     };
-    match order {
+    match timing.order {
         Order::InTurn => kinds
             .iter()
             .map(|&k| {
                 let mut w = set_up(k);
-                for _ in 0..warmup {
+                for _ in 0..timing.warmup {
                     w.sample();
                 }
-                let mut times = time_calls(|| w.sample(), min_samples, budget);
+                let mut times = time_calls(|| w.sample(), timing.min_samples, timing.budget);
                 while !w.window_done() {
                     times.push(w.sample());
                 }
@@ -329,9 +325,9 @@ where
             let times = interleaved(
                 &mut all,
                 Workload::sample,
-                warmup,
-                min_samples,
-                budget,
+                timing.warmup,
+                timing.min_samples,
+                timing.budget,
                 Some(STEP_TURN),
                 Workload::window_done,
             );

@@ -238,6 +238,11 @@ fn timing(q: &QuickArgs, min_samples: usize, budget: Duration) -> quick::Timing 
     }
 }
 
+/// A table's output that could not be written.
+fn table_unwritten(e: std::io::Error) -> Failure {
+    Failure::from(anyhow::Error::new(e).context("writing the table"))
+}
+
 /// Below a step table holding both `rapier-step` and `rapier-bare-step`: what the backend and
 /// the run loop add to rapier's own work, `(step − bare) / bare`, from the means and from the
 /// medians (issue 14's measure).
@@ -251,7 +256,7 @@ fn rapier_overhead(out: &mut dyn Write, rows: &[Row]) -> Result<(), Failure> {
             over(step.mean, bare.mean),
             over(step.median, bare.median)
         )
-        .map_err(|e| Failure::from(anyhow::Error::new(e).context("writing the table")))?;
+        .map_err(table_unwritten)?;
     }
     Ok(())
 }
@@ -311,7 +316,7 @@ fn table(
         .map(|p| format!(", {p} pairs"))
         .unwrap_or_default();
     let workload = workload.map(|w| format!(", {w}")).unwrap_or_default();
-    let w = |e| Failure::from(anyhow::Error::new(e).context("writing the table"));
+    let w = table_unwritten;
     writeln!(out, "\n{}D, N = {}{workload}{pairs}", first.dim, first.n).map_err(w)?;
     writeln!(
         out,
