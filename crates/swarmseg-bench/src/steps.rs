@@ -104,7 +104,7 @@ where
                 max_force: scene.robot().max_force,
                 max_speed: scene.robot().max_speed,
             };
-            RapierBackend::new(sim.positions(), &scene, actuator)
+            RapierBackend::new(sim.positions(), sim.headings(), &scene, actuator)
         });
         let c = scene.controller();
         // The run loop's pass: C_i and K_i (cohesion's longer links only when asked for).

@@ -249,7 +249,8 @@ fn run(args: RunArgs, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), Fa
             .map_err(|e| anyhow::anyhow!("cannot draw {}: {e}", path.display()))?;
     }
     if args.json {
-        let text = serde_json::to_string_pretty(&summary).context("serialising the summary")?;
+        let text =
+            serde_json::to_string_pretty(&summary.to_json()).context("serialising the summary")?;
         writeln!(out, "{text}").context("writing the summary")?;
     } else {
         write!(out, "{}", summary.human()).context("writing the summary")?;

@@ -59,6 +59,8 @@ pub struct Frame<'a, const D: usize> {
     pub positions: &'a [Vector<D>],
     /// Velocities now.
     pub velocities: &'a [Vector<D>],
+    /// Headings now (unicycles; `None` for holonomic robots).
+    pub headings: Option<&'a [f64]>,
     /// Controller state now (`r`, `b`, `w`, `W`).
     pub state: &'a ControllerState<D>,
     /// The desired points `s(d_i) + w_i` the last step steered to.

@@ -1,5 +1,5 @@
-//! The run loop: one control step of SPEC §2 at a time, the measures of SPEC §3 after each,
-//! observers called with every frame, and the summary of SPEC §6 at the end.
+//! The run loop: one control step of docs/semantics.md §2 at a time, the measures of §3 after
+//! each, observers called with every frame, and the summary of §6 at the end.
 //!
 //! Order within a step `k` (positions `P_{k−1}` at its start):
 //! 1. `C_i`, `K_i` come from `P_{k−1}` (computed at the end of the previous step);
@@ -12,13 +12,12 @@
 //!    `substeps` sub-steps; after each sub-step the bodies are checked for overlaps;
 //! 6. `C_i`, `K_i` are recomputed at `P_k`, the measures of `P_k` taken, observers called.
 
-use crate::backend::ideal::IdealBackend;
-use crate::backend::rapier::{Physics, RapierBackend};
-use crate::backend::{Actuator, Backend, StepReport};
+use crate::backend::rapier::Physics;
+use crate::backend::{Backend, StepReport};
 use crate::dim::{dispatch, InDimension, SimDim};
 use crate::faults::Faults;
 use crate::observer::{cohesion, Frame, NoObserver, Observer, ObserverError, StepMeasures};
-use crate::scene::{BackendKind, Scene, SceneError, SeedPurpose};
+use crate::scene::{Scene, SceneError, SeedPurpose};
 use crate::summary::Summary;
 use crate::threads::Threads;
 use std::fmt;
@@ -114,6 +113,10 @@ struct Totals {
     min_distance: Option<f64>,
     max_contact_force: f64,
     contact_impulse: f64,
+    wall_contacts: u64,
+    /// Robot-steps with wheels scaled down (unicycles).
+    wheels_saturated: u64,
+    max_skid_speed: f64,
 }
 
 /// A scene being simulated in `D` dimensions (D = the scene's `dim`).
@@ -240,20 +243,7 @@ where
             .iter()
             .map(|p| Vector::<D>::from_fn(|k, _| p[k]))
             .collect();
-        let actuator = Actuator {
-            mass: scene.robot().mass,
-            max_force: scene.robot().max_force,
-            max_speed: scene.robot().max_speed,
-        };
-        let backend: Box<dyn Backend<D>> = match scene.backend() {
-            BackendKind::Ideal => Box::new(IdealBackend::new(
-                positions,
-                scene.dt(),
-                scene.substeps(),
-                actuator,
-            )),
-            BackendKind::Rapier => Box::new(RapierBackend::new(&positions, scene, actuator)),
-        };
+        let backend = crate::backend::build(scene, positions, scene.initial_headings());
         let mut sim = Self {
             state: ControllerState::new(n, scene.seed_for(SeedPurpose::Controller)),
             scene: scene.clone(),
@@ -304,9 +294,14 @@ where
         self.backend.positions()
     }
 
-    /// Velocities now.
+    /// Velocities now (a unicycle's as its controller reads it, forward speed times heading).
     pub fn velocities(&self) -> &[Vector<D>] {
         self.backend.velocities()
+    }
+
+    /// Headings now (unicycles; `None` for holonomic robots).
+    pub fn headings(&self) -> Option<&[f64]> {
+        self.backend.headings()
     }
 
     /// Time spent so far inside the physics engine's own steps (rapier; zero on `ideal`).
@@ -329,6 +324,7 @@ where
             group: &self.group,
             positions: self.backend.positions(),
             velocities: self.backend.velocities(),
+            headings: self.backend.headings(),
             state: &self.state,
             desired: &self.desired,
             pass: &self.pass,
@@ -524,6 +520,9 @@ where
         t.max_applied = t.max_applied.max(report.max_applied);
         t.max_contact_force = t.max_contact_force.max(report.max_contact_force);
         t.contact_impulse += report.contact_impulse;
+        t.wall_contacts += report.wall_contacts_started as u64;
+        t.wheels_saturated += report.wheels_saturated as u64;
+        t.max_skid_speed = t.max_skid_speed.max(report.max_skid_speed);
         if let Some(d) = self.pass.min_distance {
             t.min_distance = Some(t.min_distance.map_or(d, |m: f64| m.min(d)));
         }
@@ -569,6 +568,14 @@ where
             contact_impulse: t.contact_impulse,
             max_penetration: min_distance
                 .map_or(0.0, |d| (2.0 * self.scene.robot().radius - d).max(0.0)),
+            wall_contacts: self.scene.arena_spec().map(|_| t.wall_contacts),
+            wheel_saturation: self.scene.robot().drive.unicycle().map(|_| {
+                let robot_steps = self.step * self.model.len() as u64;
+                t.wheels_saturated as f64 / robot_steps.max(1) as f64
+            }),
+            max_skid_speed: (self.scene.robot().drive.unicycle().is_some()
+                && self.backend.name() == "rapier")
+                .then_some(t.max_skid_speed),
         }
     }
 

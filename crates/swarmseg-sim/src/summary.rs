@@ -1,8 +1,9 @@
-//! The run summary of SPEC §6 (`swarmseg run SCENE --json`).
+//! The run summary of docs/semantics.md §6 (`swarmseg run SCENE --json`).
 
 use serde::{Deserialize, Serialize};
 
-/// One run's outcome. Field order is SPEC §6's; the rapier fields follow.
+/// One run's outcome. Field order is docs/semantics.md §6's; the rapier fields follow, then
+/// the fields of arenas and unicycles.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// Scene name.
@@ -54,9 +55,39 @@ pub struct Summary {
     pub contact_impulse: f64,
     /// Deepest overlap of two bodies seen, `max(0, 2 R_b − distance)`.
     pub max_penetration: f64,
+    /// Onsets of robot–wall touches (`None` without an arena; docs/semantics.md §2.8).
+    #[serde(default)]
+    pub wall_contacts: Option<u64>,
+    /// The fraction of robot-steps whose wheels were scaled down (`None` for holonomic
+    /// robots; §2.7 step 4).
+    #[serde(default)]
+    pub wheel_saturation: Option<f64>,
+    /// The largest skid speed seen after any sub-step, m/s (`None` but for unicycles on
+    /// rapier).
+    #[serde(default)]
+    pub max_skid_speed: Option<f64>,
 }
 
+/// The summary fields that only some runs have (an arena, unicycles, unicycles on rapier):
+/// left out of the JSON when they do not apply, and out of a sweep's `runs.csv` when no run of
+/// the sweep has them.
+pub const OPTIONAL_FIELDS: [&str; 3] = ["wall_contacts", "wheel_saturation", "max_skid_speed"];
+
 impl Summary {
+    /// The summary as `swarmseg run --json` prints it: every field, but the
+    /// [`OPTIONAL_FIELDS`] only where they apply (an arena, unicycles, unicycles on rapier).
+    pub fn to_json(&self) -> serde_json::Value {
+        let mut v = serde_json::to_value(self).expect("a summary serialises");
+        if let Some(map) = v.as_object_mut() {
+            for key in OPTIONAL_FIELDS {
+                if map.get(key).is_some_and(serde_json::Value::is_null) {
+                    map.remove(key);
+                }
+            }
+        }
+        v
+    }
+
     /// A short human-readable report.
     pub fn human(&self) -> String {
         let sts = match self.steps_to_segregation {
@@ -101,6 +132,20 @@ impl Summary {
                 "max contact force: {:.3} N   contact impulse: {:.3} N·s   max penetration: {:.4} m\n",
                 self.max_contact_force, self.contact_impulse, self.max_penetration
             );
+        }
+        let mut robot = Vec::new();
+        if let Some(w) = self.wall_contacts {
+            robot.push(format!("wall contacts: {w}"));
+        }
+        if let Some(w) = self.wheel_saturation {
+            robot.push(format!("wheel saturation: {:.1}%", 100.0 * w));
+        }
+        if let Some(s) = self.max_skid_speed {
+            robot.push(format!("max skid speed: {s:.4} m/s"));
+        }
+        if !robot.is_empty() {
+            s += &robot.join("   ");
+            s.push('\n');
         }
         s += &format!("wall time: {:.2} s\n", self.wall_s);
         s

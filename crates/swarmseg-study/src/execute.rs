@@ -95,7 +95,7 @@ impl InDimension for Run<'_> {
             values: &run.values,
             sizes: run.scene.groups().iter().map(|g| g.size).collect(),
         };
-        Ok((run_record(&key, &summary), rec.rows))
+        Ok((run_record(&key, &summary, &sweep.optional), rec.rows))
     }
 }
 
@@ -150,7 +150,7 @@ pub fn execute(
     write_folder(
         out,
         &csv_text(
-            &runs_header(&sweep.params, sweep.has_axes, sweep.has_cases),
+            &runs_header(&sweep.params, sweep.has_axes, sweep.has_cases, &sweep.optional),
             &records,
         ),
         &rows_text(&series),

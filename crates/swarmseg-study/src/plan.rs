@@ -100,6 +100,9 @@ pub struct Sweep {
     pub record_every: u64,
     /// Fingerprint of the plan (shards of one sweep share it).
     pub fingerprint: String,
+    /// The optional summary columns of its `runs.csv` (walls, unicycles:
+    /// [`crate::table::optional_columns`]).
+    pub optional: Vec<&'static str>,
 }
 
 /// A shard `K/N` (1-based `K`).
@@ -579,6 +582,7 @@ impl Sweep {
             ));
         }
         Ok(Self {
+            optional: crate::table::optional_columns(runs.iter().map(|r| &r.scene)),
             has_axes: !raw.axes.is_empty(),
             has_cases: !raw.cases.is_empty(),
             params,

@@ -4,13 +4,15 @@
 //! * `runs.csv` — one row per run: `run, cell, seed`, `axis` (in an `[axes]` sweep), one
 //!   column per swept parameter, `sizes` (the groups' sizes, `;`-separated), then every field
 //!   of [`Summary`] in its order but `wall_s` (the one field that varies between identical
-//!   runs; SPEC §6);
+//!   runs; docs/semantics.md §6) and but the [`OPTIONAL_FIELDS`] that no run of the sweep has
+//!   (walls, unicycles: [`optional_columns`]);
 //! * `series.csv` — [`SeriesRow`]s: per run, every `record_every` steps.
 
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::sync::OnceLock;
-use swarmseg_sim::Summary;
+use swarmseg_sim::summary::OPTIONAL_FIELDS;
+use swarmseg_sim::{BackendKind, Scene, Summary};
 
 /// The one [`Summary`] field `runs.csv` leaves out: wall time is not a result.
 const UNRECORDED: &str = "wall_s";
@@ -57,16 +59,43 @@ fn summary_fields() -> &'static [String] {
     })
 }
 
-/// The columns of `runs.csv` a run's summary fills: [`Summary`]'s fields but `wall_s`.
-pub fn summary_columns() -> impl Iterator<Item = &'static str> {
+/// The columns of `runs.csv` a run's summary fills: [`Summary`]'s fields but `wall_s`, and of
+/// the [`OPTIONAL_FIELDS`] only those in `optional`.
+pub fn summary_columns<'a>(optional: &'a [&str]) -> impl Iterator<Item = &'static str> + 'a {
     summary_fields()
         .iter()
         .map(String::as_str)
         .filter(|f| *f != UNRECORDED)
+        .filter(|f| !OPTIONAL_FIELDS.contains(f) || optional.contains(f))
 }
 
-/// The header of `runs.csv` for a sweep with these parameter columns.
-pub fn runs_header(params: &[String], has_axes: bool, has_cases: bool) -> Vec<String> {
+/// The [`OPTIONAL_FIELDS`] some run of a sweep of `scenes` has, in summary order: walls
+/// (`wall_contacts`), unicycles (`wheel_saturation`) and unicycles on rapier
+/// (`max_skid_speed`). Decided from the plan, so every shard of a sweep writes one header.
+pub fn optional_columns<'a>(scenes: impl IntoIterator<Item = &'a Scene>) -> Vec<&'static str> {
+    let (mut walls, mut wheels, mut skid) = (false, false, false);
+    for s in scenes {
+        let unicycle = s.robot().drive.unicycle().is_some();
+        walls |= s.arena_spec().is_some();
+        wheels |= unicycle;
+        skid |= unicycle && s.backend() == BackendKind::Rapier;
+    }
+    OPTIONAL_FIELDS
+        .into_iter()
+        .zip([walls, wheels, skid])
+        .filter(|(_, on)| *on)
+        .map(|(f, _)| f)
+        .collect()
+}
+
+/// The header of `runs.csv` for a sweep with these parameter columns and optional summary
+/// columns ([`optional_columns`]).
+pub fn runs_header(
+    params: &[String],
+    has_axes: bool,
+    has_cases: bool,
+    optional: &[&str],
+) -> Vec<String> {
     let mut h: Vec<String> = ["run", "cell", "seed"].map(String::from).into();
     if has_cases {
         h.push("case".into());
@@ -76,7 +105,7 @@ pub fn runs_header(params: &[String], has_axes: bool, has_cases: bool) -> Vec<St
     }
     h.extend(params.iter().cloned());
     h.push("sizes".into());
-    h.extend(summary_columns().map(String::from));
+    h.extend(summary_columns(optional).map(String::from));
     h
 }
 
@@ -98,8 +127,8 @@ pub struct RunKey<'a> {
     pub sizes: Vec<usize>,
 }
 
-/// The fields of one `runs.csv` row, in [`runs_header`] order.
-pub fn run_record(key: &RunKey<'_>, summary: &Summary) -> csv::StringRecord {
+/// The fields of one `runs.csv` row, in [`runs_header`] order (with the same `optional`).
+pub fn run_record(key: &RunKey<'_>, summary: &Summary, optional: &[&str]) -> csv::StringRecord {
     let mut w = csv::WriterBuilder::new()
         .has_headers(false)
         .from_writer(Vec::new());
@@ -128,7 +157,8 @@ pub fn run_record(key: &RunKey<'_>, summary: &Summary) -> csv::StringRecord {
     }
     record.push_field(&sizes.join(";"));
     for (name, value) in summary_fields().iter().zip(fields.iter()) {
-        if name != UNRECORDED {
+        let optional_off = OPTIONAL_FIELDS.contains(&name.as_str()) && !optional.contains(&name.as_str());
+        if name != UNRECORDED && !optional_off {
             record.push_field(value);
         }
     }
@@ -187,8 +217,13 @@ pub fn read_runs(path: &Path) -> Result<RunsTable, String> {
         .headers()
         .map_err(|e| format!("{}: {e}", path.display()))?
         .clone();
-    // The summary is the row's tail (parameter columns may share its names: `backend`).
-    let tail: csv::StringRecord = summary_columns().collect();
+    // The summary is the row's tail (parameter columns may share its names: `backend`); the
+    // optional fields it has come last.
+    let optional: Vec<&str> = OPTIONAL_FIELDS
+        .into_iter()
+        .filter(|f| header.iter().rev().take(OPTIONAL_FIELDS.len()).any(|h| h == *f))
+        .collect();
+    let tail: csv::StringRecord = summary_columns(&optional).collect();
     let k = tail.len();
     let ours = header.len() >= k + 4
         && header.iter().take(3).eq(["run", "cell", "seed"])

@@ -1,9 +1,11 @@
 //! The `ideal` backend: the paper's double integrator (eq. 1), `q̇ = v, v̇ = u`, with the command
 //! held for the control period and integrated with semi-implicit Euler in `substeps` sub-steps,
-//! `v ← v + h·u; q ← q + h·v`, `h = dt / substeps` (SPEC §2 step 6). With `substeps = 1` this is
-//! the paper's discrete model. Robots are points: nothing stops two of them overlapping except
-//! the controller.
+//! `v ← v + h·u; q ← q + h·v`, `h = dt / substeps` (docs/semantics.md §2.6). With
+//! `substeps = 1` this is the paper's discrete model. Robots are points: nothing stops two of
+//! them overlapping except the controller. In an arena each sub-step ends by putting a robot
+//! past a wall back on it ([`Arena::confine`], §2.8).
 
+use super::arena::{Arena, WallTouches};
 use super::{Actuator, Backend, StepReport, SubstepFn};
 use crate::threads::PARALLEL_MIN;
 use rayon::prelude::*;
@@ -18,6 +20,9 @@ pub struct IdealBackend<const D: usize> {
     dt: f64,
     substeps: u32,
     actuator: Actuator,
+    /// The walls, and the walls each robot touched at the last sub-step.
+    arena: Option<Arena<D>>,
+    walls: WallTouches,
 }
 
 impl<const D: usize> IdealBackend<D> {
@@ -31,6 +36,35 @@ impl<const D: usize> IdealBackend<D> {
             dt,
             substeps,
             actuator,
+            arena: None,
+            walls: WallTouches::new(0),
+        }
+    }
+
+    /// The same robots inside `arena` (none: the open plane).
+    pub fn with_arena(mut self, arena: Option<Arena<D>>) -> Self {
+        self.walls = WallTouches::new(if arena.is_some() { self.q.len() } else { 0 });
+        self.arena = arena;
+        self
+    }
+
+    /// After a sub-step: robots past a wall put back on it, touches counted from their onsets.
+    fn confine(&mut self, parallel: bool) -> usize {
+        let Some(arena) = self.arena else { return 0 };
+        let keep = |((q, v), last): ((&mut Vector<D>, &mut Vector<D>), &mut u8)| {
+            WallTouches::update(last, arena.confine(q, v))
+        };
+        if parallel {
+            self.q
+                .par_iter_mut()
+                .zip(self.v.par_iter_mut())
+                .zip(self.walls.masks_mut().par_iter_mut())
+                .with_min_len(4096)
+                .map(keep)
+                .sum()
+        } else {
+            let robots = self.q.iter_mut().zip(self.v.iter_mut());
+            robots.zip(self.walls.masks_mut()).map(keep).sum()
         }
     }
 }
@@ -69,6 +103,7 @@ impl<const D: usize> Backend<D> for IdealBackend<D> {
             *v = a.cap_speed(*v + f * (h / a.mass));
             *q += *v * h;
         };
+        let mut wall_contacts_started = 0;
         for k in 1..=self.substeps {
             if parallel {
                 self.q
@@ -81,10 +116,13 @@ impl<const D: usize> Backend<D> for IdealBackend<D> {
                 let robots = self.q.iter_mut().zip(self.v.iter_mut()).zip(&self.force);
                 robots.for_each(advance);
             }
+            wall_contacts_started += self.confine(parallel);
             after_substep(k, &self.q);
         }
         StepReport {
             max_applied,
+            wall_contacts_started,
+            wall_contacts_active: self.walls.active(),
             ..Default::default()
         }
     }

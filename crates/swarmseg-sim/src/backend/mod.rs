@@ -1,16 +1,27 @@
-//! The dynamics of SPEC §2 step 6: a backend owns the robots' positions and velocities and
-//! holds the controller's command for one control period.
+//! The dynamics of docs/semantics.md §2.6–2.8: a backend owns the robots' positions and
+//! velocities (and, for differential-drive robots, headings) and holds the controller's command
+//! for one control period.
 //!
-//! Time means the same on every backend (SPEC §1): `dt` is the control period, the controller
+//! * [`ideal`]: holonomic point robots, the exact double integrator;
+//! * [`ideal_unicycle`]: differential-drive point robots, the exact unicycle ([`drive`]);
+//! * [`rapier`]: rigid bodies with real contacts, holonomic or driven by wheels;
+//! * [`arena`]: the walls both backends keep the robots inside;
+//! * [`build`]: the backend a scene asks for.
+//!
+//! Time means the same on every backend (docs/semantics.md §1): `dt` is the control period, the controller
 //! runs once per control step (in the run loop, not here), and its command `u_i` is held
 //! (zero-order hold) for `dt`. `substeps` only refines how the backend integrates the plant
 //! over `dt`: `h = dt / substeps`, the speed cap applied and the caller told after every
 //! sub-step. A difference between backends is physics, never control rate.
 
+pub mod arena;
+pub mod drive;
 pub mod ideal;
+pub mod ideal_unicycle;
 pub mod rapier;
 
-use swarmseg_core::Vector;
+use crate::scene::{BackendKind, DriveSpec, Scene};
+use swarmseg_core::{Dim, Vector};
 
 /// What a backend calls after every sub-step `k` (1-based, `k = substeps` last) with the
 /// positions at that moment: the run loop checks for overlapping bodies there.
@@ -30,14 +41,26 @@ pub struct StepReport {
     pub max_contact_force: f64,
     /// Total contact impulse of the step, N·s (rapier).
     pub contact_impulse: f64,
+    /// Robot–wall touches that started in the step (docs/semantics.md §2.8).
+    pub wall_contacts_started: usize,
+    /// Robot–wall pairs touching at the end of the step.
+    pub wall_contacts_active: usize,
+    /// Robots whose wheel speeds were scaled down this step (unicycles, §2.7 step 4).
+    pub wheels_saturated: usize,
+    /// The largest skid speed after any sub-step of the step, m/s (unicycles on rapier).
+    pub max_skid_speed: f64,
 }
 
 /// A source of dynamics for `D`-dimensional robots.
 pub trait Backend<const D: usize>: Send {
     /// Positions at the current time.
     fn positions(&self) -> &[Vector<D>];
-    /// Velocities at the current time.
+    /// Velocities at the current time (a unicycle's as the controller reads it, `v·a`).
     fn velocities(&self) -> &[Vector<D>];
+    /// Headings at the current time (differential-drive robots; `None` for holonomic ones).
+    fn headings(&self) -> Option<&[f64]> {
+        None
+    }
     /// Advances one control step of length `dt` holding the command `u` (one acceleration per
     /// robot; the backend applies the force `m·u_i` clamped at `max_force`), in `substeps`
     /// sub-steps with the speed cap after each, calling `after_substep` after each.
@@ -83,5 +106,47 @@ impl Actuator {
             Some(max) => swarmseg_core::controller::saturate(v, max),
             None => v,
         }
+    }
+}
+
+/// The backend `scene` asks for, its robots at rest at `positions` (unicycles heading
+/// `headings`, which they then require).
+pub fn build<const D: usize>(
+    scene: &Scene,
+    positions: Vec<Vector<D>>,
+    headings: Option<Vec<f64>>,
+) -> Box<dyn Backend<D>>
+where
+    Dim<D>: rapier::Physics<D>,
+{
+    let robot = scene.robot();
+    let actuator = Actuator {
+        mass: robot.mass,
+        max_force: robot.max_force,
+        max_speed: robot.max_speed,
+    };
+    let (dt, substeps) = (scene.dt(), scene.substeps());
+    match (scene.backend(), &robot.drive) {
+        (BackendKind::Ideal, DriveSpec::Holonomic) => Box::new(
+            ideal::IdealBackend::new(positions, dt, substeps, actuator).with_arena(scene.arena()),
+        ),
+        (BackendKind::Ideal, DriveSpec::Unicycle(u)) => {
+            let headings = headings.expect("a unicycle scene's headings");
+            Box::new(ideal_unicycle::IdealUnicycle::new(
+                positions,
+                &headings,
+                dt,
+                substeps,
+                actuator,
+                u.model,
+                scene.arena(),
+            ))
+        }
+        (BackendKind::Rapier, _) => Box::new(rapier::RapierBackend::new(
+            &positions,
+            headings.as_deref(),
+            scene,
+            actuator,
+        )),
     }
 }

@@ -7,14 +7,19 @@
 //! * `validate` — the rules of SPEC §5, key by key;
 //! * `placement` — `[init]`: the uniform box (rejection sampling on a hash grid) and explicit
 //!   positions;
+//! * [`robot`] — `[robot]`: bodies, actuators and the drive (holonomic or differential);
+//! * [`arena`] — `[arena]`: the walls; [`colors`] — `[groups] colors`;
 //! * `[faults]` are resolved beside their spec, in [`crate::faults`].
 //!
 //! A compiled scene prints back as complete TOML with [`Scene::to_toml`] (what `swarmseg
 //! check` shows) and as its raw form with [`Scene::to_raw`]; both compile to the same scene.
 
+pub mod arena;
+pub mod colors;
 pub mod memory;
 mod placement;
 pub mod raw;
+pub mod robot;
 mod validate;
 
 /// The value checks of `validate`, for the tables resolved beside their specs ([`crate::faults`]).
@@ -26,10 +31,12 @@ use crate::expr_curve::ExprCurve;
 use crate::faults::FaultSpec;
 use rand::rngs::SmallRng;
 use rand::SeedableRng;
+pub use arena::{ArenaSpec, RawArena};
 pub use raw::{
     RawController, RawCurve, RawFailure, RawFaults, RawGroups, RawInit, RawNeighbors, RawPhysics,
     RawRobot, RawScene, RawTopology,
 };
+pub use robot::{DriveSpec, RobotSpec, UnicycleSpec};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::Path;
@@ -70,7 +77,7 @@ impl fmt::Display for SceneError {
 
 impl std::error::Error for SceneError {}
 
-/// Which dynamics run the robots (SPEC §2 step 6).
+/// Which dynamics run the robots (docs/semantics.md §2.6).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum BackendKind {
@@ -141,6 +148,9 @@ pub struct Group {
     pub size: usize,
     /// Hierarchy key `h` (only compared; lower is nearer the curve's origin).
     pub key: i64,
+    /// What the viewer and the plots draw it in: `[groups] colors`, else the colour its name
+    /// is, else the palette's.
+    pub color: [u8; 3],
 }
 
 /// How the robots are placed at step 0.
@@ -160,19 +170,6 @@ pub enum InitSpec {
         /// The positions.
         positions: Vec<Vec<f64>>,
     },
-}
-
-/// The robots' bodies and actuators.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RobotSpec {
-    /// Body radius `R_b`.
-    pub radius: f64,
-    /// Mass `m`.
-    pub mass: f64,
-    /// Force saturation `‖m·u‖ ≤ max_force` (newtons), both backends.
-    pub max_force: Option<f64>,
-    /// Speed cap (m/s), both backends.
-    pub max_speed: Option<f64>,
 }
 
 /// Contact material of the rapier backend.
@@ -229,6 +226,11 @@ pub struct Scene {
     physics: PhysicsSpec,
     faults: FaultSpec,
     neighbors: NeighborsSpec,
+    arena: Option<ArenaSpec>,
+    /// `init.headings` as given (unicycles; `None`: drawn from the seed).
+    headings: Option<Vec<f64>>,
+    /// `groups.colors` as given.
+    colors: Option<Vec<String>>,
     warnings: Vec<String>,
 }
 
@@ -243,6 +245,8 @@ pub enum SeedPurpose {
     Controller,
     /// The faults' draws (noise, loss, which robots fail).
     Faults,
+    /// Unicycles' initial headings (its own stream: positions stay a holonomic scene's).
+    Headings,
 }
 impl Scene {
     /// Reads and validates a scene file.
@@ -413,6 +417,41 @@ impl Scene {
         &self.neighbors
     }
 
+    /// The walls (`None`: the open plane), as the scene gives them.
+    pub fn arena_spec(&self) -> Option<&ArenaSpec> {
+        self.arena.as_ref()
+    }
+
+    /// The walls for discs of the robots' radius, in `D` dimensions (`D` = the scene's `dim`).
+    pub fn arena<const D: usize>(&self) -> Option<crate::backend::arena::Arena<D>> {
+        self.arena.as_ref().map(|a| {
+            let v = |x: &[f64]| swarmseg_core::Vector::<D>::from_fn(|k, _| x[k]);
+            crate::backend::arena::Arena::new(v(&a.min), v(&a.max), self.robot.radius)
+        })
+    }
+
+    /// The unicycles' headings at step 0, in hierarchy order (`None`: holonomic robots): as
+    /// given, or each drawn uniformly from `[−π, π)`.
+    pub fn initial_headings(&self) -> Option<Vec<f64>> {
+        self.robot.drive.unicycle()?;
+        if let Some(h) = &self.headings {
+            return Some(h.clone());
+        }
+        use rand::Rng;
+        let mut rng = SmallRng::seed_from_u64(self.seed_for(SeedPurpose::Headings));
+        let pi = std::f64::consts::PI;
+        Some(
+            (0..self.robot_count())
+                .map(|_| rng.random_range(-pi..pi))
+                .collect(),
+        )
+    }
+
+    /// Group `k`'s colour (hierarchy order).
+    pub fn group_color(&self, k: usize) -> [u8; 3] {
+        self.groups[k].color
+    }
+
     /// Things that do not stop the run but void an assumption (printed by the CLI).
     pub fn warnings(&self) -> &[String] {
         &self.warnings
@@ -485,7 +524,7 @@ impl Scene {
                 center: Some(center.clone()),
                 half_extent: Some(half_extent.clone()),
                 min_separation: Some(*min_separation),
-                positions: None,
+                ..Default::default()
             },
             InitSpec::Explicit { positions } => RawInit {
                 kind: Some("explicit".into()),
@@ -507,6 +546,7 @@ impl Scene {
                 sizes: Some(self.groups.iter().map(|g| g.size as i64).collect()),
                 names: Some(self.groups.iter().map(|g| g.name.clone()).collect()),
                 order: Some(self.groups.iter().map(|g| g.key).collect()),
+                colors: self.colors.clone(),
             }),
             controller: RawController {
                 c: Some(c.c),
@@ -525,12 +565,7 @@ impl Scene {
                 extra_edges: extra,
             },
             init,
-            robot: RawRobot {
-                radius: Some(self.robot.radius),
-                mass: Some(self.robot.mass),
-                max_force: self.robot.max_force,
-                max_speed: self.robot.max_speed,
-            },
+            robot: robot::to_raw(&self.robot),
             physics: RawPhysics {
                 restitution: Some(self.physics.restitution),
                 friction: Some(self.physics.friction),
@@ -542,7 +577,9 @@ impl Scene {
                 method: Some(self.neighbors.method.name().into()),
                 skin: Some(self.neighbors.skin),
             },
+            arena: arena::to_raw(&self.arena),
         };
+        raw.init.headings = self.headings.clone();
         if let ControllerKind::Santos2014(p) = &self.kind {
             raw.retarget_controller("santos2014");
             let rc = &mut raw.controller;

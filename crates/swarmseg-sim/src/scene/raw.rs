@@ -2,7 +2,7 @@
 //! checked but the TOML types and unknown keys (serde, `deny_unknown_fields`). A [`RawScene`] is
 //! data, not a scene: [`Scene::compile`](super::Scene::compile) validates it into one.
 //!
-//! The field docs are in the README's "Scene format" and SPEC §5; a missing table is the same
+//! The field docs are in the README's "Scene format" and docs/semantics.md §5; a missing table is the same
 //! as an empty one (every key at its default), except `[curve]` and `[groups]`, which a scene
 //! must have.
 
@@ -36,6 +36,8 @@ pub struct RawScene {
     pub faults: RawFaults,
     #[serde(default)]
     pub neighbors: RawNeighbors,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arena: Option<super::arena::RawArena>,
 }
 
 /// `[curve]`.
@@ -60,6 +62,8 @@ pub struct RawGroups {
     pub names: Option<Vec<String>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub order: Option<Vec<i64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub colors: Option<Vec<String>>,
 }
 
 /// `[controller]`.
@@ -184,6 +188,8 @@ pub struct RawInit {
     pub min_separation: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub positions: Option<Vec<Vec<f64>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub headings: Option<Vec<f64>>,
 }
 
 /// `[robot]`.
@@ -196,6 +202,24 @@ pub struct RawRobot {
     pub max_force: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_speed: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub drive: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wheel_radius: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub axle_length: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_wheel_speed: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mapping: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub projection_distance: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub angular_gain: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub traction: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub chassis: Option<Vec<f64>>,
 }
 
 /// `[physics]` (rapier only).

@@ -1,9 +1,10 @@
-//! SPEC §5's rules: every value checked, every default resolved, errors naming the key.
+//! The rules of docs/semantics.md §5: every value checked, every default resolved, errors
+//! naming the key.
 
 use super::{
-    derive_seed, placement, BackendKind, CurveSpec, Group, InitSpec, NeighborsSpec, PhysicsSpec,
-    RawController, RawCurve, RawGroups, RawNeighbors, RawPhysics, RawRobot, RawScene, RawTopology,
-    RobotSpec, Scene, SceneError, SeedPurpose, DEFAULT_SKIN_OF_C,
+    arena, colors, derive_seed, placement, robot, BackendKind, CurveSpec, Group, InitSpec,
+    NeighborsSpec, PhysicsSpec, RawController, RawCurve, RawGroups, RawNeighbors, RawPhysics,
+    RawScene, RawTopology, Scene, SceneError, SeedPurpose, DEFAULT_SKIN_OF_C,
 };
 use crate::expr_curve::ExprCurve;
 use crate::faults::FaultSpec;
@@ -64,7 +65,7 @@ pub(crate) fn missing(key: &str) -> SceneError {
     SceneError::at(key, "is required")
 }
 
-/// SPEC §5's rules, in file order, into a [`Scene`]: [`Scene::compile`].
+/// The rules of docs/semantics.md §5, in file order, into a [`Scene`]: [`Scene::compile`].
 pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
     let dimension = match raw.dim {
         Some(d) => usize::try_from(d)
@@ -102,9 +103,12 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
         // The baseline has no curve; the model keeps a line it never reads.
         CurveSpec::Named(NamedCurve::Line)
     };
-    let groups = resolve_groups(raw.groups.ok_or_else(|| missing("groups"))?)?;
+    let raw_groups = raw.groups.ok_or_else(|| missing("groups"))?;
+    let colors_given = raw_groups.colors.clone();
+    let groups = resolve_groups(raw_groups)?;
     let controller = resolve_controller(raw.controller, &kind)?;
-    let robot = resolve_robot(raw.robot, &controller, &kind)?;
+    let robot = robot::resolve(raw.robot, dim, &controller, &kind)?;
+    let arena = arena::resolve(raw.arena, dim, robot.radius)?;
     let physics = resolve_physics(raw.physics)?;
     let n: usize = groups.iter().map(|g| g.size).sum();
     if let ControllerKind::Santos2014(p) = &kind {
@@ -121,33 +125,41 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
     let faults = FaultSpec::resolve(raw.faults, n, derive_seed(seed, SeedPurpose::Faults as u64))?;
     let topology = resolve_topology(raw.topology, n)?;
     let neighbors = resolve_neighbors(raw.neighbors, &controller)?;
+    let headings = resolve_headings(raw.init.headings.clone(), &robot, n)?;
     let init = placement::resolve_init(raw.init, dim, n, &controller)?;
 
     // Lay the groups out in hierarchy order (a stable sort by key), permuting explicit
-    // positions with them, so a scene listed out of order is the same scene as the sorted one.
+    // positions, headings and colours with them, so a scene listed out of order is the same
+    // scene as the sorted one.
     let mut order: Vec<usize> = (0..groups.len()).collect();
     order.sort_by_key(|&k| groups[k].key);
+    let mut starts = Vec::with_capacity(groups.len());
+    let mut acc = 0;
+    for g in &groups {
+        starts.push(acc);
+        acc += g.size;
+    }
+    fn by_hierarchy<T: Clone>(
+        per_robot: &[T],
+        order: &[usize],
+        starts: &[usize],
+        groups: &[Group],
+    ) -> Vec<T> {
+        order
+            .iter()
+            .flat_map(|&k| per_robot[starts[k]..starts[k] + groups[k].size].iter().cloned())
+            .collect()
+    }
     let init = match init {
-        InitSpec::Explicit { positions } => {
-            let mut starts = Vec::with_capacity(groups.len());
-            let mut acc = 0;
-            for g in &groups {
-                starts.push(acc);
-                acc += g.size;
-            }
-            let sorted = order
-                .iter()
-                .flat_map(|&k| {
-                    positions[starts[k]..starts[k] + groups[k].size]
-                        .iter()
-                        .cloned()
-                })
-                .collect();
-            InitSpec::Explicit { positions: sorted }
-        }
+        InitSpec::Explicit { positions } => InitSpec::Explicit {
+            positions: by_hierarchy(&positions, &order, &starts, &groups),
+        },
         other => other,
     };
+    let headings = headings.map(|h| by_hierarchy(&h, &order, &starts, &groups));
+    let colors_given = colors_given.map(|c| order.iter().map(|&k| c[k].clone()).collect());
     let groups: Vec<Group> = order.iter().map(|&k| groups[k].clone()).collect();
+    let groups = group_colors(groups, colors_given.as_deref())?;
 
     let mut scene = Scene {
         name,
@@ -167,6 +179,9 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
         physics,
         faults,
         neighbors,
+        arena,
+        headings,
+        colors: colors_given,
         warnings: Vec::new(),
     };
 
@@ -212,7 +227,10 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
             ),
         ));
     }
-    scene.initial_positions()?;
+    let start = scene.initial_positions()?;
+    if let Some(a) = &scene.arena {
+        arena::check_start(a, &start, scene.robot.radius)?;
+    }
     scene.warnings = match &scene.kind {
         ControllerKind::Curve => assumption_v_warnings(&scene),
         ControllerKind::Santos2014(p) => convexity_warnings(p),
@@ -352,8 +370,47 @@ fn resolve_groups(raw: RawGroups) -> Result<Vec<Group>, SceneError> {
             name,
             size: size as usize,
             key,
+            color: [0, 0, 0],
         })
         .collect())
+}
+
+/// Each group's colour, in hierarchy order: `[groups] colors` (already in that order), else
+/// the colour the group's name is, else the palette's colour of its hierarchy position.
+fn group_colors(mut groups: Vec<Group>, given: Option<&[String]>) -> Result<Vec<Group>, SceneError> {
+    let given = given.map(|c| colors::resolve(c, groups.len())).transpose()?;
+    for (k, g) in groups.iter_mut().enumerate() {
+        g.color = match &given {
+            Some(c) => c[k],
+            None => colors::parse(&g.name).unwrap_or_else(|| crate::observer::group_rgb(k)),
+        };
+    }
+    Ok(groups)
+}
+
+/// `init.headings`: only for unicycles, one finite angle per robot (file order).
+fn resolve_headings(
+    raw: Option<Vec<f64>>,
+    robot: &super::RobotSpec,
+    n: usize,
+) -> Result<Option<Vec<f64>>, SceneError> {
+    let Some(h) = raw else { return Ok(None) };
+    if robot.drive.unicycle().is_none() {
+        return Err(SceneError::at(
+            "init.headings",
+            "only for robot.drive = \"unicycle\" (holonomic robots have no heading)",
+        ));
+    }
+    if h.len() != n {
+        return Err(SceneError::at(
+            "init.headings",
+            format!("has {} headings for {n} robots", h.len()),
+        ));
+    }
+    for (k, x) in h.iter().enumerate() {
+        finite(&format!("init.headings[{k}]"), *x)?;
+    }
+    Ok(Some(h))
 }
 
 /// The most robots the `global` baseline runs (its sums cover every pair: 25·10⁶ per step here).
@@ -511,39 +568,6 @@ fn resolve_topology(raw: RawTopology, n: usize) -> Result<TopologyKind, SceneErr
             format!("unknown topology {other:?} (expected \"random-tree\", \"ring\", \"path\" or \"complete\")"),
         )),
     }
-}
-
-fn resolve_robot(
-    raw: RawRobot,
-    c: &ControllerParams,
-    kind: &ControllerKind,
-) -> Result<RobotSpec, SceneError> {
-    let radius = positive("robot.radius", raw.radius.unwrap_or(0.05))?;
-    if !kind.is_curve() && 2.0 * radius >= c.c_out {
-        // The overlap check relies on `K_i` (radius c_out) holding every touching pair.
-        return Err(SceneError::at(
-            "robot.radius",
-            format!("2·R_b = {} must be below c_out = {}", 2.0 * radius, c.c_out),
-        ));
-    }
-    if kind.is_curve() && 2.0 * radius > c.c_in {
-        return Err(SceneError::at(
-            "robot.radius",
-            format!("2·R_b = {} must not exceed c_in = {} (bodies would touch before avoidance saturates)", 2.0 * radius, c.c_in),
-        ));
-    }
-    Ok(RobotSpec {
-        radius,
-        mass: positive("robot.mass", raw.mass.unwrap_or(1.0))?,
-        max_force: raw
-            .max_force
-            .map(|f| positive("robot.max_force", f))
-            .transpose()?,
-        max_speed: raw
-            .max_speed
-            .map(|s| positive("robot.max_speed", s))
-            .transpose()?,
-    })
 }
 
 /// The default contact stiffness (measured: the table in the rapier backend's doc comment).

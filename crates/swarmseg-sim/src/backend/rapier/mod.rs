@@ -35,253 +35,28 @@
 //! control period, so a pair closes faster than a soft contact can push back within one
 //! step; clamping `max_force` (the study in docs/contact-scale.md) is what keeps them apart.
 
+mod physics;
+pub mod wheels;
+
+pub use physics::{Ball, BodyPose, Physics, WorldSettings};
+
+use super::drive::Wheels;
 use super::{Actuator, Backend, StepReport, SubstepFn};
 use crate::scene::Scene;
 use swarmseg_core::{Dim, Vector};
-use swarmseg_geometry::Space;
-
-/// What differs between rapier2d and rapier3d, hung on [`Dim<D>`]: the world and body types and
-/// the handful of calls the backend makes. Every method is a thin delegation; the backend
-/// ([`RapierBackend`]) is written once over them. Implemented for `Dim<2>` and `Dim<3>` by one
-/// macro (`rapier_physics!`), the crates' APIs being the same but for their paths.
-pub trait Physics<const D: usize>: Space<D> {
-    /// rapier's `PhysicsWorld`.
-    type World: Send;
-    /// rapier's `RigidBodyHandle`.
-    type Body: Copy + Send;
-
-    /// An empty world without gravity stepping `h` seconds (see [`WorldSettings`]).
-    fn world(h: f64, settings: &WorldSettings) -> Self::World;
-    /// Inserts robot `index`: a dynamic ball at `at`, rotations locked, no damping, never
-    /// sleeping. Robots are added in order, so its collider is the world's `index`-th
-    /// (asserted): [`Physics::contact_pairs`] reads the robots from the collider handles.
-    fn add_ball(world: &mut Self::World, at: &Vector<D>, ball: &Ball, index: u32) -> Self::Body;
-    /// Replaces (does not add to) the body's persistent user force.
-    fn set_force(world: &mut Self::World, body: Self::Body, force: &Vector<D>);
-    /// The body's position and velocity, its speed first capped at `max` (if any): one visit
-    /// of the body (`RapierBackend::read_back`).
-    fn read_capped(
-        world: &mut Self::World,
-        body: Self::Body,
-        max: Option<f64>,
-    ) -> (Vector<D>, Vector<D>);
-    /// One rapier step.
-    fn step(world: &mut Self::World);
-    /// Calls `f(i, j, impulse, closest)` for every narrow-phase contact pair: the robots'
-    /// indices, the pair's total impulse this step and its closest contact-point distance
-    /// (`∞` without points).
-    fn contact_pairs(world: &Self::World, f: &mut impl FnMut(u32, u32, f64, f64));
-    /// Puts the body at `q` with velocity `v`.
-    fn teleport(world: &mut Self::World, body: Self::Body, q: &Vector<D>, v: &Vector<D>);
-
-    /// Starts rapier's broad phase afresh: its BVH is built anew at the next step (every
-    /// collider marked moved, so none is left out).
-    fn rebuild_broad_phase(world: &mut Self::World, bodies: &[Self::Body]);
-
-    /// rapier's `ColliderHandle`.
-    type Collider: Copy;
-    /// Inserts a standalone ball collider (no body) of `radius` at `at`: rapier as a pure
-    /// collision world (the `rapier` neighbour-search method of the benchmarks).
-    fn add_collider(world: &mut Self::World, at: &Vector<D>, radius: f64) -> Self::Collider;
-    /// Moves a standalone collider.
-    fn move_collider(world: &mut Self::World, collider: Self::Collider, at: &Vector<D>);
-    /// Updates the broad-phase BVH for `colliders`, as a physics step would.
-    fn update_broad_phase(world: &mut Self::World, colliders: &[Self::Collider]);
-    /// Calls `f(k)` for every collider (`k`: its insertion index) that a ball of `radius` at
-    /// `at` intersects, through the broad phase's query pipeline.
-    fn intersect_ball(world: &Self::World, at: &Vector<D>, radius: f64, f: &mut impl FnMut(usize));
-}
-
-/// How a rapier world solves (the `[physics]` table, and the choices of the module docs).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WorldSettings {
-    /// rapier's solver iterations per step.
-    pub solver_iterations: u32,
-    /// The natural frequency of the soft contacts, Hz.
-    pub contact_frequency: f64,
-}
-
-/// A robot's body and material.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ball {
-    /// `R_b`.
-    pub radius: f64,
-    /// `m`.
-    pub mass: f64,
-    /// Coefficient of restitution.
-    pub restitution: f64,
-    /// Coefficient of friction.
-    pub friction: f64,
-}
-
-macro_rules! rapier_physics {
-    ($rapier:ident, $d:literal) => {
-        impl Physics<$d> for Dim<$d> {
-            type World = $rapier::prelude::PhysicsWorld;
-            type Body = $rapier::prelude::RigidBodyHandle;
-
-            fn world(h: f64, settings: &WorldSettings) -> Self::World {
-                use $rapier::prelude::*;
-                let mut p = IntegrationParameters {
-                    dt: h as f32,
-                    num_solver_iterations: settings.solver_iterations as usize,
-                    // CCD off world-wide: rapier's default sweeps every fast dynamic body
-                    // against the fixed colliders, and a swarm has none (module docs).
-                    max_ccd_substeps: 0,
-                    ..Default::default()
-                };
-                p.contact_softness.natural_frequency = settings.contact_frequency as f32;
-                PhysicsWorld {
-                    gravity: Vector::ZERO,
-                    integration_parameters: p,
-                    ..Default::default()
-                }
-            }
-            fn add_ball(
-                world: &mut Self::World,
-                at: &Vector<$d>,
-                ball: &Ball,
-                index: u32,
-            ) -> Self::Body {
-                use $rapier::prelude::*;
-                let body = RigidBodyBuilder::dynamic()
-                    .translation(to_rapier!($rapier, at))
-                    .lock_rotations()
-                    .linear_damping(0.0)
-                    .angular_damping(0.0)
-                    .can_sleep(false);
-                let collider = ColliderBuilder::ball(ball.radius as f32)
-                    .mass(ball.mass as f32)
-                    .restitution(ball.restitution as f32)
-                    .friction(ball.friction as f32);
-                let (body, collider) = world.insert(body, collider);
-                // Robot `i`'s collider is the `i`-th of the world's: `contact_pairs` reads the
-                // robots from the handles, without a visit to the colliders.
-                assert_eq!(
-                    collider.into_raw_parts().0,
-                    index,
-                    "colliders in robot order"
-                );
-                body
-            }
-            fn set_force(world: &mut Self::World, body: Self::Body, force: &Vector<$d>) {
-                let b = &mut world.bodies[body];
-                b.reset_forces(false);
-                b.add_force(to_rapier!($rapier, force), true);
-            }
-            fn read_capped(
-                world: &mut Self::World,
-                body: Self::Body,
-                max: Option<f64>,
-            ) -> (Vector<$d>, Vector<$d>) {
-                // Read through `Index`: `IndexMut` marks the body modified for rapier's next
-                // step, which only a body over the cap is.
-                let b = &world.bodies[body];
-                let (q, mut v) = (b.translation().to_array(), b.linvel());
-                if let Some(max) = max {
-                    let speed = v.length() as f64;
-                    if speed > max {
-                        v *= (max / speed) as f32;
-                        world.bodies[body].set_linvel(v, true);
-                    }
-                }
-                let v = v.to_array();
-                (
-                    Vector::<$d>::from_fn(|k, _| q[k] as f64),
-                    Vector::<$d>::from_fn(|k, _| v[k] as f64),
-                )
-            }
-            fn step(world: &mut Self::World) {
-                world.step();
-            }
-            fn contact_pairs(world: &Self::World, f: &mut impl FnMut(u32, u32, f64, f64)) {
-                for pair in world.narrow_phase.contact_pairs() {
-                    let closest = pair
-                        .manifolds()
-                        .iter()
-                        .flat_map(|m| m.points.iter().map(|p| p.dist as f64))
-                        .fold(f64::INFINITY, f64::min);
-                    // The `i`-th collider is robot `i`'s (`add_ball`).
-                    let a = pair.collider1.into_raw_parts().0;
-                    let b = pair.collider2.into_raw_parts().0;
-                    f(a, b, pair.total_impulse_magnitude() as f64, closest);
-                }
-            }
-            fn teleport(world: &mut Self::World, body: Self::Body, q: &Vector<$d>, v: &Vector<$d>) {
-                let b = &mut world.bodies[body];
-                b.set_translation(to_rapier!($rapier, q), true);
-                b.set_linvel(to_rapier!($rapier, v), true);
-            }
-
-            fn rebuild_broad_phase(world: &mut Self::World, bodies: &[Self::Body]) {
-                world.broad_phase = $rapier::prelude::BroadPhaseBvh::new();
-                for &b in bodies {
-                    let body = &mut world.bodies[b];
-                    let t = body.translation();
-                    body.set_translation(t, false);
-                }
-            }
-
-            type Collider = $rapier::prelude::ColliderHandle;
-            fn add_collider(
-                world: &mut Self::World,
-                at: &Vector<$d>,
-                radius: f64,
-            ) -> Self::Collider {
-                let co = $rapier::prelude::ColliderBuilder::ball(radius as f32)
-                    .translation(to_rapier!($rapier, at));
-                world.insert_collider(co, None)
-            }
-            fn move_collider(world: &mut Self::World, collider: Self::Collider, at: &Vector<$d>) {
-                world.colliders[collider].set_translation(to_rapier!($rapier, at));
-            }
-            fn update_broad_phase(world: &mut Self::World, colliders: &[Self::Collider]) {
-                let mut events = Vec::new();
-                world.broad_phase.update(
-                    &world.integration_parameters,
-                    &world.colliders,
-                    &world.bodies,
-                    colliders,
-                    &[],
-                    &mut events,
-                );
-            }
-            fn intersect_ball(
-                world: &Self::World,
-                at: &Vector<$d>,
-                radius: f64,
-                f: &mut impl FnMut(usize),
-            ) {
-                use $rapier::prelude::*;
-                let query = world.broad_phase.as_query_pipeline(
-                    world.narrow_phase.query_dispatcher(),
-                    &world.bodies,
-                    &world.colliders,
-                    QueryFilter::default(),
-                );
-                let ball = $rapier::parry::shape::Ball::new(radius as f32);
-                let pose = $rapier::math::Pose::from_translation(to_rapier!($rapier, at));
-                for (h, _) in query.intersect_shape(pose, &ball) {
-                    f(h.into_raw_parts().0 as usize);
-                }
-            }
-        }
-    };
-}
-
-/// A `Vector<D>` in `f64` as rapier's `f32` vector.
-macro_rules! to_rapier {
-    ($rapier:ident, $v:expr) => {
-        $rapier::prelude::Vector::from_slice(&$v.map(|x| x as f32).as_slice())
-    };
-}
-
-rapier_physics!(rapier2d, 2);
-rapier_physics!(rapier3d, 3);
+use wheels::{Drive, Servo};
 
 /// rapier's broad phase is rebuilt once the bodies have moved this many body radii on average
 /// since it was last built (module docs: measured).
 pub const BROAD_PHASE_DRIFT_RADII: f64 = 10.0;
+
+/// How thick the walls are, as a multiple of the arena's largest side (at least
+/// [`WALL_MIN_THICKNESS`]): a body would have to cross half of it within one sub-step to come
+/// out on the other side (module docs).
+pub const WALL_THICKNESS_OF_SIDE: f64 = 0.5;
+
+/// The thinnest a wall is, m.
+pub const WALL_MIN_THICKNESS: f64 = 1.0;
 
 /// Robots as rapier rigid bodies.
 pub struct RapierBackend<const D: usize>
@@ -291,17 +66,24 @@ where
     world: <Dim<D> as Physics<D>>::World,
     bodies: Vec<<Dim<D> as Physics<D>>::Body>,
     q: Vec<Vector<D>>,
+    /// The bodies' velocities (holonomic), or what the unicycles' odometry reads, `(a·V)·a`.
     v: Vec<Vector<D>>,
     /// The force held for the control step (`m·u_i`, clamped at `max_force`), and the force
     /// each body was last given (the held one, or less where the speed cap binds).
     forces: Vec<Vector<D>>,
     applied: Vec<Vector<D>>,
+    /// The wheels of differential-drive robots (`None`: holonomic robots).
+    drive: Option<Drive<D>>,
     substeps: u32,
     h: f64,
     actuator: Actuator,
-    /// Contact pairs touching after the last rapier step (sorted), and this step's.
+    /// Robot–robot pairs touching after the last rapier step (sorted), and this step's.
     touching: Vec<(u32, u32)>,
     scratch: Vec<(u32, u32)>,
+    /// Robot–wall pairs `(robot, wall)` touching after the last rapier step (sorted), and this
+    /// step's.
+    walls_touching: Vec<(u32, u32)>,
+    walls_scratch: Vec<(u32, u32)>,
     /// Time spent inside rapier's own step (for the benchmarks' split).
     physics_time: std::time::Duration,
     /// rapier rests bodies a few µm apart: a contact point this close counts as touching.
@@ -315,8 +97,14 @@ impl<const D: usize> RapierBackend<D>
 where
     Dim<D>: Physics<D>,
 {
-    /// Bodies at rest at `positions`, with the scene's robot and physics parameters.
-    pub fn new(positions: &[Vector<D>], scene: &Scene, actuator: Actuator) -> Self {
+    /// Bodies at rest at `positions`, with the scene's robots, walls and physics; unicycles
+    /// start at `headings` (required when the scene's robots are unicycles).
+    pub fn new(
+        positions: &[Vector<D>],
+        headings: Option<&[f64]>,
+        scene: &Scene,
+        actuator: Actuator,
+    ) -> Self {
         let h = scene.dt() / scene.substeps() as f64;
         let settings = WorldSettings {
             solver_iterations: scene.physics().solver_iterations,
@@ -329,12 +117,43 @@ where
             restitution: scene.physics().restitution,
             friction: scene.physics().friction,
         };
-        let bodies = positions
+        let unicycle = scene.robot().drive.unicycle();
+        let headings = unicycle.map(|_| headings.expect("a unicycle scene's headings"));
+        let bodies: Vec<_> = positions
             .iter()
             .enumerate()
-            .map(|(i, p)| <Dim<D>>::add_ball(&mut world, p, &ball, i as u32))
+            .map(|(i, p)| {
+                let heading = headings.map(|t| t[i]);
+                <Dim<D>>::add_ball(&mut world, p, &ball, i as u32, heading)
+            })
             .collect();
+        if let Some(arena) = scene.arena::<D>() {
+            let side = (arena.max - arena.min).max();
+            let thickness = (WALL_THICKNESS_OF_SIDE * side).max(WALL_MIN_THICKNESS);
+            for wall in arena.walls(thickness) {
+                <Dim<D>>::add_wall(&mut world, &wall, &ball);
+            }
+        }
         let n = positions.len();
+        let drive = unicycle.map(|u| {
+            let inertia = bodies
+                .first()
+                .map_or(0.0, |b| <Dim<D>>::yaw_inertia(&world, *b));
+            Drive {
+                model: u.model,
+                servo: Servo::new(&u.model, &actuator, inertia),
+                wheels: vec![
+                    Wheels {
+                        v: 0.0,
+                        omega: 0.0,
+                        saturated: false
+                    };
+                    n
+                ],
+                poses: Vec::with_capacity(n),
+                headings: headings.map_or_else(Vec::new, <[f64]>::to_vec),
+            }
+        });
         let mut backend = Self {
             world,
             bodies,
@@ -342,11 +161,14 @@ where
             v: vec![Vector::<D>::zeros(); n],
             forces: vec![Vector::<D>::zeros(); n],
             applied: vec![Vector::<D>::zeros(); n],
+            drive,
             substeps: scene.substeps(),
             h,
             actuator,
             touching: Vec::new(),
             scratch: Vec::new(),
+            walls_touching: Vec::new(),
+            walls_scratch: Vec::new(),
             physics_time: std::time::Duration::ZERO,
             touch_tolerance: 1e-3 * ball.radius,
             built_at: positions.to_vec(),
@@ -388,12 +210,12 @@ where
     /// afterwards only those whose force changes): the held force, or, where that would take
     /// the body past `max_speed` within the step, the force that brings it to the cap,
     /// `F' = m (cap(v + h F/m) − v) / h` — as the ideal backend caps `v + h u` *before* moving
-    /// the robot (SPEC §2.6). Capping only after rapier's step would let the held force move
-    /// the body at the uncapped speed for the whole step: in the step bench's swarm (cap
-    /// 0.5 m/s) robots moved 2.4–3.3 cm per 10 ms step, 5–6.6 times the cap. `|F'| ≤ |F|`
-    /// (capping is the projection onto a ball, which `v` is in, and projections do not
-    /// lengthen differences), so `max_force` still holds. Contacts may push a body past the
-    /// cap within the step; its speed is capped again after it.
+    /// the robot (docs/semantics.md §2.6). Capping only after rapier's step would let the held
+    /// force move the body at the uncapped speed for the whole step: in the step bench's swarm
+    /// (cap 0.5 m/s) robots moved 2.4–3.3 cm per 10 ms step, 5–6.6 times the cap.
+    /// `|F'| ≤ |F|` (capping is the projection onto a ball, which `v` is in, and projections
+    /// do not lengthen differences), so `max_force` still holds. Contacts may push a body past
+    /// the cap within the step; its speed is capped again after it.
     fn apply_forces(&mut self, first: bool) {
         let (h, a) = (self.h, self.actuator);
         for (((held, applied), v), b) in self
@@ -418,41 +240,87 @@ where
     }
 
     /// Reads every body's position and velocity, its speed first capped at `max` (if any):
-    /// one visit of each body.
-    fn read_back(&mut self, max: Option<f64>) {
-        for ((b, q), v) in self.bodies.iter().zip(&mut self.q).zip(&mut self.v) {
-            (*q, *v) = <Dim<D>>::read_capped(&mut self.world, *b, max);
+    /// one visit of each body. Unicycles also give their heading and yaw rate; their velocity
+    /// as the controller reads it is their odometry's, and the largest skid speed is returned.
+    fn read_back(&mut self, max: Option<f64>) -> f64 {
+        let Some(drive) = &mut self.drive else {
+            for ((b, q), v) in self.bodies.iter().zip(&mut self.q).zip(&mut self.v) {
+                (*q, *v) = <Dim<D>>::read_capped(&mut self.world, *b, max);
+            }
+            return 0.0;
+        };
+        drive.poses.clear();
+        let mut skid = 0.0f64;
+        for (((b, q), v), heading) in self
+            .bodies
+            .iter()
+            .zip(&mut self.q)
+            .zip(&mut self.v)
+            .zip(&mut drive.headings)
+        {
+            let pose = <Dim<D>>::read_pose(&mut self.world, *b, max);
+            let (slide, odometry) = Drive::odometry(&pose);
+            skid = skid.max(slide);
+            (*q, *v, *heading) = (pose.q, odometry, pose.heading);
+            drive.poses.push(pose);
+        }
+        skid
+    }
+
+    /// Gives each unicycle the wheels' and tyres' force and torque for the next rapier step.
+    fn apply_wheels(&mut self) {
+        let Some(drive) = &self.drive else { return };
+        for ((b, pose), cmd) in self.bodies.iter().zip(&drive.poses).zip(&drive.wheels) {
+            let (force, torque) = drive.servo.wrench(pose, cmd, self.h);
+            <Dim<D>>::set_wrench(&mut self.world, *b, &force, torque);
         }
     }
 
     /// One rapier step of `h`, then the contact bookkeeping into `report`: the touching pairs
-    /// collected and sorted, onsets found against the previous step's by binary search (no
-    /// hashing).
+    /// collected and sorted (robot–robot and robot–wall apart), onsets found against the
+    /// previous step's by binary search (no hashing).
     fn rapier_step(&mut self, report: &mut StepReport) {
         let start = std::time::Instant::now();
         <Dim<D>>::step(&mut self.world);
         self.physics_time += start.elapsed();
         self.scratch.clear();
+        self.walls_scratch.clear();
         let (h, tol) = (self.h, self.touch_tolerance);
-        let scratch = &mut self.scratch;
+        let n = self.bodies.len() as u32;
+        let (scratch, walls) = (&mut self.scratch, &mut self.walls_scratch);
         <Dim<D>>::contact_pairs(&self.world, &mut |a, b, impulse, closest| {
             // Touching: the solver pushed the pair apart this step, or a contact point is at
             // (or within a hair of) zero distance.
+            let touching = impulse > 0.0 || closest <= tol;
+            let (lo, hi) = (a.min(b), a.max(b));
+            if hi >= n {
+                // Colliders past the robots' are the walls (added after every robot).
+                if touching {
+                    walls.push((lo, hi - n));
+                }
+                return;
+            }
             report.contact_impulse += impulse;
             report.max_contact_force = report.max_contact_force.max(impulse / h);
-            if impulse > 0.0 || closest <= tol {
-                scratch.push((a.min(b), a.max(b)));
+            if touching {
+                scratch.push((lo, hi));
             }
         });
-        self.scratch.sort_unstable();
-        report.contacts_started += self
-            .scratch
-            .iter()
-            .filter(|p| self.touching.binary_search(p).is_err())
-            .count();
+        report.contacts_started += onsets(&mut self.scratch, &self.touching);
         report.contacts_active = self.scratch.len();
         std::mem::swap(&mut self.touching, &mut self.scratch);
+        report.wall_contacts_started += onsets(&mut self.walls_scratch, &self.walls_touching);
+        report.wall_contacts_active = self.walls_scratch.len();
+        std::mem::swap(&mut self.walls_touching, &mut self.walls_scratch);
     }
+}
+
+/// Sorts `now` and counts its pairs that are not in `before` (sorted).
+fn onsets(now: &mut [(u32, u32)], before: &[(u32, u32)]) -> usize {
+    now.sort_unstable();
+    now.iter()
+        .filter(|p| before.binary_search(p).is_err())
+        .count()
 }
 
 impl<const D: usize> Backend<D> for RapierBackend<D>
@@ -467,9 +335,26 @@ where
         &self.v
     }
 
+    fn headings(&self) -> Option<&[f64]> {
+        self.drive.as_ref().map(|d| d.headings.as_slice())
+    }
+
     fn step(&mut self, u: &[Vector<D>], after_substep: &mut SubstepFn<'_, D>) -> StepReport {
         self.maybe_rebuild_broad_phase();
         let mut report = StepReport::default();
+        if let Some(drive) = &mut self.drive {
+            let dt = self.h * self.substeps as f64;
+            (report.max_applied, report.wheels_saturated) =
+                drive.command(u, &self.actuator, dt);
+            for k in 1..=self.substeps {
+                self.apply_wheels();
+                self.rapier_step(&mut report);
+                let skid = self.read_back(self.actuator.max_speed);
+                report.max_skid_speed = report.max_skid_speed.max(skid);
+                after_substep(k, &self.q);
+            }
+            return report;
+        }
         for (f, u) in self.forces.iter_mut().zip(u) {
             let (force, norm) = self.actuator.force(u);
             *f = force;
@@ -522,7 +407,7 @@ mod tests {
             max_force: None,
             max_speed: None,
         };
-        let mut b = RapierBackend::<D>::new(&[Vector::<D>::zeros()], &scene, act);
+        let mut b = RapierBackend::<D>::new(&[Vector::<D>::zeros()], None, &scene, act);
         let mut last = 0.0;
         for k in 1..=3 {
             let u = Vector::<D>::from_fn(|i, _| if i == 0 { 1.0 } else { 0.0 });
@@ -574,7 +459,7 @@ mod tests {
             max_force: None,
             max_speed: Some(0.3),
         };
-        let mut rapier = RapierBackend::<D>::new(&[Vector::<D>::zeros()], &scene, act);
+        let mut rapier = RapierBackend::<D>::new(&[Vector::<D>::zeros()], None, &scene, act);
         let mut ideal = super::super::ideal::IdealBackend::<D>::new(
             vec![Vector::<D>::zeros()],
             0.01,
@@ -630,7 +515,7 @@ mod tests {
             max_force: Some(0.3),
             max_speed: Some(0.002),
         };
-        let mut b = RapierBackend::<2>::new(&[Vector::<2>::zeros()], &scene, act);
+        let mut b = RapierBackend::<2>::new(&[Vector::<2>::zeros()], None, &scene, act);
         for _ in 0..20 {
             let r = b.step(&[Vector::<2>::new(30.0, 40.0)], &mut |_, _| {});
             // Reported in f64: exactly the limit, never its f32 rounding (0.30000001192…).

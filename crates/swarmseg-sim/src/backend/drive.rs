@@ -1,0 +1,342 @@
+//! The differential-drive robot of docs/semantics.md §2.7, as plain kinematics: how the
+//! controller's command becomes a unicycle command `(v, ω)` and wheel speeds, and how a pose
+//! moves under a held `(v, ω)`. Both backends use it: `ideal` moves the pose along [`arc`]
+//! itself ([`super::ideal_unicycle`]), `rapier` drives a rigid body towards the same arc with
+//! bounded forces ([`super::rapier`]).
+//!
+//! A unicycle lives in the plane: its vectors are the first two coordinates of a `Vector<D>`
+//! (scenes refuse unicycles in 3D, docs/semantics.md §5), which keeps the backends written
+//! once over `D`.
+
+use swarmseg_core::Vector;
+
+/// The standard gravity the tyres' grip is measured against, m/s².
+pub const GRAVITY: f64 = 9.81;
+
+/// Below this `|ω|·h` an arc is integrated as the straight segment it is to rounding.
+pub const STRAIGHT: f64 = 1e-9;
+
+/// How a velocity command becomes `(v*, ω*)` (`[robot] mapping`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mapping {
+    /// The Robotarium simulator's map (`si_to_uni_dynamics`): `v* = a·ṽ`,
+    /// `ω* = angular_gain · atan2(n·ṽ, v*) / (π/2)`. The turn rate is `angular_gain` for a
+    /// command at a right angle to the heading, twice that for one straight behind (which the
+    /// robot then also backs towards, `v* < 0`).
+    Robotarium {
+        /// `k_ω`, rad/s (default π).
+        angular_gain: f64,
+    },
+    /// The near-identity diffeomorphism of a point `distance` ahead of the axle:
+    /// `v* = a·ṽ`, `ω* = (n·ṽ) / distance`.
+    Projection {
+        /// `ℓ`, m (default 0.05).
+        distance: f64,
+    },
+}
+
+impl Mapping {
+    /// The name in scene files.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Mapping::Robotarium { .. } => "robotarium",
+            Mapping::Projection { .. } => "projection",
+        }
+    }
+}
+
+/// A differential-drive robot's constants (`[robot]` with `drive = "unicycle"`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Unicycle {
+    /// Wheel radius `r`, m (GRITSbot: `0.016`).
+    pub wheel_radius: f64,
+    /// Axle length `L`, the distance between the wheels, m (GRITSbot: `0.105`).
+    pub axle_length: f64,
+    /// Largest wheel speed `φ_max`, rad/s (GRITSbot: `12.5`, i.e. 0.2 m/s).
+    pub max_wheel_speed: f64,
+    /// Velocity command to `(v*, ω*)`.
+    pub mapping: Mapping,
+    /// Tyre friction coefficient `μ` (rapier): grip `μ·m·g` sideways and for the wheels'
+    /// traction.
+    pub traction: f64,
+}
+
+/// The wheels' command for one control step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wheels {
+    /// Forward speed `v`, m/s.
+    pub v: f64,
+    /// Yaw rate `ω`, rad/s.
+    pub omega: f64,
+    /// The wheel speeds were scaled down to `max_wheel_speed`.
+    pub saturated: bool,
+}
+
+/// The heading `a = (cos θ, sin θ)` and its left normal `n = (−sin θ, cos θ)`.
+#[inline]
+pub fn frame(theta: f64) -> ([f64; 2], [f64; 2]) {
+    let (s, c) = theta.sin_cos();
+    ([c, s], [-s, c])
+}
+
+/// The plane's part of `v`.
+#[inline]
+pub fn planar<const D: usize>(v: &Vector<D>) -> [f64; 2] {
+    [v[0], v[1]]
+}
+
+/// A plane vector as a `Vector<D>` (other coordinates 0).
+#[inline]
+pub fn lift<const D: usize>(p: [f64; 2]) -> Vector<D> {
+    Vector::<D>::from_fn(|k, _| if k < 2 { p[k] } else { 0.0 })
+}
+
+#[inline]
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+impl Unicycle {
+    /// The top forward speed, `r·φ_max`, m/s.
+    pub fn top_speed(&self) -> f64 {
+        self.wheel_radius * self.max_wheel_speed
+    }
+
+    /// Step 3 of §2.7: the velocity command `cmd` as `(v*, ω*)` for a robot heading `theta`.
+    pub fn map(&self, theta: f64, cmd: [f64; 2]) -> (f64, f64) {
+        let (a, n) = frame(theta);
+        let v = dot(a, cmd);
+        let side = dot(n, cmd);
+        let omega = match self.mapping {
+            Mapping::Robotarium { angular_gain } => {
+                angular_gain * side.atan2(v) / std::f64::consts::FRAC_PI_2
+            }
+            Mapping::Projection { distance } => side / distance,
+        };
+        (v, omega)
+    }
+
+    /// Step 4 of §2.7: `(v*, ω*)` through the wheels, both scaled when one would turn faster
+    /// than `max_wheel_speed` (the curvature `ω/v` kept).
+    pub fn clamp_wheels(&self, v: f64, omega: f64) -> Wheels {
+        let (r, l) = (self.wheel_radius, self.axle_length);
+        let right = (2.0 * v + l * omega) / (2.0 * r);
+        let left = (2.0 * v - l * omega) / (2.0 * r);
+        let fastest = right.abs().max(left.abs());
+        if fastest <= self.max_wheel_speed {
+            return Wheels {
+                v,
+                omega,
+                saturated: false,
+            };
+        }
+        let scale = self.max_wheel_speed / fastest;
+        let (right, left) = (right * scale, left * scale);
+        Wheels {
+            v: r * (right + left) / 2.0,
+            omega: r * (right - left) / l,
+            saturated: true,
+        }
+    }
+
+    /// Steps 2–4 of §2.7 for one robot: its forward speed `speed` at heading `theta`, the
+    /// (already clamped) acceleration command `u`, held for the control period `dt`.
+    pub fn command(
+        &self,
+        theta: f64,
+        speed: f64,
+        u: [f64; 2],
+        dt: f64,
+        max_speed: Option<f64>,
+    ) -> Wheels {
+        let (a, _) = frame(theta);
+        let mut cmd = [speed * a[0] + dt * u[0], speed * a[1] + dt * u[1]];
+        if let Some(max) = max_speed {
+            let norm = dot(cmd, cmd).sqrt();
+            if norm > max {
+                cmd = [cmd[0] * max / norm, cmd[1] * max / norm];
+            }
+        }
+        let (v, omega) = self.map(theta, cmd);
+        self.clamp_wheels(v, omega)
+    }
+}
+
+/// The pose after `h` seconds at constant `(v, ω)` from `q`, `theta`: the exact arc of radius
+/// `v/ω` (a straight segment when `|ω|·h < 1e-9`).
+#[inline]
+pub fn arc(q: [f64; 2], theta: f64, v: f64, omega: f64, h: f64) -> ([f64; 2], f64) {
+    let turn = omega * h;
+    if turn.abs() < STRAIGHT {
+        let (a, _) = frame(theta);
+        return ([q[0] + h * v * a[0], q[1] + h * v * a[1]], theta + turn);
+    }
+    let end = theta + turn;
+    let k = v / omega;
+    (
+        [
+            q[0] + k * (end.sin() - theta.sin()),
+            q[1] + k * (theta.cos() - end.cos()),
+        ],
+        end,
+    )
+}
+
+/// The displacement of one sub-step of the arc, divided by `h`: the constant velocity that
+/// takes a point from the arc's start to its end in `h` (what the rapier backend drives a body
+/// at, so that its semi-implicit step lands on the arc).
+#[inline]
+pub fn chord_velocity(theta: f64, v: f64, omega: f64, h: f64) -> [f64; 2] {
+    let (end, _) = arc([0.0, 0.0], theta, v, omega, h);
+    [end[0] / h, end[1] / h]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::{FRAC_PI_2, PI};
+
+    fn gritsbot(mapping: Mapping) -> Unicycle {
+        Unicycle {
+            wheel_radius: 0.016,
+            axle_length: 0.105,
+            max_wheel_speed: 12.5,
+            mapping,
+            traction: 0.8,
+        }
+    }
+
+    const ROBOTARIUM: Mapping = Mapping::Robotarium { angular_gain: PI };
+
+    /// `n` sub-steps of `h` from the origin, heading `theta`.
+    fn drive(theta: f64, v: f64, omega: f64, h: f64, n: usize) -> ([f64; 2], f64) {
+        (0..n).fold(([0.0, 0.0], theta), |(q, t), _| arc(q, t, v, omega, h))
+    }
+
+    #[test]
+    fn straight_line_at_constant_speed() {
+        let theta: f64 = 0.7;
+        let (q, t) = drive(theta, 0.2, 0.0, 0.01, 500);
+        // 5 s at 0.2 m/s: 1 m along the heading, heading unchanged.
+        assert!((q[0] - theta.cos()).abs() < 1e-12, "{q:?}");
+        assert!((q[1] - theta.sin()).abs() < 1e-12, "{q:?}");
+        assert_eq!(t, theta);
+    }
+
+    #[test]
+    fn constant_turn_is_a_circle_of_radius_v_over_omega() {
+        let (v, omega, theta): (f64, f64, f64) = (0.15, 0.6, 0.3);
+        let radius = v / omega;
+        // The centre is a radius to the left of the start.
+        let centre = [-radius * theta.sin(), radius * theta.cos()];
+        let mut q = [0.0, 0.0];
+        let mut t = theta;
+        for k in 1..=2000 {
+            (q, t) = arc(q, t, v, omega, 0.0033);
+            let r = ((q[0] - centre[0]).powi(2) + (q[1] - centre[1]).powi(2)).sqrt();
+            assert!((r - radius).abs() < 1e-12, "step {k}: {r} vs {radius}");
+        }
+        // A full turn takes 2π/ω: 2000 steps of 3.3 ms are 6.6 s, ω·t = 3.96 rad.
+        assert!((t - (theta + omega * 6.6)).abs() < 1e-9, "{t}");
+        let expected = [
+            centre[0] + radius * t.sin(),
+            centre[1] - radius * t.cos(),
+        ];
+        assert!((q[0] - expected[0]).abs() < 1e-12 && (q[1] - expected[1]).abs() < 1e-12);
+    }
+
+    #[test]
+    fn in_place_turn_does_not_move() {
+        let (q, t) = drive(-1.0, 0.0, 2.0, 0.01, 157);
+        assert_eq!(q, [0.0, 0.0]);
+        assert!((t - (-1.0 + 3.14)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn chord_velocity_lands_on_the_arc() {
+        let (theta, v, omega, h) = (1.1, 0.18, -3.0, 0.033 / 8.0);
+        let c = chord_velocity(theta, v, omega, h);
+        let (end, _) = arc([0.0, 0.0], theta, v, omega, h);
+        assert!((c[0] * h - end[0]).abs() < 1e-15 && (c[1] * h - end[1]).abs() < 1e-15);
+        // Its length is the chord's, a hair shorter than the arc's v·h.
+        let len = (c[0] * c[0] + c[1] * c[1]).sqrt();
+        assert!(len < v && len > v * 0.9999, "{len}");
+    }
+
+    #[test]
+    fn robotarium_map_reads_the_heading() {
+        let u = gritsbot(ROBOTARIUM);
+        // Along the heading: straight on, no turn.
+        let (v, w) = u.map(0.0, [0.1, 0.0]);
+        assert_eq!((v, w), (0.1, 0.0));
+        // At a right angle to the left: no forward speed, turn at the gain.
+        let (v, w) = u.map(0.0, [0.0, 0.1]);
+        assert!(v.abs() < 1e-15 && (w - PI).abs() < 1e-12, "{v} {w}");
+        // Straight behind: backs up and turns at twice the gain.
+        let (v, w) = u.map(0.0, [-0.1, 1e-12]);
+        assert!(v < 0.0 && (w - 2.0 * PI).abs() < 1e-9, "{v} {w}");
+        // The frame turns with the robot: heading π/2 and a command along +y is straight on.
+        let (v, w) = u.map(FRAC_PI_2, [0.0, 0.1]);
+        assert!((v - 0.1).abs() < 1e-15 && w.abs() < 1e-12, "{v} {w}");
+        // No command, no motion (atan2(0, 0) = 0).
+        assert_eq!(u.map(0.4, [0.0, 0.0]), (0.0, 0.0));
+    }
+
+    #[test]
+    fn projection_map_turns_at_side_over_distance() {
+        let u = gritsbot(Mapping::Projection { distance: 0.05 });
+        let (v, w) = u.map(0.0, [0.1, 0.02]);
+        assert_eq!(v, 0.1);
+        assert!((w - 0.4).abs() < 1e-12, "{w}");
+    }
+
+    #[test]
+    fn wheels_within_limits_pass_unchanged() {
+        let u = gritsbot(ROBOTARIUM);
+        let w = u.clamp_wheels(0.1, 1.0);
+        assert_eq!(
+            w,
+            Wheels {
+                v: 0.1,
+                omega: 1.0,
+                saturated: false
+            }
+        );
+    }
+
+    #[test]
+    fn clamped_wheels_keep_the_curvature() {
+        let u = gritsbot(ROBOTARIUM);
+        for (v, omega) in [(0.5, 2.0), (0.3, -7.0), (-0.4, 1.0), (0.25, 0.0)] {
+            let w = u.clamp_wheels(v, omega);
+            assert!(w.saturated, "{v} {omega}");
+            // The faster wheel is at its limit.
+            let right = (2.0 * w.v + 0.105 * w.omega) / (2.0 * 0.016);
+            let left = (2.0 * w.v - 0.105 * w.omega) / (2.0 * 0.016);
+            assert!((right.abs().max(left.abs()) - 12.5).abs() < 1e-9);
+            // Same curvature ω/v, same direction.
+            assert!((w.omega * v - omega * w.v).abs() < 1e-12, "{w:?}");
+            assert!(w.v * v >= 0.0 && w.omega * omega >= 0.0);
+        }
+        // Straight at full speed: exactly r·φ_max = 0.2 m/s.
+        let w = u.clamp_wheels(1.0, 0.0);
+        assert!((w.v - 0.2).abs() < 1e-15 && w.omega == 0.0);
+        // In place: ω = 2 r φ_max / L.
+        let w = u.clamp_wheels(0.0, 100.0);
+        assert!(w.v.abs() < 1e-15 && (w.omega - 2.0 * 0.016 * 12.5 / 0.105).abs() < 1e-12);
+    }
+
+    #[test]
+    fn command_integrates_then_caps_then_maps() {
+        let u = gritsbot(ROBOTARIUM);
+        // At rest facing +x, pushed along +x for 0.033 s at 3 m/s²: ṽ = 0.099 m/s.
+        let w = u.command(0.0, 0.0, [3.0, 0.0], 0.033, None);
+        assert!((w.v - 0.099).abs() < 1e-15 && w.omega == 0.0 && !w.saturated);
+        // The cap at 0.15 binds before the wheels do.
+        let w = u.command(0.0, 0.1, [100.0, 0.0], 0.033, Some(0.15));
+        assert!((w.v - 0.15).abs() < 1e-15 && !w.saturated);
+        // Without the cap the wheels clamp at 0.2.
+        let w = u.command(0.0, 0.1, [100.0, 0.0], 0.033, None);
+        assert!((w.v - 0.2).abs() < 1e-15 && w.saturated);
+    }
+}

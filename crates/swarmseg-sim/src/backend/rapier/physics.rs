@@ -1,0 +1,376 @@
+//! What differs between rapier2d and rapier3d, behind one trait ([`Physics`]) implemented for
+//! `Dim<2>` and `Dim<3>` by one macro: the world, the bodies, the walls and the handful of calls
+//! the backend makes, each a thin delegation.
+
+use super::super::arena::Wall;
+use swarmseg_core::{Dim, Vector};
+use swarmseg_geometry::Space;
+
+/// What differs between rapier2d and rapier3d, hung on [`Dim<D>`]: the world and body types and
+/// the handful of calls the backend makes. Every method is a thin delegation; the backend
+/// ([`super::RapierBackend`]) is written once over them. Implemented for `Dim<2>` and `Dim<3>` by one
+/// macro (`rapier_physics!`), the crates' APIs being the same but for their paths.
+pub trait Physics<const D: usize>: Space<D> {
+    /// rapier's `PhysicsWorld`.
+    type World: Send;
+    /// rapier's `RigidBodyHandle`.
+    type Body: Copy + Send;
+
+    /// An empty world without gravity stepping `h` seconds (see [`WorldSettings`]).
+    fn world(h: f64, settings: &WorldSettings) -> Self::World;
+    /// Inserts robot `index`: a dynamic ball at `at`, no damping, never sleeping; rotations
+    /// locked (`heading: None`, a holonomic robot) or free about the plane's normal, starting
+    /// at `heading` (a unicycle). Robots are added in order, before any wall, so its collider
+    /// is the world's `index`-th (asserted): [`Physics::contact_pairs`] reads the robots from
+    /// the collider handles.
+    fn add_ball(
+        world: &mut Self::World,
+        at: &Vector<D>,
+        ball: &Ball,
+        index: u32,
+        heading: Option<f64>,
+    ) -> Self::Body;
+    /// Inserts a fixed cuboid collider (no body): a wall, of the robots' material.
+    fn add_wall(world: &mut Self::World, wall: &Wall<D>, ball: &Ball);
+    /// Replaces (does not add to) the body's persistent user force.
+    fn set_force(world: &mut Self::World, body: Self::Body, force: &Vector<D>);
+    /// Replaces the body's persistent user force and torque (about the plane's normal).
+    fn set_wrench(world: &mut Self::World, body: Self::Body, force: &Vector<D>, torque: f64);
+    /// The body's moment of inertia about the plane's normal, kg·m².
+    fn yaw_inertia(world: &Self::World, body: Self::Body) -> f64;
+    /// The body's position, velocity, heading and yaw rate (its speed first capped at `max`):
+    /// one visit of a rotating body.
+    fn read_pose(world: &mut Self::World, body: Self::Body, max: Option<f64>) -> BodyPose<D>;
+    /// The body's position and velocity, its speed first capped at `max` (if any): one visit
+    /// of the body (`RapierBackend::read_back`).
+    fn read_capped(
+        world: &mut Self::World,
+        body: Self::Body,
+        max: Option<f64>,
+    ) -> (Vector<D>, Vector<D>);
+    /// One rapier step.
+    fn step(world: &mut Self::World);
+    /// Calls `f(i, j, impulse, closest)` for every narrow-phase contact pair: the robots'
+    /// indices, the pair's total impulse this step and its closest contact-point distance
+    /// (`∞` without points).
+    fn contact_pairs(world: &Self::World, f: &mut impl FnMut(u32, u32, f64, f64));
+    /// Puts the body at `q` with velocity `v`.
+    fn teleport(world: &mut Self::World, body: Self::Body, q: &Vector<D>, v: &Vector<D>);
+
+    /// Starts rapier's broad phase afresh: its BVH is built anew at the next step (every
+    /// collider marked moved, so none is left out).
+    fn rebuild_broad_phase(world: &mut Self::World, bodies: &[Self::Body]);
+
+    /// rapier's `ColliderHandle`.
+    type Collider: Copy;
+    /// Inserts a standalone ball collider (no body) of `radius` at `at`: rapier as a pure
+    /// collision world (the `rapier` neighbour-search method of the benchmarks).
+    fn add_collider(world: &mut Self::World, at: &Vector<D>, radius: f64) -> Self::Collider;
+    /// Moves a standalone collider.
+    fn move_collider(world: &mut Self::World, collider: Self::Collider, at: &Vector<D>);
+    /// Updates the broad-phase BVH for `colliders`, as a physics step would.
+    fn update_broad_phase(world: &mut Self::World, colliders: &[Self::Collider]);
+    /// Calls `f(k)` for every collider (`k`: its insertion index) that a ball of `radius` at
+    /// `at` intersects, through the broad phase's query pipeline.
+    fn intersect_ball(world: &Self::World, at: &Vector<D>, radius: f64, f: &mut impl FnMut(usize));
+}
+
+/// How a rapier world solves (the `[physics]` table, and the choices of the module docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldSettings {
+    /// rapier's solver iterations per step.
+    pub solver_iterations: u32,
+    /// The natural frequency of the soft contacts, Hz.
+    pub contact_frequency: f64,
+}
+
+/// A rotating body's state as rapier has it (in `f64`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyPose<const D: usize> {
+    /// Position.
+    pub q: Vector<D>,
+    /// Velocity.
+    pub v: Vector<D>,
+    /// Heading about the plane's normal, rad.
+    pub heading: f64,
+    /// Yaw rate, rad/s.
+    pub yaw_rate: f64,
+}
+
+/// A robot's body and material.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ball {
+    /// `R_b`.
+    pub radius: f64,
+    /// `m`.
+    pub mass: f64,
+    /// Coefficient of restitution.
+    pub restitution: f64,
+    /// Coefficient of friction.
+    pub friction: f64,
+}
+
+/// The rotation about the plane's normal in 2D: rapier2d's angles are scalars.
+mod yaw2 {
+    use rapier2d::prelude::*;
+    pub fn about_normal(body: RigidBodyBuilder) -> RigidBodyBuilder {
+        body
+    }
+    pub fn angle(theta: f64) -> AngVector {
+        theta as f32
+    }
+    pub fn torque(t: f64) -> AngVector {
+        t as f32
+    }
+    pub fn heading(r: &Rotation) -> f64 {
+        r.angle() as f64
+    }
+    pub fn rate(w: AngVector) -> f64 {
+        w as f64
+    }
+    pub fn inertia(i: AngVector) -> f64 {
+        i as f64
+    }
+}
+
+/// The rotation about `z` in 3D (a unicycle on the `xy` plane; scenes keep them 2D).
+mod yaw3 {
+    use rapier3d::prelude::*;
+    pub fn about_normal(body: RigidBodyBuilder) -> RigidBodyBuilder {
+        body.enabled_rotations(false, false, true)
+    }
+    pub fn angle(theta: f64) -> AngVector {
+        Vector::new(0.0, 0.0, theta as f32)
+    }
+    pub fn torque(t: f64) -> AngVector {
+        Vector::new(0.0, 0.0, t as f32)
+    }
+    pub fn heading(r: &Rotation) -> f64 {
+        r.to_euler(rapier3d::glamx::EulerRot::ZYX).0 as f64
+    }
+    pub fn rate(w: AngVector) -> f64 {
+        w.z as f64
+    }
+    pub fn inertia(i: AngVector) -> f64 {
+        i.z as f64
+    }
+}
+
+macro_rules! rapier_physics {
+    ($rapier:ident, $d:literal, $yaw:ident) => {
+        impl Physics<$d> for Dim<$d> {
+            type World = $rapier::prelude::PhysicsWorld;
+            type Body = $rapier::prelude::RigidBodyHandle;
+
+            fn world(h: f64, settings: &WorldSettings) -> Self::World {
+                use $rapier::prelude::*;
+                let mut p = IntegrationParameters {
+                    dt: h as f32,
+                    num_solver_iterations: settings.solver_iterations as usize,
+                    // CCD off world-wide: rapier's default sweeps every fast dynamic body
+                    // against the fixed colliders, and a swarm has none (module docs).
+                    max_ccd_substeps: 0,
+                    ..Default::default()
+                };
+                p.contact_softness.natural_frequency = settings.contact_frequency as f32;
+                PhysicsWorld {
+                    gravity: Vector::ZERO,
+                    integration_parameters: p,
+                    ..Default::default()
+                }
+            }
+            fn add_ball(
+                world: &mut Self::World,
+                at: &Vector<$d>,
+                ball: &Ball,
+                index: u32,
+                heading: Option<f64>,
+            ) -> Self::Body {
+                use $rapier::prelude::*;
+                let body = RigidBodyBuilder::dynamic()
+                    .translation(to_rapier!($rapier, at))
+                    .linear_damping(0.0)
+                    .angular_damping(0.0)
+                    .can_sleep(false);
+                let body = match heading {
+                    None => body.lock_rotations(),
+                    // A unicycle turns about the plane's normal only.
+                    Some(theta) => $yaw::about_normal(body.rotation($yaw::angle(theta))),
+                };
+                let collider = ColliderBuilder::ball(ball.radius as f32)
+                    .mass(ball.mass as f32)
+                    .restitution(ball.restitution as f32)
+                    .friction(ball.friction as f32);
+                let (body, collider) = world.insert(body, collider);
+                // Robot `i`'s collider is the `i`-th of the world's: `contact_pairs` reads the
+                // robots from the handles, without a visit to the colliders.
+                assert_eq!(
+                    collider.into_raw_parts().0,
+                    index,
+                    "colliders in robot order"
+                );
+                body
+            }
+            fn add_wall(world: &mut Self::World, wall: &Wall<$d>, ball: &Ball) {
+                use $rapier::parry::shape::{Cuboid, SharedShape};
+                let cuboid = Cuboid::new(to_rapier!($rapier, wall.half_extents));
+                let co = $rapier::prelude::ColliderBuilder::new(SharedShape::new(cuboid))
+                    .translation(to_rapier!($rapier, wall.center))
+                    .restitution(ball.restitution as f32)
+                    .friction(ball.friction as f32);
+                world.insert_collider(co, None);
+            }
+            fn set_force(world: &mut Self::World, body: Self::Body, force: &Vector<$d>) {
+                let b = &mut world.bodies[body];
+                b.reset_forces(false);
+                b.add_force(to_rapier!($rapier, force), true);
+            }
+            fn set_wrench(
+                world: &mut Self::World,
+                body: Self::Body,
+                force: &Vector<$d>,
+                torque: f64,
+            ) {
+                let b = &mut world.bodies[body];
+                b.reset_forces(false);
+                b.reset_torques(false);
+                b.add_force(to_rapier!($rapier, force), true);
+                b.add_torque($yaw::torque(torque), true);
+            }
+            fn yaw_inertia(world: &Self::World, body: Self::Body) -> f64 {
+                let m = world.bodies[body].mass_properties();
+                $yaw::inertia(m.local_mprops.principal_inertia())
+            }
+            fn read_pose(
+                world: &mut Self::World,
+                body: Self::Body,
+                max: Option<f64>,
+            ) -> BodyPose<$d> {
+                let b = &world.bodies[body];
+                let (q, mut v) = (b.translation().to_array(), b.linvel());
+                let heading = $yaw::heading(b.rotation());
+                let yaw_rate = $yaw::rate(b.angvel());
+                if let Some(max) = max {
+                    let speed = v.length() as f64;
+                    if speed > max {
+                        v *= (max / speed) as f32;
+                        world.bodies[body].set_linvel(v, true);
+                    }
+                }
+                let v = v.to_array();
+                BodyPose {
+                    q: Vector::<$d>::from_fn(|k, _| q[k] as f64),
+                    v: Vector::<$d>::from_fn(|k, _| v[k] as f64),
+                    heading,
+                    yaw_rate,
+                }
+            }
+            fn read_capped(
+                world: &mut Self::World,
+                body: Self::Body,
+                max: Option<f64>,
+            ) -> (Vector<$d>, Vector<$d>) {
+                // Read through `Index`: `IndexMut` marks the body modified for rapier's next
+                // step, which only a body over the cap is.
+                let b = &world.bodies[body];
+                let (q, mut v) = (b.translation().to_array(), b.linvel());
+                if let Some(max) = max {
+                    let speed = v.length() as f64;
+                    if speed > max {
+                        v *= (max / speed) as f32;
+                        world.bodies[body].set_linvel(v, true);
+                    }
+                }
+                let v = v.to_array();
+                (
+                    Vector::<$d>::from_fn(|k, _| q[k] as f64),
+                    Vector::<$d>::from_fn(|k, _| v[k] as f64),
+                )
+            }
+            fn step(world: &mut Self::World) {
+                world.step();
+            }
+            fn contact_pairs(world: &Self::World, f: &mut impl FnMut(u32, u32, f64, f64)) {
+                for pair in world.narrow_phase.contact_pairs() {
+                    let closest = pair
+                        .manifolds()
+                        .iter()
+                        .flat_map(|m| m.points.iter().map(|p| p.dist as f64))
+                        .fold(f64::INFINITY, f64::min);
+                    // The `i`-th collider is robot `i`'s (`add_ball`).
+                    let a = pair.collider1.into_raw_parts().0;
+                    let b = pair.collider2.into_raw_parts().0;
+                    f(a, b, pair.total_impulse_magnitude() as f64, closest);
+                }
+            }
+            fn teleport(world: &mut Self::World, body: Self::Body, q: &Vector<$d>, v: &Vector<$d>) {
+                let b = &mut world.bodies[body];
+                b.set_translation(to_rapier!($rapier, q), true);
+                b.set_linvel(to_rapier!($rapier, v), true);
+            }
+
+            fn rebuild_broad_phase(world: &mut Self::World, bodies: &[Self::Body]) {
+                world.broad_phase = $rapier::prelude::BroadPhaseBvh::new();
+                for &b in bodies {
+                    let body = &mut world.bodies[b];
+                    let t = body.translation();
+                    body.set_translation(t, false);
+                }
+            }
+
+            type Collider = $rapier::prelude::ColliderHandle;
+            fn add_collider(
+                world: &mut Self::World,
+                at: &Vector<$d>,
+                radius: f64,
+            ) -> Self::Collider {
+                let co = $rapier::prelude::ColliderBuilder::ball(radius as f32)
+                    .translation(to_rapier!($rapier, at));
+                world.insert_collider(co, None)
+            }
+            fn move_collider(world: &mut Self::World, collider: Self::Collider, at: &Vector<$d>) {
+                world.colliders[collider].set_translation(to_rapier!($rapier, at));
+            }
+            fn update_broad_phase(world: &mut Self::World, colliders: &[Self::Collider]) {
+                let mut events = Vec::new();
+                world.broad_phase.update(
+                    &world.integration_parameters,
+                    &world.colliders,
+                    &world.bodies,
+                    colliders,
+                    &[],
+                    &mut events,
+                );
+            }
+            fn intersect_ball(
+                world: &Self::World,
+                at: &Vector<$d>,
+                radius: f64,
+                f: &mut impl FnMut(usize),
+            ) {
+                use $rapier::prelude::*;
+                let query = world.broad_phase.as_query_pipeline(
+                    world.narrow_phase.query_dispatcher(),
+                    &world.bodies,
+                    &world.colliders,
+                    QueryFilter::default(),
+                );
+                let ball = $rapier::parry::shape::Ball::new(radius as f32);
+                let pose = $rapier::math::Pose::from_translation(to_rapier!($rapier, at));
+                for (h, _) in query.intersect_shape(pose, &ball) {
+                    f(h.into_raw_parts().0 as usize);
+                }
+            }
+        }
+    };
+}
+
+/// A `Vector<D>` in `f64` as rapier's `f32` vector.
+macro_rules! to_rapier {
+    ($rapier:ident, $v:expr) => {
+        $rapier::prelude::Vector::from_slice(&$v.map(|x| x as f32).as_slice())
+    };
+}
+
+rapier_physics!(rapier2d, 2, yaw2);
+rapier_physics!(rapier3d, 3, yaw3);

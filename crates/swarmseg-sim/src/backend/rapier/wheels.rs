@@ -1,0 +1,213 @@
+//! A differential-drive robot on rapier (docs/semantics.md §2.7, step 5): its wheels and tyres
+//! as a velocity servo with bounded forces.
+//!
+//! The body is a free rigid disc (rotation about the plane's normal unlocked). Each sub-step,
+//! from the body's velocity `V`, heading `θ` and yaw rate `ω_b` as rapier reports them, the
+//! servo asks for the force and torque that would put the body on the next sub-step of the arc
+//! of the held `(v, ω)` in one rapier step (a dead-beat servo):
+//!
+//! * `F = m (V* − V) / h`, with `V*` the arc's chord velocity ([`chord_velocity`]): a
+//!   semi-implicit step at `V*` lands on the arc's end, so a free robot follows the ideal
+//!   backend's arc;
+//! * `τ = I (ω − ω_b) / h`, with `I` the body's moment of inertia as rapier computed it
+//!   (a disc of mass `m`: `m R_b² / 2`).
+//!
+//! Then the limits a real robot has:
+//!
+//! * the wheels: `F` along the heading and `τ` are the two wheels' forces,
+//!   `F_R + F_L = a·F` and `(F_R − F_L)·L/2 = τ`; each wheel pushes at most
+//!   `min(max_force, μ·m·g) / 2` (its motor, and its tyre's grip on half the weight), and when
+//!   one would push harder both are scaled alike (as the wheel speeds are, §2.7 step 4);
+//! * the tyres: `F` across the heading is the tyres' sideways grip, at most `μ·m·g`. A robot
+//!   that neighbours or a wall push sideways harder than that, or that turns too fast for its
+//!   grip, skids: its velocity across the heading is its skid speed.
+//!
+//! The servo reads the body's state at the start of each sub-step, so a push that rapier's
+//! contacts give within a sub-step is resisted from the next one: a robot held still against a
+//! steady sideways push `P < μ·m·g` keeps a residual drift of `h·P/m` (0.4 mm/s for
+//! `P = 0.1 N`, `m = 1 kg`, `h = 4 ms`) and no more, while one pushed harder accelerates at
+//! `(P − μ·m·g)/m`. The tests in `tests/unicycle.rs` measure both.
+
+use super::super::drive::{chord_velocity, frame, lift, planar, Unicycle, Wheels, GRAVITY};
+use super::super::Actuator;
+use super::physics::BodyPose;
+use swarmseg_core::Vector;
+
+/// The wheels and tyres of one kind of robot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Servo {
+    /// Mass `m`, kg.
+    pub mass: f64,
+    /// Moment of inertia about the plane's normal, kg·m².
+    pub inertia: f64,
+    /// Axle length `L`, m.
+    pub axle: f64,
+    /// Each wheel's largest force, N: `min(max_force, μ·m·g) / 2`.
+    pub wheel_force: f64,
+    /// The tyres' largest sideways force, N: `μ·m·g`.
+    pub grip: f64,
+}
+
+impl Servo {
+    /// The servo of robots of `model` with the actuator `a` and moment of inertia `inertia`.
+    pub fn new(model: &Unicycle, a: &Actuator, inertia: f64) -> Self {
+        let grip = model.traction * a.mass * GRAVITY;
+        Self {
+            mass: a.mass,
+            inertia,
+            axle: model.axle_length,
+            wheel_force: a.max_force.map_or(grip, |f| f.min(grip)) / 2.0,
+            grip,
+        }
+    }
+
+    /// The force and torque on a body at `pose` driven at `cmd` for a sub-step of `h`.
+    pub fn wrench<const D: usize>(&self, pose: &BodyPose<D>, cmd: &Wheels, h: f64) -> (Vector<D>, f64) {
+        let (a, n) = frame(pose.heading);
+        let target = chord_velocity(pose.heading, cmd.v, cmd.omega, h);
+        let v = planar(&pose.v);
+        let k = self.mass / h;
+        let need = [k * (target[0] - v[0]), k * (target[1] - v[1])];
+        let along = a[0] * need[0] + a[1] * need[1];
+        let across = n[0] * need[0] + n[1] * need[1];
+        let torque = self.inertia * (cmd.omega - pose.yaw_rate) / h;
+        // The wheels: F_R + F_L = along, (F_R − F_L)·L/2 = torque, each within its limit.
+        let diff = torque / self.axle;
+        let (right, left) = (along / 2.0 + diff, along / 2.0 - diff);
+        let hardest = right.abs().max(left.abs());
+        let scale = if hardest > self.wheel_force {
+            self.wheel_force / hardest
+        } else {
+            1.0
+        };
+        let (right, left) = (right * scale, left * scale);
+        let along = right + left;
+        let torque = (right - left) * self.axle / 2.0;
+        // The tyres' grip across the heading.
+        let across = across.clamp(-self.grip, self.grip);
+        let f = [along * a[0] + across * n[0], along * a[1] + across * n[1]];
+        (lift(f), torque)
+    }
+}
+
+/// The drive state of a swarm of unicycles on rapier: the servo, and per robot the held wheel
+/// command and the body's last pose.
+pub struct Drive<const D: usize> {
+    /// The kinematics (§2.7 steps 2–4).
+    pub model: Unicycle,
+    /// The wheels and tyres.
+    pub servo: Servo,
+    /// Each robot's command this control step.
+    pub wheels: Vec<Wheels>,
+    /// Each body's pose after the last sub-step.
+    pub poses: Vec<BodyPose<D>>,
+    /// Each robot's heading (a copy of `poses`' for [`crate::Backend::headings`]).
+    pub headings: Vec<f64>,
+}
+
+impl<const D: usize> Drive<D> {
+    /// Steps 1–4 of §2.7 for every robot: the command `u`, clamped, as wheel speeds. Returns
+    /// the largest `‖m·u‖` applied and how many robots' wheels saturated.
+    pub fn command(&mut self, u: &[Vector<D>], a: &Actuator, dt: f64) -> (f64, usize) {
+        let mut max_applied = 0.0f64;
+        let mut saturated = 0;
+        for ((w, pose), u) in self.wheels.iter_mut().zip(&self.poses).zip(u) {
+            let (force, norm) = a.force(u);
+            max_applied = max_applied.max(norm);
+            let (dir, _) = frame(pose.heading);
+            let speed = dir[0] * pose.v[0] + dir[1] * pose.v[1];
+            *w = self
+                .model
+                .command(pose.heading, speed, planar(&(force / a.mass)), dt, a.max_speed);
+            saturated += usize::from(w.saturated);
+        }
+        (max_applied, saturated)
+    }
+
+    /// A body's skid speed, `|n·V|`, and the velocity its odometry reads, `(a·V)·a`.
+    pub fn odometry(pose: &BodyPose<D>) -> (f64, Vector<D>) {
+        let (a, n) = frame(pose.heading);
+        let v = planar(&pose.v);
+        let forward = a[0] * v[0] + a[1] * v[1];
+        let skid = (n[0] * v[0] + n[1] * v[1]).abs();
+        (skid, lift([forward * a[0], forward * a[1]]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::backend::drive::Mapping;
+
+    fn servo(max_force: Option<f64>, traction: f64) -> Servo {
+        let model = Unicycle {
+            wheel_radius: 0.016,
+            axle_length: 0.105,
+            max_wheel_speed: 12.5,
+            mapping: Mapping::Robotarium {
+                angular_gain: std::f64::consts::PI,
+            },
+            traction,
+        };
+        let a = Actuator {
+            mass: 1.0,
+            max_force,
+            max_speed: None,
+        };
+        Servo::new(&model, &a, 0.5 * 0.055 * 0.055)
+    }
+
+    fn at_rest(heading: f64) -> BodyPose<2> {
+        BodyPose {
+            q: Vector::<2>::zeros(),
+            v: Vector::<2>::zeros(),
+            heading,
+            yaw_rate: 0.0,
+        }
+    }
+
+    #[test]
+    fn unlimited_servo_asks_for_the_chord_in_one_step() {
+        let s = servo(None, 1e9);
+        let cmd = Wheels {
+            v: 0.15,
+            omega: 2.0,
+            saturated: false,
+        };
+        let h = 0.004;
+        let (f, t) = s.wrench(&at_rest(0.3), &cmd, h);
+        let c = chord_velocity(0.3, 0.15, 2.0, h);
+        assert!((f[0] * h - c[0]).abs() < 1e-12 && (f[1] * h - c[1]).abs() < 1e-12);
+        assert!((t * h / s.inertia - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn wheels_and_grip_bound_the_wrench() {
+        // μ·m·g = 0.5 · 9.81: each wheel 2.45 N, the tyres 4.9 N sideways.
+        let s = servo(None, 0.5);
+        let cmd = Wheels {
+            v: 0.2,
+            omega: 0.0,
+            saturated: false,
+        };
+        let (f, t) = s.wrench(&at_rest(0.0), &cmd, 0.001);
+        assert!((f[0] - 4.905).abs() < 1e-9 && f[1].abs() < 1e-12 && t.abs() < 1e-12);
+        // Pushed sideways at 1 m/s: the grip resists with its whole μ·m·g, no more.
+        let mut pose = at_rest(0.0);
+        pose.v = Vector::<2>::new(0.0, 1.0);
+        let (f, _) = s.wrench(&pose, &Wheels { v: 0.0, omega: 0.0, saturated: false }, 0.001);
+        assert!((f[1] + 4.905).abs() < 1e-9, "{f:?}");
+        // The motors bind first when max_force is below the grip.
+        let s = servo(Some(1.0), 0.5);
+        let (f, _) = s.wrench(&at_rest(0.0), &cmd, 0.001);
+        assert!((f[0] - 1.0).abs() < 1e-12, "{f:?}");
+        // A turn in place within the motors' torque: (F_R − F_L)·L/2 with F_R = −F_L = 0.5 N.
+        let spin = Wheels {
+            v: 0.0,
+            omega: 100.0,
+            saturated: false,
+        };
+        let (f, t) = s.wrench(&at_rest(0.0), &spin, 0.001);
+        assert!(f.norm() < 1e-12 && (t - 0.5 * 0.105).abs() < 1e-12, "{f:?} {t}");
+    }
+}
