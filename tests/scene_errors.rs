@@ -1,4 +1,4 @@
-//! Every rejection of SPEC §5: the CLI exits with code 2, the message names the key (or the
+//! Every rejection of docs/semantics.md §5: the CLI exits with code 2, the message names the key (or the
 //! line), nothing is written to stdout, and nothing panics. Plus the assumption-(v) warning.
 
 mod common;
@@ -6,6 +6,7 @@ mod common;
 use std::path::PathBuf;
 use swarmseg::swarmseg_sim::Scene;
 
+#[derive(Clone, Copy)]
 struct Parts<'a> {
     top: &'a str,
     curve: &'a str,
@@ -380,6 +381,70 @@ fn neighbor_search_settings() {
         rejected(
             &format!("neighbors-{case}"),
             &text(&Parts { rest, ..DEFAULT }),
+            needles,
+        );
+    }
+}
+
+/// Every bad `[robot]` drive key, `init.headings`, `[arena]` and `groups.colors`, by name.
+#[test]
+fn drive_arena_and_colour_keys() {
+    const UNI: &str = "[robot]\ndrive = \"unicycle\"";
+    let unicycle = |extra: &str| format!("{UNI}\n{extra}");
+    let cases: Vec<(&str, Parts<'_>, String, Vec<&str>)> = vec![
+        ("drive-unknown", DEFAULT, "[robot]\ndrive = \"tracked\"".into(), vec!["robot.drive", "tracked"]),
+        ("drive-type", DEFAULT, "[robot]\ndrive = 2".into(), vec!["drive"]),
+        (
+            "drive-3d",
+            Parts { top: "dim = 3\nsteps = 10\ndt = 0.01", curve: "kind = \"line3d\"", ..DEFAULT },
+            UNI.into(),
+            vec!["robot.drive", "dim = 2"],
+        ),
+        ("wheel-on-holonomic", DEFAULT, "[robot]\nwheel_radius = 0.02".into(), vec!["robot.wheel_radius", "unicycle"]),
+        ("traction-on-holonomic", DEFAULT, "[robot]\ntraction = 0.5".into(), vec!["robot.traction"]),
+        ("wheel-radius-zero", DEFAULT, unicycle("wheel_radius = 0.0"), vec!["robot.wheel_radius"]),
+        ("axle-negative", DEFAULT, unicycle("axle_length = -0.1"), vec!["robot.axle_length"]),
+        ("wheel-speed-nan", DEFAULT, unicycle("max_wheel_speed = nan"), vec!["robot.max_wheel_speed"]),
+        ("traction-zero", DEFAULT, unicycle("traction = 0.0"), vec!["robot.traction"]),
+        ("mapping-unknown", DEFAULT, unicycle("mapping = \"pure-pursuit\""), vec!["robot.mapping", "pure-pursuit"]),
+        (
+            "projection-with-robotarium",
+            DEFAULT,
+            unicycle("projection_distance = 0.05"),
+            vec!["robot.projection_distance", "projection"],
+        ),
+        (
+            "gain-with-projection",
+            DEFAULT,
+            unicycle("mapping = \"projection\"\nangular_gain = 2.0"),
+            vec!["robot.angular_gain", "robotarium"],
+        ),
+        ("projection-zero", DEFAULT, unicycle("mapping = \"projection\"\nprojection_distance = 0.0"), vec!["robot.projection_distance"]),
+        ("chassis-length", DEFAULT, unicycle("chassis = [0.1]"), vec!["robot.chassis", "2 components"]),
+        ("chassis-negative", DEFAULT, unicycle("chassis = [0.1, -0.1]"), vec!["robot.chassis[1]"]),
+        ("headings-holonomic", DEFAULT, "[init]\nheadings = [0.0, 0.0, 0.0, 0.0, 0.0]".into(), vec!["init.headings", "unicycle"]),
+        ("headings-count", DEFAULT, unicycle("[init]\nheadings = [0.0, 1.0]"), vec!["init.headings", "2 headings for 5 robots"]),
+        ("headings-inf", DEFAULT, unicycle("[init]\nheadings = [0.0, 1.0, inf, 0.0, 0.0]"), vec!["init.headings[2]"]),
+        ("arena-kind", DEFAULT, "[arena]\nkind = \"circle\"".into(), vec!["arena.kind", "circle"]),
+        ("arena-missing-max", DEFAULT, "[arena]\nmin = [-5.0, -5.0]".into(), vec!["arena.max", "required"]),
+        ("arena-length", DEFAULT, "[arena]\nmin = [-5.0, -5.0, 0.0]\nmax = [5.0, 5.0]".into(), vec!["arena.min", "2 components"]),
+        ("arena-min-max", DEFAULT, "[arena]\nmin = [-5.0, 5.0]\nmax = [5.0, 5.0]".into(), vec!["arena.max[1]", "greater than arena.min[1]"]),
+        ("arena-too-narrow", DEFAULT, "[arena]\nmin = [-5.0, 0.0]\nmax = [5.0, 0.08]".into(), vec!["arena.max[1]", "cannot hold"]),
+        ("arena-none-with-box", DEFAULT, "[arena]\nkind = \"none\"\nmin = [-5.0, -5.0]".into(), vec!["arena.min", "none"]),
+        ("arena-unknown-key", DEFAULT, "[arena]\nradius = 3.0".into(), vec!["radius"]),
+        (
+            "arena-start-outside",
+            DEFAULT,
+            "[arena]\nmin = [-1.0, -1.0]\nmax = [1.0, 1.0]".into(),
+            vec!["robot", "not wholly inside", "arena."],
+        ),
+        ("colors-count", Parts { groups: "sizes = [2, 3]\ncolors = [\"red\"]", ..DEFAULT }, String::new(), vec!["groups.colors", "1 colours for 2 groups"]),
+        ("colors-bad", Parts { groups: "sizes = [2, 3]\ncolors = [\"red\", \"#12345\"]", ..DEFAULT }, String::new(), vec!["groups.colors[1]", "#rrggbb"]),
+    ];
+    for (case, parts, rest, needles) in &cases {
+        rejected(
+            &format!("drive-{case}"),
+            &text(&Parts { rest, ..*parts }),
             needles,
         );
     }

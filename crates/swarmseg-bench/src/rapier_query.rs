@@ -28,6 +28,7 @@ where
                 &swarmseg_sim::backend::rapier::WorldSettings {
                     solver_iterations: 4,
                     contact_frequency: 30.0,
+                    ccd: false,
                 },
             ),
             colliders: Vec::new(),

@@ -154,26 +154,45 @@ pub struct RunFigure<'a> {
     pub hulls: Vec<(usize, Vec<(f64, f64)>)>,
     /// Group names.
     pub names: &'a [String],
+    /// Each group's colour.
+    pub colors: Vec<RGBColor>,
     /// (step, segregation error, mixed pairs) over the run.
     pub series: Vec<(u64, f64, usize)>,
+    /// Unicycles: each robot's final heading (rad) and the chassis `[length, width]` (m).
+    pub headings: Option<(Vec<f64>, [f64; 2])>,
+    /// The arena's corners in x-y (`None`: the open plane).
+    pub arena: Option<[(f64, f64); 2]>,
+    /// (step, percent of robots wheel-saturated, robot–wall pairs touching) over the run, for
+    /// unicycles or an arena (empty otherwise: no third panel).
+    pub robot_series: Vec<(u64, f64, usize)>,
 }
 
-/// Final configuration (left) and error over time (right).
+/// Final configuration (left) and error over time (right; below it wheel saturation and wall
+/// contacts, for unicycles or an arena).
 pub fn run_figure(path: &Path, f: &RunFigure<'_>) -> PlotResult {
     fonts();
     let root = BitMapBackend::new(path, (1400, 640)).into_drawing_area();
     root.fill(&WHITE)?;
     let (left, right) = root.split_horizontally(700);
+    let (right, lower) = if f.robot_series.is_empty() {
+        (right, None)
+    } else {
+        let (upper, lower) = right.split_vertically(380);
+        (upper, Some(lower))
+    };
+    let corners = f.arena.iter().flat_map(|c| c.iter().copied());
     let xs = f
         .robots
         .iter()
         .map(|r| r.0)
-        .chain(f.curve.iter().map(|p| p.0));
+        .chain(f.curve.iter().map(|p| p.0))
+        .chain(corners.clone().map(|c| c.0));
     let ys = f
         .robots
         .iter()
         .map(|r| r.1)
-        .chain(f.curve.iter().map(|p| p.1));
+        .chain(f.curve.iter().map(|p| p.1))
+        .chain(corners.map(|c| c.1));
     let (x0, x1) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
         (a.min(x), b.max(x))
     });
@@ -209,24 +228,47 @@ pub fn run_figure(path: &Path, f: &RunFigure<'_>) -> PlotResult {
         f.curve.iter().copied(),
         RGBColor(170, 170, 170).stroke_width(2),
     ))?;
+    if let Some([(x0, y0), (x1, y1)]) = f.arena {
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(x0, y0), (x1, y1)],
+            RGBColor(60, 60, 60).stroke_width(3),
+        )))?;
+    }
     for (g, ring) in &f.hulls {
         chart.draw_series(LineSeries::new(
             ring.iter().copied(),
-            color(*g).stroke_width(1),
+            f.colors[*g].stroke_width(1),
         ))?;
     }
     let px_per_m = 560.0 / (2.0 * span);
     let r_px = ((f.radius * px_per_m) as i32).max(3);
+    // Unicycles: the disc pale, the chassis at true size and a heading line on it.
+    let pale = |c: RGBColor| c.mix(if f.headings.is_some() { 0.35 } else { 1.0 });
     for (g, name) in f.names.iter().enumerate() {
+        let c = f.colors[g];
         chart
             .draw_series(
                 f.robots
                     .iter()
                     .filter(|r| r.2 == g)
-                    .map(|r| Circle::new((r.0, r.1), r_px, color(g).filled())),
+                    .map(|r| Circle::new((r.0, r.1), r_px, pale(c).filled())),
             )?
             .label(name.clone())
-            .legend(move |(x, y)| Circle::new((x + 8, y), 5, color(g).filled()));
+            .legend(move |(x, y)| Circle::new((x + 8, y), 5, c.filled()));
+    }
+    if let Some((headings, [length, width])) = &f.headings {
+        for (r, &theta) in f.robots.iter().zip(headings) {
+            let (s, c) = theta.sin_cos();
+            let at = |l: f64, w: f64| (r.0 + l * c - w * s, r.1 + l * s + w * c);
+            let (l, w) = (length / 2.0, width / 2.0);
+            let ring = [at(l, w), at(-l, w), at(-l, -w), at(l, -w), at(l, w)];
+            let ink = f.colors[r.2];
+            chart.draw_series(LineSeries::new(ring, ink.stroke_width(2)))?;
+            chart.draw_series(LineSeries::new(
+                [(r.0, r.1), at(f.radius * 1.6, 0.0)],
+                BLACK.stroke_width(2),
+            ))?;
+        }
     }
     legend!(chart, 13);
 
@@ -276,7 +318,61 @@ pub fn run_figure(path: &Path, f: &RunFigure<'_>) -> PlotResult {
         .label("mixed pairs")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color(0).stroke_width(3)));
     legend!(chart, 13);
+    if let Some(lower) = lower {
+        robot_panel(&lower, &f.robot_series, max_step)?;
+    }
     root.present()?;
+    Ok(())
+}
+
+/// Wheel saturation (percent of robots, left axis) and wall contacts (robot–wall pairs
+/// touching, right axis) over the run, on the error panel's log-scale steps.
+fn robot_panel(
+    area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    series: &[(u64, f64, usize)],
+    max_step: u64,
+) -> PlotResult {
+    let max_walls = series.iter().map(|s| s.2).max().unwrap_or(0) as f64;
+    let walls_range = value_range(max_walls, 1.0);
+    let walls_top = walls_range.end;
+    let mut chart = ChartBuilder::on(area)
+        .caption("wheel saturation and wall contacts", ("sans-serif", 18))
+        .margin(15)
+        .x_label_area_size(35)
+        .y_label_area_size(70)
+        .right_y_label_area_size(50)
+        .build_cartesian_2d((1u64..max_step).log_scale(), 0.0..100.0)?
+        .set_secondary_coord((1u64..max_step).log_scale(), walls_range);
+    chart
+        .configure_mesh()
+        .x_desc("step (log scale)")
+        .y_desc("wheels saturated (% of robots)")
+        .label_style(("sans-serif", 13))
+        .draw()?;
+    chart
+        .configure_secondary_axes()
+        .y_desc("touching a wall")
+        .y_label_formatter(&|y| tick_label(*y, walls_top))
+        .label_style(("sans-serif", 13))
+        .draw()?;
+    let points = || series.iter().filter(|s| s.0 >= 1);
+    chart
+        .draw_series(LineSeries::new(
+            points().map(|s| (s.0, s.1)),
+            color(4).stroke_width(2),
+        ))?
+        .label("wheels saturated")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color(4).stroke_width(3)));
+    chart
+        .draw_secondary_series(LineSeries::new(
+            points().map(|s| (s.0, s.2 as f64)),
+            RGBColor(60, 60, 60).stroke_width(2),
+        ))?
+        .label("robot–wall pairs touching")
+        .legend(|(x, y)| {
+            PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(60, 60, 60).stroke_width(3))
+        });
+    legend!(chart, 13);
     Ok(())
 }
 

@@ -134,6 +134,8 @@ pub(crate) struct FigureRecorder {
     robots: Vec<(f64, f64, usize)>,
     curve: Vec<(f64, f64)>,
     hulls: Vec<(usize, Vec<(f64, f64)>)>,
+    headings: Option<Vec<f64>>,
+    robot_series: Vec<(u64, f64, usize)>,
 }
 
 impl FigureRecorder {
@@ -144,7 +146,21 @@ impl FigureRecorder {
             robots: Vec::new(),
             curve: Vec::new(),
             hulls: Vec::new(),
+            headings: None,
+            robot_series: Vec::new(),
         }
+    }
+
+    /// Wheel saturation and wall contacts at this frame, for unicycles or an arena.
+    fn record_robot<const D: usize>(&mut self, f: &Frame<'_, D>) {
+        let scene = f.scene;
+        if scene.robot().drive.unicycle().is_none() && scene.arena_spec().is_none() {
+            return;
+        }
+        let n = f.positions.len().max(1) as f64;
+        let saturated = 100.0 * f.report.wheels_saturated as f64 / n;
+        self.robot_series
+            .push((f.step, saturated, f.report.wall_contacts_active));
     }
 
     /// The final configuration, projected on x-y: robots, the curve over the range of `d` in
@@ -154,6 +170,7 @@ impl FigureRecorder {
         Dim<D>: Space<D>,
     {
         let xy = |p: &Vector<D>| (p[0], p[1]);
+        self.headings = f.headings.map(<[f64]>::to_vec);
         self.robots = f
             .positions
             .iter()
@@ -209,7 +226,24 @@ impl FigureRecorder {
             curve: self.curve.clone(),
             hulls: self.hulls.clone(),
             names: &names,
+            colors: (0..names.len())
+                .map(|k| {
+                    let [r, g, b] = scene.group_color(k);
+                    plotters::style::RGBColor(r, g, b)
+                })
+                .collect(),
             series: self.series.clone(),
+            headings: self.headings.clone().zip(
+                scene
+                    .robot()
+                    .drive
+                    .unicycle()
+                    .map(|u| u.chassis),
+            ),
+            arena: scene
+                .arena_spec()
+                .map(|a| [(a.min[0], a.min[1]), (a.max[0], a.max[1])]),
+            robot_series: self.robot_series.clone(),
         };
         run_figure(path, &fig)
     }
@@ -222,6 +256,7 @@ where
     fn start(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError> {
         self.series
             .push((0, f.segregation_error(), f.mixed_pairs()));
+        self.record_robot(f);
         self.capture(f);
         Ok(())
     }
@@ -229,6 +264,7 @@ where
         if f.step % self.every == 0 || f.step == f.scene.steps() {
             self.series
                 .push((f.step, f.segregation_error(), f.mixed_pairs()));
+            self.record_robot(f);
         }
         if f.step == f.scene.steps() {
             self.capture(f);

@@ -7,6 +7,9 @@
 //! |---|---|---|
 //! | `swarm` | `AnnotationContext` (static) | one class per group: its name and colour |
 //! | `swarm/robots` | `Points2D` / `Points3D` | positions at radius `R_b`; class id = group and radius logged once (latest-at carries them) |
+//! | `swarm/headings` | `Arrows2D` | unicycles: each robot's heading, an arrow of `1.6·R_b` from its centre |
+//! | `swarm/chassis` | `LineStrips2D` | unicycles: each robot's chassis, a box at its true size (`robot.chassis`) turned to its heading |
+//! | `swarm/arena` | `LineStrips2D` / `LineStrips3D` (static) | the arena's walls (with `[arena]`) |
 //! | `swarm/desired` | `Points2D` / `Points3D` | each robot's place in the formation, its desired point moved like the curve: `s(d_i) + w_i + ē`, small and dimmed (curve controller) |
 //! | `swarm/curve` | `LineStrips2D` / `LineStrips3D` | `s(d)` over the range of `d` in use, dim (curve controller) |
 //! | `swarm/formation` | `LineStrips2D` / `LineStrips3D` | `s(d) + ē`, the curve moved by the swarm's mean error ([`Frame::formation_offset`]): eq. 4 fixes the formation up to a translation, so this is the curve the robots line up on (curve controller) |
@@ -16,6 +19,7 @@
 //! | `metrics/ranks/<group>` | `Scalars` | the group's mean rank (curve controller) |
 //! | `metrics/distance/…` | `Scalars` | `b_mean`, `b_spread` (curve controller) |
 //! | `metrics/contacts/…` | `Scalars` | rapier only: `touching` pairs, `started` pairs |
+//! | `metrics/robot/…` | `Scalars` | unicycles: `wheel_saturation` (percent of robots whose wheels were scaled this step); with an arena: `wall_contacts` (robot–wall pairs touching) |
 //!
 //! A run of the `santos2014` baseline has no curve, desired points, ranks or `b`: those
 //! entities and their views are left out.
@@ -25,7 +29,9 @@
 //!
 //! Every recording carries a **blueprint** ([`blueprint`]): the swarm as the large main view
 //! (2D or 3D to match the scene), beside it the time series "segregation", "ranks",
-//! "segregation distance" and, on rapier, "contacts"; the time panel on `step`. It is sent as
+//! "segregation distance", on rapier "contacts" and, for unicycles or an arena, "wheels and
+//! walls"; the time panel on `step`. Groups are drawn in the scene's colours
+//! ([`swarmseg_sim::Scene::group_color`]: `[groups] colors`, or the colour a group's name is). It is sent as
 //! the active and default layout, so a recording opens the same way whatever the viewer showed
 //! before.
 //!
@@ -72,6 +78,9 @@ pub fn view_origins(scene: &Scene) -> Vec<(&'static str, &'static str)> {
     }
     if scene.backend() == BackendKind::Rapier {
         views.push(("contacts", "/metrics/contacts"));
+    }
+    if scene.robot().drive.unicycle().is_some() || scene.arena_spec().is_some() {
+        views.push(("wheels and walls", "/metrics/robot"));
     }
     views
 }
@@ -177,11 +186,19 @@ pub struct RerunObserver {
     /// The curve controller (a curve, desired points, ranks and `b` to show), not the
     /// `santos2014` baseline.
     curve: bool,
+    /// Each group's colour (the scene's).
+    colors: Vec<Rgba32>,
+    /// Unicycles: the chassis `[length, width]` to draw at each robot.
+    chassis: Option<[f64; 2]>,
+    /// Which optional series this run has: wheel saturation (unicycles), wall contacts (an
+    /// arena).
+    wheels: bool,
+    walls: bool,
 }
 
-/// The colour of group `k` ([`swarmseg_sim::observer::group_rgb`], shared with the plots).
-pub fn group_color(k: usize) -> Rgba32 {
-    let [r, g, b] = swarmseg_sim::observer::group_rgb(k);
+/// The colour of group `k` of `scene` ([`Scene::group_color`], shared with the plots).
+pub fn group_color(scene: &Scene, k: usize) -> Rgba32 {
+    let [r, g, b] = scene.group_color(k);
     Rgba32::from_rgb(r, g, b)
 }
 
@@ -250,6 +267,10 @@ impl RerunObserver {
             hull_paths: Vec::new(),
             rank_paths: Vec::new(),
             curve: true,
+            colors: Vec::new(),
+            chassis: None,
+            wheels: false,
+            walls: false,
         }
     }
 
@@ -267,10 +288,15 @@ impl RerunObserver {
         Dim<D>: Space<D>,
     {
         let groups = f.scene.groups();
+        self.colors = (0..groups.len()).map(|k| group_color(f.scene, k)).collect();
+        let unicycle = f.scene.robot().drive.unicycle();
+        self.chassis = unicycle.map(|u| u.chassis);
+        self.wheels = unicycle.is_some();
+        self.walls = f.scene.arena_spec().is_some();
         let classes: Vec<(u16, &str, Rgba32)> = groups
             .iter()
             .enumerate()
-            .map(|(k, g)| (class_id(k), g.name.as_str(), group_color(k)))
+            .map(|(k, g)| (class_id(k), g.name.as_str(), self.colors[k]))
             .collect();
         self.rec
             .log_static("swarm", &AnnotationContext::new(classes))?;
@@ -297,7 +323,10 @@ impl RerunObserver {
             )
         };
         for (k, (path, g)) in self.rank_paths.iter().zip(groups).enumerate() {
-            series(path, &g.name, group_color(k))?;
+            series(path, &g.name, self.colors[k])?;
+        }
+        if let Some(a) = f.scene.arena_spec() {
+            log_arena::<D>(&self.rec, &a.min, &a.max)?;
         }
         for (path, name, [r, g, b]) in SERIES {
             if !self.logs(path, f.scene.backend()) {
@@ -314,10 +343,23 @@ impl RerunObserver {
         let rec = &self.rec;
         // The desired points: a third of the radius, in their group's colour at a quarter
         // opacity (explicit colours win over the class colours).
+        let scene = f.scene;
         let dim = |k: u16| {
-            let [r, g, b] = swarmseg_sim::observer::group_rgb(k as usize);
+            let [r, g, b] = scene.group_color(k as usize);
             Rgba32::from_unmultiplied_rgba(r, g, b, 96)
         };
+        if self.chassis.is_some() {
+            // Unicycles (2D only): the heading arrows and the chassis outlines in their group's
+            // colour, once; latest-at carries the class ids to every frame.
+            rec.log(
+                "swarm/headings",
+                &rerun::Arrows2D::update_fields().with_class_ids(ids.iter().copied()),
+            )?;
+            rec.log(
+                "swarm/chassis",
+                &LineStrips2D::update_fields().with_class_ids(ids.iter().copied()),
+            )?;
+        }
         // The same fields for Points2D and Points3D (their builders are separate types).
         macro_rules! start_points {
             ($points:ident) => {
@@ -366,6 +408,9 @@ impl RerunObserver {
         }
         let rec = &self.rec;
         positions(rec, "swarm/robots", f.positions)?;
+        if let (Some(chassis), Some(headings)) = (self.chassis, f.headings) {
+            log_unicycles(rec, f.positions, headings, chassis, f.scene.robot().radius)?;
+        }
         self.log_hulls(f)?;
         if self.options.links {
             segments(rec, "swarm/links/comm", f.positions, f.pass.comm.pairs())?;
@@ -373,6 +418,7 @@ impl RerunObserver {
         }
         let m = &f.measures;
         let scalar = |path: &str, x: f64| rec.log(path, &Scalars::single(x));
+        let robots = f.positions.len().max(1) as f64;
         let values = [
             f.segregation_error(),
             f.mixed_pairs() as f64,
@@ -381,6 +427,8 @@ impl RerunObserver {
             m.b_spread,
             f.report.contacts_active as f64,
             f.report.contacts_started as f64,
+            100.0 * f.report.wheels_saturated as f64 / robots,
+            f.report.wall_contacts_active as f64,
         ];
         for ((path, _, _), x) in SERIES.iter().zip(values) {
             if self.logs(path, f.scene.backend()) {
@@ -405,10 +453,12 @@ impl RerunObserver {
     }
 
     /// Whether the series at `path` exists for this run: contacts on rapier only, `b` with
-    /// the curve controller only.
+    /// the curve controller only, wheel saturation for unicycles, wall contacts in an arena.
     fn logs(&self, path: &str, backend: BackendKind) -> bool {
         (backend == BackendKind::Rapier || !path.starts_with("metrics/contacts"))
             && (self.curve || !path.starts_with("metrics/distance"))
+            && (self.wheels || path != WHEELS)
+            && (self.walls || path != WALLS)
     }
 
     fn log_curve<const D: usize>(&mut self, f: &Frame<'_, D>) -> Result<(), ObserverError>
@@ -460,14 +510,19 @@ impl RerunObserver {
         Dim<D>: Space<D>,
     {
         for (k, (path, lines)) in self.hull_paths.iter().zip(f.hull_outlines()).enumerate() {
-            strips(&self.rec, path.clone(), lines, group_color(k))?;
+            strips(&self.rec, path.clone(), lines, self.colors[k])?;
         }
         Ok(())
     }
 }
 
+/// The wheel-saturation series (unicycles).
+const WHEELS: &str = "metrics/robot/wheel_saturation";
+/// The wall-contacts series (an arena).
+const WALLS: &str = "metrics/robot/wall_contacts";
+
 /// The scalar series besides the ranks: entity path, legend name, colour.
-const SERIES: [(&str, &str, [u8; 3]); 7] = [
+const SERIES: [(&str, &str, [u8; 3]); 9] = [
     (
         "metrics/segregation/segregation_error",
         "segregation error M",
@@ -491,7 +546,76 @@ const SERIES: [(&str, &str, [u8; 3]); 7] = [
         [240, 140, 60],
     ),
     ("metrics/contacts/started", "new contacts", [120, 200, 230]),
+    (WHEELS, "wheels saturated (% of robots)", [150, 90, 230]),
+    (WALLS, "robot–wall pairs touching", [200, 200, 200]),
 ];
+
+/// Unicycles' heading arrows and chassis outlines at this frame (2D).
+fn log_unicycles<const D: usize>(
+    rec: &RecordingStream,
+    q: &[Vector<D>],
+    headings: &[f64],
+    [length, width]: [f64; 2],
+    radius: f64,
+) -> Result<(), ObserverError> {
+    let arrow = 1.6 * radius;
+    let (l, w) = (length / 2.0, width / 2.0);
+    let mut origins = Vec::with_capacity(q.len());
+    let mut vectors = Vec::with_capacity(q.len());
+    let mut boxes = Vec::with_capacity(q.len());
+    for (p, &theta) in q.iter().zip(headings) {
+        let (s, c) = theta.sin_cos();
+        let at = |a: f64, b: f64| [(p[0] + a * c - b * s) as f32, (p[1] + a * s + b * c) as f32];
+        origins.push([p[0] as f32, p[1] as f32]);
+        vectors.push([(arrow * c) as f32, (arrow * s) as f32]);
+        boxes.push(vec![at(l, w), at(-l, w), at(-l, -w), at(l, -w), at(l, w)]);
+    }
+    rec.log(
+        "swarm/headings",
+        &rerun::Arrows2D::update_fields()
+            .with_origins(origins)
+            .with_vectors(vectors),
+    )?;
+    rec.log(
+        "swarm/chassis",
+        &LineStrips2D::update_fields().with_strips(boxes),
+    )?;
+    Ok(())
+}
+
+/// The arena's walls, once (static): a rectangle in 2D, a box's twelve edges in 3D.
+fn log_arena<const D: usize>(
+    rec: &RecordingStream,
+    min: &[f64],
+    max: &[f64],
+) -> Result<(), ObserverError>
+where
+    Dim<D>: Space<D>,
+{
+    let grey = Rgba32::from_rgb(200, 200, 200);
+    let c = |k: usize, hi: bool| (if hi { max[k] } else { min[k] }) as f32;
+    if D == 2 {
+        let ring = [(false, false), (true, false), (true, true), (false, true), (false, false)]
+            .map(|(x, y)| [c(0, x), c(1, y)]);
+        rec.log_static(
+            "swarm/arena",
+            &LineStrips2D::new([ring]).with_colors([grey]).with_radii([0.01]),
+        )?;
+    } else {
+        let corner = |b: usize| [c(0, b & 1 != 0), c(1, b & 2 != 0), c(2, b & 4 != 0)];
+        // The edges join corners that differ in one coordinate.
+        let edges: Vec<[[f32; 3]; 2]> = (0..8usize)
+            .flat_map(|a| [1usize, 2, 4].map(move |bit| (a, a | bit)))
+            .filter(|(a, b)| a != b)
+            .map(|(a, b)| [corner(a), corner(b)])
+            .collect();
+        rec.log_static(
+            "swarm/arena",
+            &LineStrips3D::new(edges).with_colors([grey]).with_radii([0.01]),
+        )?;
+    }
+    Ok(())
+}
 
 /// Refuses scenes with more groups than class ids.
 fn check_groups(scene: &Scene) -> Result<(), RerunError> {

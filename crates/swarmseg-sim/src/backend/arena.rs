@@ -18,6 +18,8 @@ pub struct Arena<const D: usize> {
     /// Where a disc's centre may go: `min + R_b`, `max − R_b`.
     lo: Vector<D>,
     hi: Vector<D>,
+    /// A disc this close to a wall touches it (rapier's touch tolerance: `1e-3·R_b`).
+    tolerance: f64,
 }
 
 /// One bit per wall: bit `2k` the wall at `min[k]`, bit `2k + 1` the wall at `max[k]`.
@@ -40,6 +42,7 @@ impl<const D: usize> Arena<D> {
             max,
             lo: min.add_scalar(radius),
             hi: max.add_scalar(-radius),
+            tolerance: 1e-3 * radius,
         }
     }
 
@@ -47,18 +50,23 @@ impl<const D: usize> Arena<D> {
     pub const WALLS: usize = 2 * D;
 
     /// Puts a disc at `q` back inside and removes the part of `v` that points into a wall it
-    /// was put back on; returns the walls it touches (sits on) now.
+    /// was put back on; returns the walls it touches now (it sits on them, or within
+    /// `1e-3·R_b` of them, as a rapier contact counts).
     #[inline]
     pub fn confine(&self, q: &mut Vector<D>, v: &mut Vector<D>) -> WallMask {
         let mut touching = 0;
         for k in 0..D {
-            if q[k] <= self.lo[k] {
-                q[k] = self.lo[k];
-                v[k] = v[k].max(0.0);
+            if q[k] <= self.lo[k] + self.tolerance {
+                if q[k] < self.lo[k] {
+                    q[k] = self.lo[k];
+                    v[k] = v[k].max(0.0);
+                }
                 touching |= 1 << (2 * k);
-            } else if q[k] >= self.hi[k] {
-                q[k] = self.hi[k];
-                v[k] = v[k].min(0.0);
+            } else if q[k] >= self.hi[k] - self.tolerance {
+                if q[k] > self.hi[k] {
+                    q[k] = self.hi[k];
+                    v[k] = v[k].min(0.0);
+                }
                 touching |= 1 << (2 * k + 1);
             }
         }
@@ -159,6 +167,12 @@ mod tests {
         let mut v = Vector::<2>::new(-0.3, 0.2);
         assert_eq!(a.confine(&mut q, &mut v), 0b0110);
         assert_eq!(v, Vector::<2>::new(-0.3, 0.2));
+        // Within a hair of the wall it touches; a little further off it does not.
+        let mut near = Vector::<2>::new(0.9 - 5e-5, 0.0);
+        assert_eq!(a.confine(&mut near, &mut v), 0b0010);
+        assert_eq!(near.x, 0.9 - 5e-5, "not moved");
+        let mut off = Vector::<2>::new(0.9 - 2e-4, 0.0);
+        assert_eq!(a.confine(&mut off, &mut v), 0);
         // Inside: untouched.
         let mut q = Vector::<2>::new(0.0, 0.0);
         assert_eq!(a.confine(&mut q, &mut v), 0);

@@ -182,6 +182,17 @@ pub fn arc(q: [f64; 2], theta: f64, v: f64, omega: f64, h: f64) -> ([f64; 2], f6
     )
 }
 
+/// `theta` as an angle in `[−π, π)`.
+#[inline]
+pub fn wrap(theta: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    if (-PI..PI).contains(&theta) {
+        theta
+    } else {
+        (theta + PI).rem_euclid(TAU) - PI
+    }
+}
+
 /// The displacement of one sub-step of the arc, divided by `h`: the constant velocity that
 /// takes a point from the arc's start to its end in `h` (what the rapier backend drives a body
 /// at, so that its semi-implicit step lands on the arc).

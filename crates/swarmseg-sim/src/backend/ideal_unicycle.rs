@@ -5,7 +5,7 @@
 //! with a heading: nothing but the controller and the walls keeps them apart.
 
 use super::arena::{Arena, WallTouches};
-use super::drive::{arc, frame, lift, planar, Unicycle};
+use super::drive::{arc, frame, lift, planar, wrap, Unicycle};
 use super::{Actuator, Backend, StepReport, SubstepFn};
 use crate::threads::PARALLEL_MIN;
 use rayon::prelude::*;
@@ -117,7 +117,7 @@ impl<const D: usize> Backend<D> for IdealUnicycle<D> {
             let advance = |((q, p), last): ((&mut Vector<D>, &mut Pose), &mut u8)| -> usize {
                 let (end, theta) = arc(planar(q), p.theta, p.v, p.omega, h);
                 *q = lift(end);
-                p.theta = theta;
+                p.theta = wrap(theta);
                 let Some(arena) = &arena else { return 0 };
                 let (dir, _) = frame(theta);
                 let mut w = lift::<D>([p.v * dir[0], p.v * dir[1]]);

@@ -106,6 +106,10 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
     let raw_groups = raw.groups.ok_or_else(|| missing("groups"))?;
     let colors_given = raw_groups.colors.clone();
     let groups = resolve_groups(raw_groups)?;
+    let rgb_given = colors_given
+        .as_deref()
+        .map(|c| colors::resolve(c, groups.len()))
+        .transpose()?;
     let controller = resolve_controller(raw.controller, &kind)?;
     let robot = robot::resolve(raw.robot, dim, &controller, &kind)?;
     let arena = arena::resolve(raw.arena, dim, robot.radius)?;
@@ -158,8 +162,9 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
     };
     let headings = headings.map(|h| by_hierarchy(&h, &order, &starts, &groups));
     let colors_given = colors_given.map(|c| order.iter().map(|&k| c[k].clone()).collect());
+    let rgb_given = rgb_given.map(|c| order.iter().map(|&k| c[k]).collect::<Vec<_>>());
     let groups: Vec<Group> = order.iter().map(|&k| groups[k].clone()).collect();
-    let groups = group_colors(groups, colors_given.as_deref())?;
+    let groups = group_colors(groups, rgb_given.as_deref());
 
     let mut scene = Scene {
         name,
@@ -377,15 +382,14 @@ fn resolve_groups(raw: RawGroups) -> Result<Vec<Group>, SceneError> {
 
 /// Each group's colour, in hierarchy order: `[groups] colors` (already in that order), else
 /// the colour the group's name is, else the palette's colour of its hierarchy position.
-fn group_colors(mut groups: Vec<Group>, given: Option<&[String]>) -> Result<Vec<Group>, SceneError> {
-    let given = given.map(|c| colors::resolve(c, groups.len())).transpose()?;
+fn group_colors(mut groups: Vec<Group>, given: Option<&[[u8; 3]]>) -> Vec<Group> {
     for (k, g) in groups.iter_mut().enumerate() {
-        g.color = match &given {
+        g.color = match given {
             Some(c) => c[k],
             None => colors::parse(&g.name).unwrap_or_else(|| crate::observer::group_rgb(k)),
         };
     }
-    Ok(groups)
+    groups
 }
 
 /// `init.headings`: only for unicycles, one finite angle per robot (file order).

@@ -40,11 +40,12 @@ pub mod wheels;
 
 pub use physics::{Ball, BodyPose, Physics, WorldSettings};
 
+use super::arena::Arena;
 use super::drive::Wheels;
 use super::{Actuator, Backend, StepReport, SubstepFn};
 use crate::scene::Scene;
 use swarmseg_core::{Dim, Vector};
-use wheels::{Drive, Servo};
+use wheels::{Drive, Servo, Wrench};
 
 /// rapier's broad phase is rebuilt once the bodies have moved this many body radii on average
 /// since it was last built (module docs: measured).
@@ -57,6 +58,12 @@ pub const WALL_THICKNESS_OF_SIDE: f64 = 0.5;
 
 /// The thinnest a wall is, m.
 pub const WALL_MIN_THICKNESS: f64 = 1.0;
+
+/// How far past a wall (as a fraction of `R_b`) rapier's contacts may let a disc reach before
+/// the backend puts it back on the wall (module docs): a backstop for bodies at hundreds of
+/// m/s, which rapier's continuous collision detection stops once and its soft contacts then
+/// let through.
+pub const WALL_SLOP_OF_RADIUS: f64 = 0.5;
 
 /// Robots as rapier rigid bodies.
 pub struct RapierBackend<const D: usize>
@@ -91,6 +98,9 @@ where
     /// Positions when rapier's broad phase was last built, and the mean drift that rebuilds it.
     built_at: Vec<Vector<D>>,
     rebuild_drift: f64,
+    /// The walls, for the backstop ([`WALL_SLOP_OF_RADIUS`]).
+    arena: Option<Arena<D>>,
+    wall_slop: f64,
 }
 
 impl<const D: usize> RapierBackend<D>
@@ -106,9 +116,11 @@ where
         actuator: Actuator,
     ) -> Self {
         let h = scene.dt() / scene.substeps() as f64;
+        let walls = scene.arena_spec().is_some();
         let settings = WorldSettings {
             solver_iterations: scene.physics().solver_iterations,
             contact_frequency: scene.physics().contact_frequency,
+            ccd: walls,
         };
         let mut world = <Dim<D>>::world(h, &settings);
         let ball = Ball {
@@ -151,6 +163,8 @@ where
                     n
                 ],
                 poses: Vec::with_capacity(n),
+                applied: vec![Wrench::default(); n],
+                external: vec![Wrench::default(); n],
                 headings: headings.map_or_else(Vec::new, <[f64]>::to_vec),
             }
         });
@@ -173,8 +187,10 @@ where
             touch_tolerance: 1e-3 * ball.radius,
             built_at: positions.to_vec(),
             rebuild_drift: BROAD_PHASE_DRIFT_RADII * ball.radius,
+            arena: scene.arena::<D>(),
+            wall_slop: WALL_SLOP_OF_RADIUS * ball.radius,
         };
-        backend.read_back(None);
+        backend.read_back(None, true);
         backend
     }
 
@@ -185,7 +201,11 @@ where
         for ((b, q), v) in self.bodies.iter().zip(positions).zip(velocities) {
             <Dim<D>>::teleport(&mut self.world, *b, q, v);
         }
-        self.read_back(None);
+        if let Some(drive) = &mut self.drive {
+            drive.poses.clear();
+            drive.external.fill(Wrench::default());
+        }
+        self.read_back(None, true);
     }
 
     /// Rebuilds rapier's broad phase once the bodies have moved, on average, `rebuild_drift`
@@ -240,39 +260,78 @@ where
     }
 
     /// Reads every body's position and velocity, its speed first capped at `max` (if any):
-    /// one visit of each body. Unicycles also give their heading and yaw rate; their velocity
-    /// as the controller reads it is their odometry's, and the largest skid speed is returned.
-    fn read_back(&mut self, max: Option<f64>) -> f64 {
+    /// one visit of each body. Unicycles (never capped here: their wheels hold the capped
+    /// command) also give their heading and yaw rate and what contacts did to them since the
+    /// last read (`first`: nothing yet); their velocity as the controller reads it is their
+    /// odometry's, and the largest skid speed is returned.
+    fn read_back(&mut self, max: Option<f64>, first: bool) -> f64 {
+        let h = self.h;
         let Some(drive) = &mut self.drive else {
             for ((b, q), v) in self.bodies.iter().zip(&mut self.q).zip(&mut self.v) {
                 (*q, *v) = <Dim<D>>::read_capped(&mut self.world, *b, max);
             }
             return 0.0;
         };
-        drive.poses.clear();
         let mut skid = 0.0f64;
-        for (((b, q), v), heading) in self
+        for (i, (((b, q), v), heading)) in self
             .bodies
             .iter()
             .zip(&mut self.q)
             .zip(&mut self.v)
             .zip(&mut drive.headings)
+            .enumerate()
         {
-            let pose = <Dim<D>>::read_pose(&mut self.world, *b, max);
+            let pose = <Dim<D>>::read_pose(&self.world, *b);
             let (slide, odometry) = Drive::odometry(&pose);
             skid = skid.max(slide);
             (*q, *v, *heading) = (pose.q, odometry, pose.heading);
-            drive.poses.push(pose);
+            if first {
+                drive.poses.push(pose);
+            } else {
+                let before = &drive.poses[i];
+                drive.external[i] = drive.servo.external(before, &pose, &drive.applied[i], h);
+                drive.poses[i] = pose;
+            }
         }
         skid
     }
 
+    /// The walls' backstop: a body whose disc reaches more than `wall_slop` past a wall is put
+    /// back on it, its velocity into the wall removed (as the ideal backend does at every
+    /// sub-step). Never needed below hundreds of m/s (module docs).
+    fn keep_inside(&mut self) {
+        let Some(arena) = self.arena else { return };
+        for (i, q) in self.q.iter_mut().enumerate() {
+            if arena.overreach(q) <= self.wall_slop {
+                continue;
+            }
+            let v = match &mut self.drive {
+                Some(d) => &mut d.poses[i].v,
+                None => &mut self.v[i],
+            };
+            arena.confine(q, v);
+            <Dim<D>>::teleport(&mut self.world, self.bodies[i], q, v);
+            if let Some(d) = &mut self.drive {
+                d.poses[i].q = *q;
+                d.external[i] = Wrench::default();
+                self.v[i] = Drive::odometry(&d.poses[i]).1;
+            }
+        }
+    }
+
     /// Gives each unicycle the wheels' and tyres' force and torque for the next rapier step.
     fn apply_wheels(&mut self) {
-        let Some(drive) = &self.drive else { return };
-        for ((b, pose), cmd) in self.bodies.iter().zip(&drive.poses).zip(&drive.wheels) {
-            let (force, torque) = drive.servo.wrench(pose, cmd, self.h);
-            <Dim<D>>::set_wrench(&mut self.world, *b, &force, torque);
+        let Some(drive) = &mut self.drive else { return };
+        for ((((b, pose), cmd), ext), applied) in self
+            .bodies
+            .iter()
+            .zip(&drive.poses)
+            .zip(&drive.wheels)
+            .zip(&drive.external)
+            .zip(&mut drive.applied)
+        {
+            *applied = drive.servo.wrench(pose, cmd, ext, self.h);
+            <Dim<D>>::set_wrench(&mut self.world, *b, &applied.force(), applied.torque);
         }
     }
 
@@ -349,7 +408,8 @@ where
             for k in 1..=self.substeps {
                 self.apply_wheels();
                 self.rapier_step(&mut report);
-                let skid = self.read_back(self.actuator.max_speed);
+                let skid = self.read_back(None, false);
+                self.keep_inside();
                 report.max_skid_speed = report.max_skid_speed.max(skid);
                 after_substep(k, &self.q);
             }
@@ -363,7 +423,8 @@ where
         for k in 1..=self.substeps {
             self.apply_forces(k == 1);
             self.rapier_step(&mut report);
-            self.read_back(self.actuator.max_speed);
+            self.read_back(self.actuator.max_speed, false);
+            self.keep_inside();
             after_substep(k, &self.q);
         }
         report
@@ -522,5 +583,57 @@ mod tests {
             assert_eq!(r.max_applied, 0.3);
             assert!(b.velocities()[0].norm() <= 0.002 + 1e-6);
         }
+    }
+
+    fn walled_scene(dim: usize) -> Scene {
+        let (min, max) = if dim == 2 {
+            ("[-0.5, -0.5]", "[0.5, 0.5]")
+        } else {
+            ("[-0.5, -0.5, -0.5]", "[0.5, 0.5, 0.5]")
+        };
+        lone_robot_scene(dim, 1.0)
+            .edit(|r| {
+                r.arena = Some(crate::scene::RawArena {
+                    kind: Some("box".into()),
+                    min: Some(serde_min(min)),
+                    max: Some(serde_min(max)),
+                })
+            })
+            .unwrap()
+    }
+
+    fn serde_min(text: &str) -> Vec<f64> {
+        serde_json::from_str(text).unwrap()
+    }
+
+    /// A robot pushed into a wall stops on it (rapier's contact, to within its softness), and
+    /// the touch is one wall contact, not a robot contact.
+    fn walls_hold<const D: usize>()
+    where
+        Dim<D>: Physics<D>,
+    {
+        let scene = walled_scene(D);
+        let act = Actuator {
+            mass: 1.0,
+            max_force: None,
+            max_speed: None,
+        };
+        let mut b = RapierBackend::<D>::new(&[Vector::<D>::zeros()], None, &scene, act);
+        let push = Vector::<D>::from_fn(|i, _| if i == 0 { 5.0 } else { 0.0 });
+        let (mut walls, mut contacts) = (0, 0);
+        for _ in 0..300 {
+            let r = b.step(&[push], &mut |_, _| {});
+            walls += r.wall_contacts_started;
+            contacts += r.contacts_started;
+        }
+        let x = b.positions()[0][0];
+        assert!(x <= 0.45 + 1e-3 && x > 0.44, "{D}D: x = {x}");
+        assert_eq!((walls, contacts), (1, 0), "{D}D");
+    }
+
+    #[test]
+    fn walls_hold_a_pushed_robot() {
+        walls_hold::<2>();
+        walls_hold::<3>();
     }
 }

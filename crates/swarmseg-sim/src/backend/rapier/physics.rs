@@ -38,9 +38,8 @@ pub trait Physics<const D: usize>: Space<D> {
     fn set_wrench(world: &mut Self::World, body: Self::Body, force: &Vector<D>, torque: f64);
     /// The body's moment of inertia about the plane's normal, kg·m².
     fn yaw_inertia(world: &Self::World, body: Self::Body) -> f64;
-    /// The body's position, velocity, heading and yaw rate (its speed first capped at `max`):
-    /// one visit of a rotating body.
-    fn read_pose(world: &mut Self::World, body: Self::Body, max: Option<f64>) -> BodyPose<D>;
+    /// The body's position, velocity, heading and yaw rate: one visit of a rotating body.
+    fn read_pose(world: &Self::World, body: Self::Body) -> BodyPose<D>;
     /// The body's position and velocity, its speed first capped at `max` (if any): one visit
     /// of the body (`RapierBackend::read_back`).
     fn read_capped(
@@ -58,7 +57,7 @@ pub trait Physics<const D: usize>: Space<D> {
     fn teleport(world: &mut Self::World, body: Self::Body, q: &Vector<D>, v: &Vector<D>);
 
     /// Starts rapier's broad phase afresh: its BVH is built anew at the next step (every
-    /// collider marked moved, so none is left out).
+    /// collider marked moved, the walls' too, so none is left out).
     fn rebuild_broad_phase(world: &mut Self::World, bodies: &[Self::Body]);
 
     /// rapier's `ColliderHandle`.
@@ -82,6 +81,9 @@ pub struct WorldSettings {
     pub solver_iterations: u32,
     /// The natural frequency of the soft contacts, Hz.
     pub contact_frequency: f64,
+    /// Continuous collision detection against fixed colliders (the walls): on when the world
+    /// has walls, off otherwise (module docs).
+    pub ccd: bool,
 }
 
 /// A rotating body's state as rapier has it (in `f64`).
@@ -167,9 +169,9 @@ macro_rules! rapier_physics {
                 let mut p = IntegrationParameters {
                     dt: h as f32,
                     num_solver_iterations: settings.solver_iterations as usize,
-                    // CCD off world-wide: rapier's default sweeps every fast dynamic body
-                    // against the fixed colliders, and a swarm has none (module docs).
-                    max_ccd_substeps: 0,
+                    // CCD sweeps fast dynamic bodies against the fixed colliders: off without
+                    // walls, where there are none (module docs).
+                    max_ccd_substeps: usize::from(settings.ccd),
                     ..Default::default()
                 };
                 p.contact_softness.natural_frequency = settings.contact_frequency as f32;
@@ -241,28 +243,14 @@ macro_rules! rapier_physics {
                 let m = world.bodies[body].mass_properties();
                 $yaw::inertia(m.local_mprops.principal_inertia())
             }
-            fn read_pose(
-                world: &mut Self::World,
-                body: Self::Body,
-                max: Option<f64>,
-            ) -> BodyPose<$d> {
+            fn read_pose(world: &Self::World, body: Self::Body) -> BodyPose<$d> {
                 let b = &world.bodies[body];
-                let (q, mut v) = (b.translation().to_array(), b.linvel());
-                let heading = $yaw::heading(b.rotation());
-                let yaw_rate = $yaw::rate(b.angvel());
-                if let Some(max) = max {
-                    let speed = v.length() as f64;
-                    if speed > max {
-                        v *= (max / speed) as f32;
-                        world.bodies[body].set_linvel(v, true);
-                    }
-                }
-                let v = v.to_array();
+                let (q, v) = (b.translation().to_array(), b.linvel().to_array());
                 BodyPose {
                     q: Vector::<$d>::from_fn(|k, _| q[k] as f64),
                     v: Vector::<$d>::from_fn(|k, _| v[k] as f64),
-                    heading,
-                    yaw_rate,
+                    heading: $yaw::heading(b.rotation()),
+                    yaw_rate: $yaw::rate(b.angvel()),
                 }
             }
             fn read_capped(
@@ -315,6 +303,13 @@ macro_rules! rapier_physics {
                     let body = &mut world.bodies[b];
                     let t = body.translation();
                     body.set_translation(t, false);
+                }
+                // The walls (colliders without a body) go into the new tree too.
+                for (_, co) in world.colliders.iter_mut() {
+                    if co.parent().is_none() {
+                        let t = co.translation();
+                        co.set_translation(t);
+                    }
                 }
             }
 

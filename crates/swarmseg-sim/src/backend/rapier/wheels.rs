@@ -6,11 +6,19 @@
 //! servo asks for the force and torque that would put the body on the next sub-step of the arc
 //! of the held `(v, ω)` in one rapier step (a dead-beat servo):
 //!
-//! * `F = m (V* − V) / h`, with `V*` the arc's chord velocity ([`chord_velocity`]): a
+//! * `F = m (V* − V) / h − F_ext`, with `V*` the arc's chord velocity ([`chord_velocity`]): a
 //!   semi-implicit step at `V*` lands on the arc's end, so a free robot follows the ideal
 //!   backend's arc;
-//! * `τ = I (ω − ω_b) / h`, with `I` the body's moment of inertia as rapier computed it
-//!   (a disc of mass `m`: `m R_b² / 2`).
+//! * `τ = I (ω − ω_b) / h − τ_ext`, with `I` the body's moment of inertia as rapier computed it
+//!   (a disc of mass `m`: `m R_b² / 2`);
+//! * `F_ext`, `τ_ext`: what contacts (neighbours, walls) did to the body in the last sub-step,
+//!   read back from its change of velocity, `m (V_after − V_before) / h` less the force the
+//!   servo applied (and likewise for the torque). Friction and traction are forces the ground
+//!   gives at once, as much as is needed; rapier solves contacts within its step, after the
+//!   servo has chosen its force, so without this term a robot held still against a steady push
+//!   `P` would creep at `h·P/m` (1.6 cm/s for `P = 3.9 N`, `m = 1 kg`, `h = 4 ms`). With it, a
+//!   steady push is met in full from the second sub-step on; a push that changes is met one
+//!   sub-step late.
 //!
 //! Then the limits a real robot has:
 //!
@@ -22,11 +30,9 @@
 //!   that neighbours or a wall push sideways harder than that, or that turns too fast for its
 //!   grip, skids: its velocity across the heading is its skid speed.
 //!
-//! The servo reads the body's state at the start of each sub-step, so a push that rapier's
-//! contacts give within a sub-step is resisted from the next one: a robot held still against a
-//! steady sideways push `P < μ·m·g` keeps a residual drift of `h·P/m` (0.4 mm/s for
-//! `P = 0.1 N`, `m = 1 kg`, `h = 4 ms`) and no more, while one pushed harder accelerates at
-//! `(P − μ·m·g)/m`. The tests in `tests/unicycle.rs` measure both.
+//! Unicycles' bodies are not speed-capped after a sub-step as holonomic ones are: the wheels
+//! hold the capped command, and what a contact adds is the push the servo meets next.
+//! `tests/unicycle.rs` measures the servo against the ideal arc and the skid threshold.
 
 use super::super::drive::{chord_velocity, frame, lift, planar, Unicycle, Wheels, GRAVITY};
 use super::super::Actuator;
@@ -61,16 +67,26 @@ impl Servo {
         }
     }
 
-    /// The force and torque on a body at `pose` driven at `cmd` for a sub-step of `h`.
-    pub fn wrench<const D: usize>(&self, pose: &BodyPose<D>, cmd: &Wheels, h: f64) -> (Vector<D>, f64) {
+    /// The force and torque on a body at `pose` driven at `cmd` for a sub-step of `h`, with
+    /// `ext` what contacts did to it in the last sub-step.
+    pub fn wrench<const D: usize>(
+        &self,
+        pose: &BodyPose<D>,
+        cmd: &Wheels,
+        ext: &Wrench,
+        h: f64,
+    ) -> Wrench {
         let (a, n) = frame(pose.heading);
         let target = chord_velocity(pose.heading, cmd.v, cmd.omega, h);
         let v = planar(&pose.v);
         let k = self.mass / h;
-        let need = [k * (target[0] - v[0]), k * (target[1] - v[1])];
+        let need = [
+            k * (target[0] - v[0]) - ext.force[0],
+            k * (target[1] - v[1]) - ext.force[1],
+        ];
         let along = a[0] * need[0] + a[1] * need[1];
         let across = n[0] * need[0] + n[1] * need[1];
-        let torque = self.inertia * (cmd.omega - pose.yaw_rate) / h;
+        let torque = self.inertia * (cmd.omega - pose.yaw_rate) / h - ext.torque;
         // The wheels: F_R + F_L = along, (F_R − F_L)·L/2 = torque, each within its limit.
         let diff = torque / self.axle;
         let (right, left) = (along / 2.0 + diff, along / 2.0 - diff);
@@ -85,8 +101,45 @@ impl Servo {
         let torque = (right - left) * self.axle / 2.0;
         // The tyres' grip across the heading.
         let across = across.clamp(-self.grip, self.grip);
-        let f = [along * a[0] + across * n[0], along * a[1] + across * n[1]];
-        (lift(f), torque)
+        Wrench {
+            force: [along * a[0] + across * n[0], along * a[1] + across * n[1]],
+            torque,
+        }
+    }
+
+    /// What else acted on a body during a sub-step of `h` in which the servo applied
+    /// `applied` and the body went from `before` to `after`.
+    pub fn external<const D: usize>(
+        &self,
+        before: &BodyPose<D>,
+        after: &BodyPose<D>,
+        applied: &Wrench,
+        h: f64,
+    ) -> Wrench {
+        let k = self.mass / h;
+        Wrench {
+            force: [
+                k * (after.v[0] - before.v[0]) - applied.force[0],
+                k * (after.v[1] - before.v[1]) - applied.force[1],
+            ],
+            torque: self.inertia * (after.yaw_rate - before.yaw_rate) / h - applied.torque,
+        }
+    }
+}
+
+/// A planar force (N) and a torque about the plane's normal (N·m).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Wrench {
+    /// The force, in the plane.
+    pub force: [f64; 2],
+    /// The torque.
+    pub torque: f64,
+}
+
+impl Wrench {
+    /// The force as a `Vector<D>`.
+    pub fn force<const D: usize>(&self) -> Vector<D> {
+        lift(self.force)
     }
 }
 
@@ -101,6 +154,9 @@ pub struct Drive<const D: usize> {
     pub wheels: Vec<Wheels>,
     /// Each body's pose after the last sub-step.
     pub poses: Vec<BodyPose<D>>,
+    /// What the servo gave each body for the last sub-step, and what contacts added.
+    pub applied: Vec<Wrench>,
+    pub external: Vec<Wrench>,
     /// Each robot's heading (a copy of `poses`' for [`crate::Backend::headings`]).
     pub headings: Vec<f64>,
 }
@@ -175,10 +231,19 @@ mod tests {
             saturated: false,
         };
         let h = 0.004;
-        let (f, t) = s.wrench(&at_rest(0.3), &cmd, h);
+        let w = s.wrench(&at_rest(0.3), &cmd, &Wrench::default(), h);
         let c = chord_velocity(0.3, 0.15, 2.0, h);
+        let f = w.force;
         assert!((f[0] * h - c[0]).abs() < 1e-12 && (f[1] * h - c[1]).abs() < 1e-12);
-        assert!((t * h / s.inertia - 2.0).abs() < 1e-12);
+        assert!((w.torque * h / s.inertia - 2.0).abs() < 1e-12);
+        // A push the last sub-step saw is met in full.
+        let push = Wrench {
+            force: [0.0, 0.7],
+            torque: 0.01,
+        };
+        let w2 = s.wrench(&at_rest(0.3), &cmd, &push, h);
+        assert!((w2.force[1] - (w.force[1] - 0.7)).abs() < 1e-12);
+        assert!((w2.torque - (w.torque - 0.01)).abs() < 1e-12);
     }
 
     #[test]
@@ -190,16 +255,23 @@ mod tests {
             omega: 0.0,
             saturated: false,
         };
-        let (f, t) = s.wrench(&at_rest(0.0), &cmd, 0.001);
+        let none = Wrench::default();
+        let w = s.wrench(&at_rest(0.0), &cmd, &none, 0.001);
+        let (f, t) = (w.force, w.torque);
         assert!((f[0] - 4.905).abs() < 1e-9 && f[1].abs() < 1e-12 && t.abs() < 1e-12);
         // Pushed sideways at 1 m/s: the grip resists with its whole μ·m·g, no more.
         let mut pose = at_rest(0.0);
         pose.v = Vector::<2>::new(0.0, 1.0);
-        let (f, _) = s.wrench(&pose, &Wheels { v: 0.0, omega: 0.0, saturated: false }, 0.001);
+        let still = Wheels {
+            v: 0.0,
+            omega: 0.0,
+            saturated: false,
+        };
+        let f = s.wrench(&pose, &still, &none, 0.001).force;
         assert!((f[1] + 4.905).abs() < 1e-9, "{f:?}");
         // The motors bind first when max_force is below the grip.
         let s = servo(Some(1.0), 0.5);
-        let (f, _) = s.wrench(&at_rest(0.0), &cmd, 0.001);
+        let f = s.wrench(&at_rest(0.0), &cmd, &none, 0.001).force;
         assert!((f[0] - 1.0).abs() < 1e-12, "{f:?}");
         // A turn in place within the motors' torque: (F_R − F_L)·L/2 with F_R = −F_L = 0.5 N.
         let spin = Wheels {
@@ -207,7 +279,9 @@ mod tests {
             omega: 100.0,
             saturated: false,
         };
-        let (f, t) = s.wrench(&at_rest(0.0), &spin, 0.001);
-        assert!(f.norm() < 1e-12 && (t - 0.5 * 0.105).abs() < 1e-12, "{f:?} {t}");
+        let w = s.wrench(&at_rest(0.0), &spin, &none, 0.001);
+        let (f, t) = (w.force, w.torque);
+        assert!(f[0].abs() < 1e-12 && f[1].abs() < 1e-12, "{f:?}");
+        assert!((t - 0.5 * 0.105).abs() < 1e-12, "{t}");
     }
 }
