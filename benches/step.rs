@@ -27,7 +27,7 @@ where
         let mut group = c.benchmark_group(format!("step-{D}d"));
         common::configure(&mut group, n);
         group.throughput(Throughput::Elements(n as u64));
-        for kind in StepKind::ALL {
+        for kind in StepKind::ALL.into_iter().filter(|k| k.runs_in(D)) {
             let mut w = Workload::<D>::new(kind, n);
             group.bench_function(BenchmarkId::new(kind.name(), n), |b| {
                 b.iter_custom(|iters| (0..iters).map(|_| w.sample()).sum::<Duration>())

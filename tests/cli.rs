@@ -40,7 +40,7 @@ fn run_default_scene_human_summary() {
 
 #[test]
 fn robotarium_json_is_segregated_without_collisions() {
-    let path = common::root().join("scenes/robotarium.toml");
+    let path = common::root().join("scenes/robotarium-holonomic.toml");
     let (code, out, err) = common::cli(&["run", path.to_str().unwrap(), "--json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("one JSON object");
@@ -51,6 +51,31 @@ fn robotarium_json_is_segregated_without_collisions() {
     assert_eq!(v["collisions"], 0);
     assert_eq!(v["robots"], 11);
     assert_eq!(v["groups"], 6);
+}
+
+/// The summary fields of walls and wheels appear where they apply and nowhere else
+/// (docs/semantics.md §6): the unicycle Robotarium scene has `wall_contacts` and
+/// `wheel_saturation`, on rapier `max_skid_speed` too; its holonomic twin only
+/// `wall_contacts`; curve A none of the three.
+#[test]
+fn wall_and_wheel_fields_only_where_they_apply() {
+    let json = |scene: &str, backend: &str| -> serde_json::Value {
+        let path = common::root().join(format!("scenes/{scene}.toml"));
+        let args = ["run", path.to_str().unwrap(), "--json", "--steps", "300", "--backend", backend];
+        let (code, out, err) = common::cli(&args);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    let has = |v: &serde_json::Value| {
+        ["wall_contacts", "wheel_saturation", "max_skid_speed"].map(|f| v.get(f).is_some())
+    };
+    let ideal = json("robotarium", "ideal");
+    assert_eq!(has(&ideal), [true, true, false]);
+    let w = ideal["wheel_saturation"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&w), "a fraction: {w}");
+    assert_eq!(has(&json("robotarium", "rapier")), [true, true, true]);
+    assert_eq!(has(&json("robotarium-holonomic", "rapier")), [true, false, false]);
+    assert_eq!(has(&json("curve-a", "ideal")), [false, false, false]);
 }
 
 #[test]

@@ -2,7 +2,8 @@
 //!
 //! * docs/fig2.md: its table is what a fresh `swarmseg sweep scenes/sweeps/fig2.toml` writes
 //!   to `summary.md` — the sweep is rerun here (150 runs; under a minute on 2 cores).
-//! * docs/robustness.md, docs/contact-scale.md and docs/baselines.md: their tables are what
+//! * docs/robustness.md, docs/contact-scale.md, docs/baselines.md and docs/robot-models.md:
+//!   their tables are what
 //!   the code's report (`swarmseg_study::cell_stats` + `summary_table`) makes of the `runs.csv`
 //!   checked in beside them (docs/robustness/, docs/contact-scale/, docs/baselines/,
 //!   docs/santos2014-paper/), and those files are what their sweep writes (byte-identical on
@@ -17,7 +18,7 @@
 
 mod common;
 
-use swarmseg::swarmseg_study::{cell_stats, summary_table};
+use swarmseg::swarmseg_study::{cell_stats, robot_table, summary_table};
 
 fn doc(name: &str) -> String {
     let path = common::root().join("docs").join(name);
@@ -56,6 +57,9 @@ fn assert_study_doc(dir: &str, doc: &str) {
     let cells = cell_stats(&path).unwrap_or_else(|e| panic!("{dir}: {e}"));
     assert!(!cells.is_empty(), "{dir}: no cells");
     assert_quotes(doc, &summary_table(&cells));
+    if let Some(robot) = robot_table(&cells) {
+        assert_quotes(doc, &robot);
+    }
 }
 
 #[test]
@@ -66,6 +70,8 @@ fn study_docs_quote_their_runs() {
         ("baselines", "baselines.md"),
         ("baselines-failures", "baselines.md"),
         ("santos2014-paper", "baselines.md"),
+        ("robot-models", "robot-models.md"),
+        ("robot-models-curve-a", "robot-models.md"),
     ] {
         assert_study_doc(dir, doc);
     }

@@ -13,7 +13,7 @@ fn on_rapier(name: &str) -> Scene {
 
 #[test]
 fn robotarium_on_rapier_segregates_without_contact() {
-    let s = run_scene(&on_rapier("robotarium")).unwrap();
+    let s = run_scene(&on_rapier("robotarium-holonomic")).unwrap();
     assert_eq!(s.backend, "rapier");
     assert!(s.segregated && s.ranks_correct == Some(true), "{s:?}");
     assert_eq!(s.contacts, 0, "{s:?}");
@@ -75,8 +75,13 @@ fn watched(scene: &Scene) -> (swarmseg::swarmseg_sim::Summary, SaturationWatch) 
 #[test]
 fn saturation_holds_every_step_and_the_swarm_still_segregates() {
     // The controller asks for up to ~180 N here.
-    let scene = on_rapier("robotarium")
-        .edit(|r| r.robot.max_force = Some(0.05))
+    // In the open plane (the twin scene without its walls, where a swarm this slow pins
+    // robots to a wall).
+    let scene = on_rapier("robotarium-holonomic")
+        .edit(|r| {
+            r.robot.max_force = Some(0.05);
+            r.arena = None;
+        })
         .unwrap();
     let (s, watch) = watched(&scene);
     assert_eq!(
@@ -136,7 +141,7 @@ fn weak_avoidance_and_tight_saturation_make_real_contacts() {
 /// disagreement.)
 const AGREEMENT_TOLERANCE: f64 = 1e-4;
 
-/// Both backends mean the same by `dt` and `substeps` (SPEC §1): the controller runs once per
+/// Both backends mean the same by `dt` and `substeps` (docs/semantics.md §1): the controller runs once per
 /// control step and its command is held for `dt`, integrated in `substeps` sub-steps; so with
 /// no contact the trajectories agree to rounding whatever the number of sub-steps.
 #[test]

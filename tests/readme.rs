@@ -67,13 +67,13 @@ fn the_example_summary_is_what_the_default_run_prints() {
     );
 }
 
-/// The README's field lists are the schema the code writes: the JSON summary's fields (SPEC §6
+/// The README's field lists are the schema the code writes: the JSON summary's fields (docs/semantics.md §6
 /// order) and the columns of `series.csv`.
 #[test]
 fn the_field_lists_are_the_code_s() {
     let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
     let json = readme
-        .split("`--json` prints one object (SPEC §6): ")
+        .split("`--json` prints one object (docs/semantics.md §6): ")
         .nth(1)
         .and_then(|rest| rest.split(". The same scene").next())
         .expect("the README lists the JSON fields");

@@ -94,6 +94,38 @@ fn memory_recording_2d_has_entities_points_and_class_ids() {
     assert_eq!(id_rows, 1, "class ids are logged once, not per frame");
     // No contact series on the ideal backend.
     assert!(!paths.iter().any(|p| p.starts_with("/metrics/contacts")));
+    // GRITSbots in the walled arena: headings, chassis, the walls and their series.
+    for expect in [
+        "/swarm/headings",
+        "/swarm/chassis",
+        "/swarm/arena",
+        "/metrics/robot/wheel_saturation",
+        "/metrics/robot/wall_contacts",
+    ] {
+        assert!(paths.contains(expect), "missing {expect}; have {paths:?}");
+    }
+    let vectors = rerun::Arrows2D::descriptor_vectors().component;
+    let arrows: Vec<usize> = all
+        .iter()
+        .filter(|c| c.entity_path().to_string() == "/swarm/headings")
+        .flat_map(|c| {
+            c.iter_component::<rerun::components::Vector2D>(vectors)
+                .map(|b| b.len())
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    assert_eq!(arrows, vec![scene.robot_count(); 21], "one heading a robot a frame");
+}
+
+/// A holonomic scene in the open plane logs no headings, chassis, walls or their series.
+#[test]
+fn holonomic_open_recording_has_no_drive_or_walls() {
+    let scene = common::shipped("curve-a").with_steps(20).unwrap();
+    let (_, paths) = logged_robots::<2>(&scene, 10);
+    for absent in ["/swarm/headings", "/swarm/chassis", "/swarm/arena"] {
+        assert!(!paths.contains(absent), "{absent} logged: {paths:?}");
+    }
+    assert!(!paths.iter().any(|p| p.starts_with("/metrics/robot")), "{paths:?}");
 }
 
 #[test]
@@ -271,6 +303,18 @@ fn recordings_carry_the_layout_a_researcher_wants() {
                 .unwrap(),
             "2D",
             2,
+        ),
+        // GRITSbots in walls: the "wheels and walls" series beside the curve controller's
+        // three; on rapier the contacts too.
+        (common::shipped("robotarium").with_steps(20).unwrap(), "2D", 4),
+        (
+            common::shipped("robotarium")
+                .with_steps(20)
+                .unwrap()
+                .with_backend(swarmseg::swarmseg_sim::BackendKind::Rapier)
+                .unwrap(),
+            "2D",
+            5,
         ),
     ] {
         let (mut obs, storage) =

@@ -53,6 +53,11 @@ fn robotarium() {
 }
 
 #[test]
+fn robotarium_holonomic() {
+    check("robotarium-holonomic");
+}
+
+#[test]
 fn every_scene_file_is_tested_or_valid() {
     // A scene added to scenes/ must at least load; the named ones above also run.
     for entry in std::fs::read_dir(common::root().join("scenes")).unwrap() {

@@ -8,7 +8,7 @@
 mod common;
 
 use swarmseg::swarmseg_core::{Dim, Vector};
-use swarmseg::swarmseg_sim::backend::drive::{frame, Wheels, GRAVITY};
+use swarmseg::swarmseg_sim::backend::drive::{frame, Turn, Wheels, GRAVITY};
 use swarmseg::swarmseg_sim::backend::rapier::wheels::{Servo, Wrench};
 use swarmseg::swarmseg_sim::backend::rapier::{Ball, Physics, WorldSettings};
 use swarmseg::swarmseg_sim::backend::{build, Backend};
@@ -111,6 +111,10 @@ fn pushed_sideways(push: f64, traction: f64, steps: usize) -> (f64, f64) {
     let settings = WorldSettings {
         solver_iterations: 4,
         contact_frequency: 30.0,
+        contact_damping: 10.0,
+        prediction_distance: 0.02,
+        stabilization_iterations: 1,
+        pgs_iterations: 1,
         ccd: false,
     };
     let mut world = <Dim<2>>::world(h, &settings);
@@ -141,14 +145,14 @@ fn pushed_sideways(push: f64, traction: f64, steps: usize) -> (f64, f64) {
     let mut pose = <Dim<2>>::read_pose(&world, body);
     let mut ext = Wrench::default();
     for _ in 0..steps {
-        let w = servo.wrench(&pose, &still, &ext, h);
+        let w = servo.wrench(&pose, &still, &Turn::new(0.0, h), &ext, h);
         <Dim<2>>::set_wrench(&mut world, body, &(w.force::<2>() + side), w.torque);
         <Dim<2>>::step(&mut world);
         let after = <Dim<2>>::read_pose(&world, body);
         ext = servo.external(&pose, &after, &w, h);
         pose = after;
     }
-    let (_, n) = frame(pose.heading);
+    let n = [-pose.a[1], pose.a[0]];
     let slid = pose.q.x * n[0] + pose.q.y * n[1];
     let skid = pose.v.x * n[0] + pose.v.y * n[1];
     (slid, skid)

@@ -12,7 +12,7 @@ fn run<const D: usize>(n: usize, skin: f64)
 where
     Dim<D>: SimDim<D>,
 {
-    let scene = step_scene(n, D, BackendKind::Ideal)
+    let scene = step_scene(n, D, BackendKind::Ideal, false)
         .edit(|r| r.neighbors.skin = Some(skin))
         .unwrap();
     let mut sim = Simulation::<D>::new(&scene).unwrap();

@@ -28,6 +28,10 @@ where
                 &swarmseg_sim::backend::rapier::WorldSettings {
                     solver_iterations: 4,
                     contact_frequency: 30.0,
+                    contact_damping: 10.0,
+                    prediction_distance: 0.02,
+                    stabilization_iterations: 1,
+                    pgs_iterations: 1,
                     ccd: false,
                 },
             ),

@@ -33,11 +33,15 @@ pub enum StepKind {
     /// One rapier step of the same bodies with zero control, put each step where the controlled
     /// rapier run's bodies are: the physics alone, along the same trajectory.
     RapierBare,
+    /// [`StepKind::Ideal`] with differential-drive robots (GRITSbot wheels; 2D only).
+    IdealUnicycle,
+    /// [`StepKind::Rapier`] with differential-drive robots (2D only).
+    RapierUnicycle,
 }
 
 impl StepKind {
     /// Every workload.
-    pub const ALL: [StepKind; 7] = [
+    pub const ALL: [StepKind; 9] = [
         StepKind::Query,
         StepKind::BvhRebuildQuery,
         StepKind::Ideal,
@@ -45,7 +49,19 @@ impl StepKind {
         StepKind::Rapier,
         StepKind::RapierPhysics,
         StepKind::RapierBare,
+        StepKind::IdealUnicycle,
+        StepKind::RapierUnicycle,
     ];
+
+    /// Whether the workload exists in `dim` dimensions (unicycles are planar).
+    pub fn runs_in(self, dim: usize) -> bool {
+        dim == 2 || !self.unicycle()
+    }
+
+    /// Whether its robots are unicycles.
+    pub fn unicycle(self) -> bool {
+        matches!(self, StepKind::IdealUnicycle | StepKind::RapierUnicycle)
+    }
 
     /// Short name, as used on the command line and in bench ids.
     pub fn name(self) -> &'static str {
@@ -57,6 +73,8 @@ impl StepKind {
             StepKind::Rapier => "rapier-step",
             StepKind::RapierPhysics => "rapier-physics",
             StepKind::RapierBare => "rapier-bare-step",
+            StepKind::IdealUnicycle => "ideal-unicycle-step",
+            StepKind::RapierUnicycle => "rapier-unicycle-step",
         }
     }
 }
@@ -91,12 +109,13 @@ where
     /// Sets the workload up (placement and topology of `n` robots: not timed).
     pub fn new(kind: StepKind, n: usize) -> Self {
         let backend = match kind {
-            StepKind::Rapier | StepKind::RapierPhysics | StepKind::RapierBare => {
-                BackendKind::Rapier
-            }
+            StepKind::Rapier
+            | StepKind::RapierPhysics
+            | StepKind::RapierBare
+            | StepKind::RapierUnicycle => BackendKind::Rapier,
             _ => BackendKind::Ideal,
         };
-        let scene = step_scene(n, D, backend);
+        let scene = step_scene(n, D, backend, kind.unicycle());
         let sim = Simulation::<D>::new(&scene).expect("the bench scene is valid");
         let bare = (kind == StepKind::RapierBare).then(|| {
             let actuator = Actuator {
@@ -182,7 +201,10 @@ where
                 self.sim.step().expect("a bench step stays finite");
                 self.sim.physics_time() - before
             }
-            StepKind::Ideal | StepKind::Rapier => {
+            StepKind::Ideal
+            | StepKind::Rapier
+            | StepKind::IdealUnicycle
+            | StepKind::RapierUnicycle => {
                 let start = Instant::now();
                 self.sim.step().expect("a bench step stays finite");
                 start.elapsed()

@@ -298,7 +298,8 @@ pub fn lattice<const D: usize>(side: usize, r: f64) -> Vec<Vector<D>> {
 }
 
 /// A scene of `n` robots in `dim` dimensions (10 groups, curve A or a 3D line, random tree),
-/// started uniform at the density of [`cloud`], on `backend`: the input of the step benches.
+/// started uniform at the density of [`cloud`], on `backend`, holonomic or (`unicycle`, 2D
+/// only) differential-drive robots with the GRITSbot's wheels: the input of the step benches.
 ///
 /// The robots' speed is capped at 0.5 m/s (curve A's own run peaks at 0.5 m/s) and they start
 /// at least 0.15 m apart. Without the cap a swarm this large is not a run anyone studies: the
@@ -306,7 +307,7 @@ pub fn lattice<const D: usize>(side: usize, r: f64) -> Vec<Vector<D>> {
 /// then fires between robots closer than `c_in` within one control period, and by step 20 the
 /// swarm moves at 400 m/s on average (2.6 km/s at most) — every robot crossing several `C_i`
 /// per step, so no neighbour list outlives a step and the bench timed an explosion.
-pub fn step_scene(n: usize, dim: usize, backend: BackendKind) -> Scene {
+pub fn step_scene(n: usize, dim: usize, backend: BackendKind, unicycle: bool) -> Scene {
     let groups = 10.min(n.max(1));
     let mut sizes = vec![n / groups; groups];
     for s in sizes.iter_mut().take(n % groups) {
@@ -343,8 +344,10 @@ half_extent = {extent}
 min_separation = 0.15
 [robot]
 max_speed = 0.5
+drive = "{drive}"
 "#,
-        backend = backend.name()
+        backend = backend.name(),
+        drive = if unicycle { "unicycle" } else { "holonomic" },
     );
     Scene::from_toml_str(&text).expect("the bench scene is valid")
 }
@@ -369,7 +372,7 @@ mod tests {
     #[test]
     fn step_scenes_are_valid_in_both_dimensions() {
         for dim in [2, 3] {
-            let s = step_scene(1000, dim, BackendKind::Rapier);
+            let s = step_scene(1000, dim, BackendKind::Rapier, false);
             assert_eq!(s.robot_count(), 1000);
             assert_eq!(s.groups().len(), 10);
         }

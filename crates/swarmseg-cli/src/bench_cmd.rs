@@ -261,6 +261,30 @@ fn rapier_overhead(out: &mut dyn Write, rows: &[Row]) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Below a step table holding a unicycle step beside its backend's holonomic one: what the
+/// differential drive costs, `unicycle / holonomic`, from the means and the medians.
+fn unicycle_cost(out: &mut dyn Write, rows: &[Row]) -> Result<(), Failure> {
+    let find = |k: StepKind| rows.iter().find(|r| r.name == k.name());
+    for (uni, holo) in [
+        (StepKind::IdealUnicycle, StepKind::Ideal),
+        (StepKind::RapierUnicycle, StepKind::Rapier),
+    ] {
+        if let (Some(u), Some(h)) = (find(uni), find(holo)) {
+            let ratio = |a: Duration, b: Duration| a.as_secs_f64() / b.as_secs_f64();
+            writeln!(
+                out,
+                "{} / {}: {:.2} (means), {:.2} (medians)",
+                uni.name(),
+                holo.name(),
+                ratio(u.mean, h.mean),
+                ratio(u.median, h.median)
+            )
+            .map_err(table_unwritten)?;
+        }
+    }
+    Ok(())
+}
+
 fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let budget = check_quick(&q)?;
     if !q.workload.is_empty() {
@@ -269,7 +293,16 @@ fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
                 .to_string(),
         ));
     }
-    let kinds = pick(&q.only, &StepKind::ALL, StepKind::name, "workload")?;
+    let mut kinds = pick(&q.only, &StepKind::ALL, StepKind::name, "workload")?;
+    if let Some(k) = kinds.iter().find(|k| !k.runs_in(q.dim as usize)) {
+        if !q.only.is_empty() {
+            return Err(bad(format!(
+                "--only {}: unicycles are planar, a workload of --dim 2 only",
+                k.name()
+            )));
+        }
+    }
+    kinds.retain(|k| k.runs_in(q.dim as usize));
     let bar = spinner();
     for &n in &q.sizes {
         let mut tell = |k: &str| bar.set_message(format!("{}D, N = {n}: {k}", q.dim));
@@ -282,7 +315,8 @@ fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
         let rows = dispatch(dimension(&q)?, task);
         bar.suspend(|| {
             table(out, &rows, "neighbour-pass", None)?;
-            rapier_overhead(out, &rows)
+            rapier_overhead(out, &rows)?;
+            unicycle_cost(out, &rows)
         })?;
     }
     bar.finish_and_clear();

@@ -1,7 +1,7 @@
 //! # swarmseg-cli — the `swarmseg` command
 //!
 //! `swarmseg run [SCENE]` runs a scene (the built-in default when none is given) and prints a
-//! human summary or, with `--json`, the SPEC §6 summary; `swarmseg check SCENE` validates a scene
+//! human summary or, with `--json`, the docs/semantics.md §6 summary; `swarmseg check SCENE` validates a scene
 //! and prints it resolved; `swarmseg sweep` runs Monte-Carlo studies; `swarmseg bench` times the
 //! neighbour query and the control step. Bad input exits with code 2 and a message naming the
 //! key; a run that fails (divergence, an output that cannot be written) exits with 1.
@@ -71,7 +71,7 @@ struct RunArgs {
     /// Override the backend (`ideal` or `rapier`).
     #[arg(long, value_parser = parse_backend)]
     backend: Option<BackendKind>,
-    /// Print the run summary as one JSON object (SPEC §6) instead of text.
+    /// Print the run summary as one JSON object (docs/semantics.md §6) instead of text.
     #[arg(long)]
     json: bool,
     /// Log the run to Rerun: `save FILE.rrd`, `spawn` (start a viewer) or `connect [URL]`.

@@ -355,18 +355,20 @@ fn robot_panel(
         .y_label_formatter(&|y| tick_label(*y, walls_top))
         .label_style(("sans-serif", 13))
         .draw()?;
+    // One pixel wide: these series jump every step, and plotters' wider strokes draw spikes
+    // at such reversals.
     let points = || series.iter().filter(|s| s.0 >= 1);
     chart
         .draw_series(LineSeries::new(
             points().map(|s| (s.0, s.1)),
-            color(4).stroke_width(2),
+            color(4).stroke_width(1),
         ))?
         .label("wheels saturated")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color(4).stroke_width(3)));
     chart
         .draw_secondary_series(LineSeries::new(
             points().map(|s| (s.0, s.2 as f64)),
-            RGBColor(60, 60, 60).stroke_width(2),
+            RGBColor(60, 60, 60).stroke_width(1),
         ))?
         .label("robot–wall pairs touching")
         .legend(|(x, y)| {

@@ -1,4 +1,4 @@
-//! One control step of the segregation controller (SPEC §2), synchronous: every read uses the
+//! One control step of the segregation controller (docs/semantics.md §2), synchronous: every read uses the
 //! values at the start of the step.
 //!
 //! A step is, in order:
@@ -20,7 +20,7 @@ use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 
 /// How the per-robot loops of a step are run. Every robot's result in a step depends only on
-/// the values of the step's start (SPEC §2 is synchronous), so the loops may be split over
+/// the values of the step's start (docs/semantics.md §2 is synchronous), so the loops may be split over
 /// threads in any way and give the same numbers, bit for bit. Core runs them [`InOrder`];
 /// `swarmseg-sim` supplies a threaded executor for large swarms.
 pub trait Robots: Sync {
@@ -152,7 +152,7 @@ fn stream_seed(seed: u64, index: u64) -> u64 {
     mix64(seed ^ index.wrapping_add(1).wrapping_mul(GOLDEN))
 }
 
-/// Steps 1–3 of SPEC §2: rank, segregation distance, offsets. `comm` is `C_i` (radius `c`) from
+/// Steps 1–3 of docs/semantics.md §2: rank, segregation distance, offsets. `comm` is `C_i` (radius `c`) from
 /// the positions at the start of the step.
 pub fn update_estimates<const D: usize>(
     model: &Model<D>,
@@ -401,7 +401,7 @@ pub fn desired_points_with<const D: usize>(
     });
 }
 
-/// `φ(x)`, the magnitude of the collision-avoidance force at centre distance `x` (SPEC §2.5):
+/// `φ(x)`, the magnitude of the collision-avoidance force at centre distance `x` (docs/semantics.md §2.5):
 ///
 /// * `x / ((x − c_in)² + 1/Q_col)` for `c_in ≤ x` (this is `−∇ψ_col` of eq. 8–10 as a function
 ///   of `x`; the caller applies it only for `x < c_out`);

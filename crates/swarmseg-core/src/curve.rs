@@ -1,4 +1,4 @@
-//! Curves `s(d)`, `d ≥ 0` (SPEC §4): the robots of hierarchy position `k` gather near
+//! Curves `s(d)`, `d ≥ 0` (docs/semantics.md §4): the robots of hierarchy position `k` gather near
 //! `s(k·b)`.
 
 use crate::Vector;
@@ -9,7 +9,7 @@ pub trait Curve<const D: usize>: Send + Sync {
     fn point(&self, d: f64) -> Vector<D>;
 }
 
-/// The named curves of SPEC §4.
+/// The named curves of docs/semantics.md §4.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum NamedCurve {
     /// Paper curve A: `[d, 0]`.

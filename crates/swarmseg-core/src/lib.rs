@@ -1,7 +1,7 @@
 //! # swarmseg-core — the segregation controller
 //!
 //! The decentralized controller of Ferreira Filho & Pimenta, *Segregation of Heterogeneous
-//! Swarms of Robots in Curves* (ICRA 2020), in the discrete-time form fixed by `SPEC.md` §2.
+//! Swarms of Robots in Curves* (ICRA 2020), in the discrete-time form fixed by docs/semantics.md §2.
 //!
 //! This crate is pure: it depends on `nalgebra` and `rand` only, does no I/O and knows nothing
 //! of physics. It is generic over the dimension `D` (2 or 3).

@@ -1,6 +1,6 @@
-//! Controller parameters (SPEC §5 `[controller]`).
+//! Controller parameters (docs/semantics.md §5 `[controller]`).
 
-/// Gains and radii of the controller. Defaults are those of SPEC §5.
+/// Gains and radii of the controller. Defaults are those of docs/semantics.md §5.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ControllerParams {
     /// Communication radius `c`: robots closer than `c` exchange `h, r, q, w`.

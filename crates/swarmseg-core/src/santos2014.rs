@@ -21,7 +21,7 @@
 //!
 //! The sums run over every other robot in the paper ([`Neighbourhood::Global`], O(N²)). The
 //! [`Neighbourhood::Local`] variant sums only over robots within the communication radius `c`
-//! (SPEC §2's `C_i`), as a robot with local sensing would: it gives up the attraction between
+//! (docs/semantics.md §2's `C_i`), as a robot with local sensing would: it gives up the attraction between
 //! clusters farther apart than `c` (and so any guarantee that same-type clusters merge) in
 //! exchange for O(N) work per step.
 //!
@@ -126,7 +126,7 @@ pub fn pair_force<const D: usize>(q_ij: &Vector<D>, d: f64, alpha: f64) -> Vecto
     q_ij * (-potential_slope(r, d, alpha) / r)
 }
 
-/// The control law for every robot (SPEC §2 step 5 for this controller).
+/// The control law for every robot (docs/semantics.md §2.5 for this controller).
 ///
 /// `types[i]` is robot `i`'s type (its group's hierarchy key: only compared for equality).
 /// `local` is `C_i` as heard this step, for [`Neighbourhood::Local`] (ignored for

@@ -1,4 +1,4 @@
-//! The fixed, connected underlying topology `a_ij` (SPEC §1, §5).
+//! The fixed, connected underlying topology `a_ij` (docs/semantics.md §1, §5).
 
 use rand::seq::SliceRandom;
 use rand::Rng;
@@ -158,7 +158,7 @@ impl Topology {
     }
 }
 
-/// SPEC §5: visit robots in a seeded random permutation; robot `k` of it links to a uniformly
+/// docs/semantics.md §5: visit robots in a seeded random permutation; robot `k` of it links to a uniformly
 /// random earlier one; then add `extra` distinct random non-edges.
 fn random_tree_edges<R: Rng + ?Sized>(
     n: usize,

@@ -1,4 +1,4 @@
-//! The measures of SPEC §3 that need geometry: `segregation_error`, `mixed_pairs` and
+//! The measures of docs/semantics.md §3 that need geometry: `segregation_error`, `mixed_pairs` and
 //! cohesion (`cohesive`: every group is one cluster).
 
 use crate::space::Space;
@@ -92,7 +92,7 @@ pub fn any_mixed_pair(comm: &NeighborLists, group: &[u32]) -> bool {
     }
 }
 
-/// `ℓ`, the link length of SPEC §3's cohesion: `max(c, 2√D · W_max)`, the larger of the
+/// `ℓ`, the link length of docs/semantics.md §3's cohesion: `max(c, 2√D · W_max)`, the larger of the
 /// communication radius and the diagonal of the offset box (side `2 W_max`). With
 /// `W_max = c / (2√2)` this is `c · max(1, √(D/2))`: exactly `c` in 2D, `c·√1.5` in 3D.
 pub fn cohesion_length(c: f64, dim: usize) -> f64 {
@@ -101,7 +101,7 @@ pub fn cohesion_length(c: f64, dim: usize) -> f64 {
 
 /// How many of the `groups` groups are one cluster: the robots of the group are connected by
 /// the `links` (pairs closer than [`cohesion_length`]) between two of its members. A group of
-/// one robot is a cluster. `cohesive` (SPEC §3) is "all of them".
+/// one robot is a cluster. `cohesive` (docs/semantics.md §3) is "all of them".
 ///
 /// One union-find pass over the links (union by size, path halving): O(N + links).
 pub fn cohesive_groups(

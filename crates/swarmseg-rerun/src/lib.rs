@@ -7,7 +7,7 @@
 //! |---|---|---|
 //! | `swarm` | `AnnotationContext` (static) | one class per group: its name and colour |
 //! | `swarm/robots` | `Points2D` / `Points3D` | positions at radius `R_b`; class id = group and radius logged once (latest-at carries them) |
-//! | `swarm/headings` | `Arrows2D` | unicycles: each robot's heading, an arrow of `1.6·R_b` from its centre |
+//! | `swarm/headings` | `Arrows2D` | unicycles: each robot's heading, a light arrow of `2·R_b` from its centre (their discs are drawn pale) |
 //! | `swarm/chassis` | `LineStrips2D` | unicycles: each robot's chassis, a box at its true size (`robot.chassis`) turned to its heading |
 //! | `swarm/arena` | `LineStrips2D` / `LineStrips3D` (static) | the arena's walls (with `[arena]`) |
 //! | `swarm/desired` | `Points2D` / `Points3D` | each robot's place in the formation, its desired point moved like the curve: `s(d_i) + w_i + ē`, small and dimmed (curve controller) |
@@ -348,29 +348,46 @@ impl RerunObserver {
             let [r, g, b] = scene.group_color(k as usize);
             Rgba32::from_unmultiplied_rgba(r, g, b, 96)
         };
+        let pale = |k: u16| {
+            let [r, g, b] = scene.group_color(k as usize);
+            Rgba32::from_unmultiplied_rgba(r, g, b, 110)
+        };
+        let unicycle = self.chassis.is_some();
         if self.chassis.is_some() {
             // Unicycles (2D only): the heading arrows and the chassis outlines in their group's
             // colour, once; latest-at carries the class ids to every frame.
+            // Thin lines (a robot is 11 cm across), no group labels on them.
+            let thin = (radius / 10.0).max(1e-4);
             rec.log(
                 "swarm/headings",
-                &rerun::Arrows2D::update_fields().with_class_ids(ids.iter().copied()),
+                &rerun::Arrows2D::update_fields()
+                    .with_colors([Rgba32::from_rgb(240, 240, 240)])
+                    .with_radii([thin])
+                    .with_show_labels(false),
             )?;
             rec.log(
                 "swarm/chassis",
-                &LineStrips2D::update_fields().with_class_ids(ids.iter().copied()),
+                &LineStrips2D::update_fields()
+                    .with_class_ids(ids.iter().copied())
+                    .with_radii([thin / 2.0])
+                    .with_show_labels(false),
             )?;
         }
         // The same fields for Points2D and Points3D (their builders are separate types).
         macro_rules! start_points {
             ($points:ident) => {
                 |_| {
-                    rec.log(
-                        "swarm/robots",
-                        &$points::update_fields()
-                            .with_radii([radius])
-                            .with_class_ids(ids.iter().copied())
-                            .with_show_labels(labels),
-                    )?;
+                    let robots = $points::update_fields()
+                        .with_radii([radius])
+                        .with_class_ids(ids.iter().copied())
+                        .with_show_labels(labels);
+                    // Unicycles: the disc (what contacts use) pale under the chassis outline.
+                    let robots = if unicycle {
+                        robots.with_colors(ids.iter().map(|&k| pale(k)))
+                    } else {
+                        robots
+                    };
+                    rec.log("swarm/robots", &robots)?;
                     if !curve {
                         return Ok(());
                     }
@@ -558,7 +575,7 @@ fn log_unicycles<const D: usize>(
     [length, width]: [f64; 2],
     radius: f64,
 ) -> Result<(), ObserverError> {
-    let arrow = 1.6 * radius;
+    let arrow = 2.0 * radius;
     let (l, w) = (length / 2.0, width / 2.0);
     let mut origins = Vec::with_capacity(q.len());
     let mut vectors = Vec::with_capacity(q.len());

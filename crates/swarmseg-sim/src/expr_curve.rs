@@ -1,4 +1,4 @@
-//! User curves written as expressions in `d` (SPEC §4 `kind = "expr"`), parsed once with exmex
+//! User curves written as expressions in `d` (docs/semantics.md §4 `kind = "expr"`), parsed once with exmex
 //! and evaluated from the compiled form at every step.
 
 use exmex::prelude::*;

@@ -1,13 +1,13 @@
 //! # swarmseg-sim — scenes, backends and the run loop
 //!
-//! * [`scene`]: the TOML scene format of SPEC §5, validated, with errors naming the key.
+//! * [`scene`]: the TOML scene format of docs/semantics.md §5, validated, with errors naming the key.
 //! * [`backend`]: the dynamics — [`backend::ideal`] (exact double integrator) and
 //!   [`backend::rapier`] (rigid bodies with real contacts).
-//! * [`run`]: [`Simulation`], one control step at a time (SPEC §2), the measures of SPEC §3,
+//! * [`run`]: [`Simulation`], one control step at a time (docs/semantics.md §2), the measures of docs/semantics.md §3,
 //!   and the [`Observer`] hook reporters plug into (progress bars, Rerun, sweeps).
 //! * [`faults`]: the `[faults]` table — perception noise, message loss, actuator noise, robot
 //!   failures — as the run loop applies them.
-//! * [`summary`]: the run summary of SPEC §6.
+//! * [`summary`]: the run summary of docs/semantics.md §6.
 //! * [`dim`]: the one place a scene's dimension picks the code for `Dim<2>` or `Dim<3>`.
 
 // Index loops mirror the paper's sums over robots i and j.

@@ -14,7 +14,7 @@ use swarmseg_geometry::{NeighborSearch, ProximityPass, SearchMethod, Space};
 /// An observer's failure (it stops the run).
 pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
 
-/// The measures of SPEC §3 at one step.
+/// The measures of docs/semantics.md §3 at one step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepMeasures {
     /// `M = Σ_{k≠l} |CH_k ∩ CH_l|`, when the verdict needed it (no mixed pair and every group
@@ -24,7 +24,7 @@ pub struct StepMeasures {
     /// when there is none; `None` when there is one (the verdict needs no more: the run loop
     /// stops at the first) — [`Frame::mixed_pairs`] has the count at any step.
     pub mixed_pairs: Option<usize>,
-    /// Groups that are one cluster (links shorter than `ℓ`, SPEC §3; `cohesive` when this is
+    /// Groups that are one cluster (links shorter than `ℓ`, docs/semantics.md §3; `cohesive` when this is
     /// every group), when the verdict needed it (no mixed pair); `None` otherwise —
     /// [`Frame::cohesive_groups`] has it at any step.
     pub cohesive_groups: Option<usize>,
@@ -81,7 +81,7 @@ pub struct Frame<'a, const D: usize> {
 }
 
 impl<const D: usize> Frame<'_, D> {
-    /// How many groups are one cluster now (SPEC §3), computed on first use at a step where
+    /// How many groups are one cluster now (docs/semantics.md §3), computed on first use at a step where
     /// the run loop did not need it.
     pub fn cohesive_groups(&self) -> usize
     where
@@ -94,7 +94,7 @@ impl<const D: usize> Frame<'_, D> {
         })
     }
 
-    /// Pairs of robots of different groups within `c` now (SPEC §3), counted on first use at a
+    /// Pairs of robots of different groups within `c` now (docs/semantics.md §3), counted on first use at a
     /// step where the run loop did not need the count.
     pub fn mixed_pairs(&self) -> usize {
         *self
@@ -102,7 +102,7 @@ impl<const D: usize> Frame<'_, D> {
             .get_or_init(|| mixed_pairs(&self.pass.comm, self.group))
     }
 
-    /// `M = Σ_{k≠l} |CH_k ∩ CH_l|` now (SPEC §3), computed on first use at a step where the
+    /// `M = Σ_{k≠l} |CH_k ∩ CH_l|` now (docs/semantics.md §3), computed on first use at a step where the
     /// run loop did not need it.
     pub fn segregation_error(&self) -> f64
     where
@@ -160,7 +160,7 @@ impl<const D: usize> Frame<'_, D> {
     }
 }
 
-/// SPEC §3's cohesion at `positions`: how many groups are connected by links shorter than
+/// docs/semantics.md §3's cohesion at `positions`: how many groups are connected by links shorter than
 /// `ℓ = cohesion_length(c, D)`. In 2D `ℓ = c` and the links are `comm`, the pass's `C_i`; in 3D
 /// `ℓ > c` and `search` finds the pairs within `ℓ` (only when cohesion is asked for: the run
 /// loop's pass stays at `c`).

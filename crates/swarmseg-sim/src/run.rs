@@ -8,7 +8,7 @@
 //! 3. desired points `s(r_i b_i) + w_i` are fixed for the step;
 //! 4. the controller runs once: eq. 11 at `P_{k−1}` (through the faults: perception noise,
 //!    actuator noise, failed robots braking);
-//! 5. the backend holds that command for the control period `dt` (SPEC §1), integrating in
+//! 5. the backend holds that command for the control period `dt` (docs/semantics.md §1), integrating in
 //!    `substeps` sub-steps; after each sub-step the bodies are checked for overlaps;
 //! 6. `C_i`, `K_i` are recomputed at `P_k`, the measures of `P_k` taken, observers called.
 
@@ -100,7 +100,7 @@ impl From<SceneError> for SimError {
     }
 }
 
-/// Segregated means `M ≤` this, no mixed pairs and every group one cluster (SPEC §3).
+/// Segregated means `M ≤` this, no mixed pairs and every group one cluster (docs/semantics.md §3).
 pub const SEGREGATION_TOLERANCE: f64 = 1e-9;
 
 /// Running totals for the summary.
@@ -130,7 +130,7 @@ where
     backend: Box<dyn Backend<D>>,
     search: NeighborSearch<D>,
     pass: ProximityPass,
-    /// The pairs within `ℓ` of SPEC §3's cohesion, where `ℓ > c` (3D).
+    /// The pairs within `ℓ` of docs/semantics.md §3's cohesion, where `ℓ > c` (3D).
     link_search: NeighborSearch<D>,
     desired: Vec<Vector<D>>,
     /// The command `u_i` of the current step.
@@ -147,7 +147,7 @@ where
 }
 
 /// Onsets of overlapping bodies (centres closer than `2 R_b`), checked after every sub-step
-/// (SPEC §3 `collisions`).
+/// (docs/semantics.md §3 `collisions`).
 ///
 /// After the last sub-step of a step the new pass's `K_i` (pairs closer than `c_out > 2 R_b`)
 /// holds every overlapping pair. Between sub-steps, a pair can come closer than `2 R_b` only if
@@ -345,7 +345,7 @@ where
         }
     }
 
-    /// One control step (SPEC §2), with the scene's faults (if any) applied.
+    /// One control step (docs/semantics.md §2), with the scene's faults (if any) applied.
     pub fn step(&mut self) -> Result<(), SimError> {
         let step = self.step + 1;
         let faults = &self.faults;
@@ -400,7 +400,7 @@ where
                     d: self.state.distance_travelled(robot),
                 });
             }
-            // The controller runs once per control step (SPEC §1), at the step's start.
+            // The controller runs once per control step (docs/semantics.md §1), at the step's start.
             let (model, desired, u) = (&self.model, &self.desired, &mut self.command);
             if noisy {
                 let eyes = faults.perception(step);

@@ -22,7 +22,7 @@ pub struct Summary {
     pub dt: f64,
     /// Segregated at the last step: segregation error ≤ 1e-9, no mixed pair and cohesive.
     pub segregated: bool,
-    /// Every group one cluster at the last step (links shorter than `ℓ`, SPEC §3).
+    /// Every group one cluster at the last step (links shorter than `ℓ`, docs/semantics.md §3).
     pub cohesive: bool,
     /// First step from which the swarm stayed segregated to the end (`None` if never).
     pub steps_to_segregation: Option<u64>,

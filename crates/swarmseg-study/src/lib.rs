@@ -25,4 +25,7 @@ pub mod table;
 pub use execute::{execute, Manifest};
 pub use merge::merge;
 pub use plan::{PlannedRun, Shard, Sweep};
-pub use report::{aggregate, cell_stats, summary_table, CellSeries, CellStats, StepStats};
+pub use report::{
+    aggregate, cell_stats, robot_table, summary_table, summary_text, CellSeries, CellStats,
+    StepStats,
+};

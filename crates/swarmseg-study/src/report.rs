@@ -63,6 +63,14 @@ pub struct CellStats {
     pub max_penetration: f64,
     /// The largest contact force in any run, N.
     pub max_contact_force: f64,
+    /// The control period of the cell's runs, s (the first run's).
+    pub dt: f64,
+    /// Wall contacts summed over runs (`None`: no arena).
+    pub wall_contacts: Option<u64>,
+    /// Wheel saturation summed over runs (`None`: holonomic robots); divide by `runs`.
+    pub wheel_saturation: Option<f64>,
+    /// The largest skid speed in any run, m/s (`None` but for unicycles on rapier).
+    pub max_skid_speed: Option<f64>,
 }
 
 impl CellStats {
@@ -74,6 +82,11 @@ impl CellStats {
     /// Fraction of runs cohesive at the end.
     pub fn cohesive_fraction(&self) -> f64 {
         self.cohesive as f64 / self.runs.max(1) as f64
+    }
+
+    /// The `q`-quantile of the time to segregation over all runs, s (`None` = "never").
+    pub fn quantile_seconds(&self, q: f64) -> Option<f64> {
+        self.quantile(q).map(|steps| steps as f64 * self.dt)
     }
 
     /// The `q`-quantile of steps to segregation over *all* runs, a run that never segregated
@@ -128,6 +141,19 @@ fn read_cells(dir: &Path) -> Result<(Vec<CellStats>, BTreeMap<usize, String>), S
         c.contacts += s.contacts;
         c.max_penetration = c.max_penetration.max(s.max_penetration);
         c.max_contact_force = c.max_contact_force.max(s.max_contact_force);
+        if c.runs == 1 {
+            c.dt = s.dt;
+        }
+        let add = |acc: Option<f64>, x: Option<f64>| x.map(|x| acc.unwrap_or(0.0) + x).or(acc);
+        c.wall_contacts = s
+            .wall_contacts
+            .map(|w| c.wall_contacts.unwrap_or(0) + w)
+            .or(c.wall_contacts);
+        c.wheel_saturation = add(c.wheel_saturation, s.wheel_saturation);
+        c.max_skid_speed = s
+            .max_skid_speed
+            .map(|x| c.max_skid_speed.unwrap_or(0.0).max(x))
+            .or(c.max_skid_speed);
     }
     for c in &mut cells {
         c.steps_to_segregation.sort_unstable();
@@ -162,6 +188,51 @@ pub fn summary_table(cells: &[CellStats]) -> String {
             s.max_penetration,
             s.max_contact_force,
         );
+    }
+    md
+}
+
+/// The second table of a sweep whose runs have walls or wheels (`None` otherwise): per cell the
+/// median time to segregation in seconds, the mean wall contacts a run, the mean fraction of
+/// robot-steps with saturated wheels and the largest skid speed (`–` where a cell's runs have
+/// no walls, no wheels or no rapier wheels).
+pub fn robot_table(cells: &[CellStats]) -> Option<String> {
+    let any = cells.iter().any(|c| {
+        c.wall_contacts.is_some() || c.wheel_saturation.is_some() || c.max_skid_speed.is_some()
+    });
+    if !any {
+        return None;
+    }
+    let mut md = String::from(
+        "| cell | median time to segregation (s) | wall contacts a run | wheel saturation | max skid speed (m/s) |\n\
+         |---|---|---|---|---|\n",
+    );
+    let dash = || "–".to_string();
+    for c in cells {
+        let runs = c.runs.max(1) as f64;
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} |",
+            c.cell,
+            c.quantile_seconds(0.5)
+                .map_or("never".to_string(), |t| format!("{t:.1}")),
+            c.wall_contacts
+                .map_or_else(dash, |w| format!("{:.1}", w as f64 / runs)),
+            c.wheel_saturation
+                .map_or_else(dash, |w| format!("{:.1}%", 100.0 * w / runs)),
+            c.max_skid_speed.map_or_else(dash, |v| format!("{v:.3}")),
+        );
+    }
+    Some(md)
+}
+
+/// What `summary.md` holds: [`summary_table`], and [`robot_table`] below it when the runs have
+/// walls or wheels.
+pub fn summary_text(cells: &[CellStats]) -> String {
+    let mut md = summary_table(cells);
+    if let Some(robot) = robot_table(cells) {
+        md.push('\n');
+        md.push_str(&robot);
     }
     md
 }
@@ -221,6 +292,6 @@ pub fn aggregate(dir: &Path) -> Result<Vec<CellSeries>, String> {
         "steps.csv",
         &rows_text(out.iter().flat_map(|c| &c.points)),
     )?;
-    write(dir, "summary.md", &summary_table(&cells))?;
+    write(dir, "summary.md", &summary_text(&cells))?;
     Ok(out)
 }

@@ -1,5 +1,5 @@
 //! The neighbour sets `C_i = { j ≠ i : ‖q_i − q_j‖ < c }` and
-//! `K_i = { j ≠ i : ‖q_i − q_j‖ < c_out }` (SPEC §1), and the cohesion links of SPEC §3, for
+//! `K_i = { j ≠ i : ‖q_i − q_j‖ < c_out }` (docs/semantics.md §1), and the cohesion links of docs/semantics.md §3, for
 //! all robots in one pass.
 //!
 //! A [`NeighborSearch`] keeps a Verlet list ([`verlet`]): the pairs within `r + skin`, rebuilt
@@ -95,7 +95,7 @@ pub struct ProximityPass {
     /// `K_i`: neighbours closer than `c_out` (collision avoidance).
     pub avoid: NeighborLists,
     /// Neighbours with `c ≤ ‖q_i − q_j‖ < ℓ` (a pass with `link > c`; empty rows otherwise):
-    /// with `comm`, the links of SPEC §3's cohesion in 3D, where `ℓ > c`.
+    /// with `comm`, the links of docs/semantics.md §3's cohesion in 3D, where `ℓ > c`.
     pub links: NeighborLists,
     /// The smallest centre distance among the pairs within `c` (`None` if there are none).
     pub min_distance: Option<f64>,

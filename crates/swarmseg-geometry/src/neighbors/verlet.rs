@@ -12,7 +12,7 @@ use super::ProximityPass;
 use rayon::prelude::*;
 use swarmseg_core::{NeighborLists, Vector};
 
-/// The radii of one pass (SPEC §1 `C_i`, `K_i`; SPEC §3 cohesion links).
+/// The radii of one pass (docs/semantics.md §1 `C_i`, `K_i`; §3 cohesion links).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Radii {
     /// Communication radius `c`: `C_i`.

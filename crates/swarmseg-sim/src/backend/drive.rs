@@ -27,6 +27,14 @@ pub enum Mapping {
         /// `k_ω`, rad/s (default π).
         angular_gain: f64,
     },
+    /// The Robotarium simulator's map with backwards motion
+    /// (`si_to_uni_dynamics_with_backwards_motion`, what the paper's experiment ran): a command
+    /// more than a right angle off the heading is driven in reverse, the robot's back taking
+    /// the place of its front in the map above, so it never turns more than a quarter turn.
+    RobotariumBackwards {
+        /// `k_ω`, rad/s (default π).
+        angular_gain: f64,
+    },
     /// The near-identity diffeomorphism of a point `distance` ahead of the axle:
     /// `v* = a·ṽ`, `ω* = (n·ṽ) / distance`.
     Projection {
@@ -40,6 +48,7 @@ impl Mapping {
     pub fn name(&self) -> &'static str {
         match self {
             Mapping::Robotarium { .. } => "robotarium",
+            Mapping::RobotariumBackwards { .. } => "robotarium-backwards",
             Mapping::Projection { .. } => "projection",
         }
     }
@@ -79,6 +88,108 @@ pub fn frame(theta: f64) -> ([f64; 2], [f64; 2]) {
     ([c, s], [-s, c])
 }
 
+/// A heading as its angle `θ` and its unit vector `a = (cos θ, sin θ)`, kept together so that
+/// the kinematics turn `a` by a rotation instead of calling `sin` and `cos` every sub-step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Heading {
+    /// `θ`, rad.
+    pub theta: f64,
+    /// `a`, the unit vector along it.
+    pub a: [f64; 2],
+}
+
+impl Heading {
+    /// The heading `theta`.
+    #[inline]
+    pub fn new(theta: f64) -> Self {
+        Self {
+            theta,
+            a: frame(theta).0,
+        }
+    }
+
+    /// The left normal `n = (−sin θ, cos θ)`.
+    #[inline]
+    pub fn normal(&self) -> [f64; 2] {
+        [-self.a[1], self.a[0]]
+    }
+
+    /// This heading turned by `turn`.
+    #[inline]
+    pub fn turned(&self, turn: &Turn) -> Self {
+        let [c, s] = self.a;
+        Self {
+            theta: self.theta + turn.angle,
+            a: [c * turn.cos - s * turn.sin, s * turn.cos + c * turn.sin],
+        }
+    }
+
+    /// The same heading with `θ` in `[−π, π)` and `a` of length 1 again: rotations change
+    /// `|a|` by a rounding error each sub-step, and once it is off by more than `1e-12` (some
+    /// 10⁴ sub-steps) it is put back.
+    #[inline]
+    pub fn renormalized(&self) -> Self {
+        let length2 = self.a[0] * self.a[0] + self.a[1] * self.a[1];
+        let a = if (length2 - 1.0).abs() > 1e-12 {
+            let norm = length2.sqrt();
+            [self.a[0] / norm, self.a[1] / norm]
+        } else {
+            self.a
+        };
+        Self {
+            theta: wrap(self.theta),
+            a,
+        }
+    }
+}
+
+/// The turn of one sub-step of `h` at yaw rate `ω`: the angle `ω·h` and its cosine and sine
+/// (computed once a control step, while `ω` is held).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Turn {
+    /// `ω·h`, rad.
+    pub angle: f64,
+    /// `cos(ω·h)`.
+    pub cos: f64,
+    /// `sin(ω·h)`.
+    pub sin: f64,
+}
+
+impl Turn {
+    /// The turn of a sub-step of `h` at `omega`.
+    #[inline]
+    pub fn new(omega: f64, h: f64) -> Self {
+        let angle = omega * h;
+        let (sin, cos) = small_sin_cos(angle);
+        Self { angle, cos, sin }
+    }
+}
+
+/// `x.sin_cos()`, by its Taylor series for the small angles a sub-step turns (`|x| < 0.1`:
+/// the first omitted terms are below `x¹¹/11! < 3·10⁻¹⁹`, under `f64`'s rounding of 1), by the
+/// library otherwise. A sub-step of 4 ms at the GRITSbot's 7.6 rad/s turns 0.03 rad; the
+/// library's `sin_cos` costs several times the series.
+#[inline]
+pub fn small_sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() >= 0.1 {
+        return x.sin_cos();
+    }
+    // Horner's scheme in x², coefficients ±1/k!.
+    const S: [f64; 5] = [1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362_880.0];
+    const C: [f64; 6] = [
+        1.0,
+        -1.0 / 2.0,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+    ];
+    let x2 = x * x;
+    let sin = x * S.iter().rev().fold(0.0, |acc, &c| acc * x2 + c);
+    let cos = C.iter().rev().fold(0.0, |acc, &c| acc * x2 + c);
+    (sin, cos)
+}
+
 /// The plane's part of `v`.
 #[inline]
 pub fn planar<const D: usize>(v: &Vector<D>) -> [f64; 2] {
@@ -102,26 +213,33 @@ impl Unicycle {
         self.wheel_radius * self.max_wheel_speed
     }
 
-    /// Step 3 of §2.7: the velocity command `cmd` as `(v*, ω*)` for a robot heading `theta`.
-    pub fn map(&self, theta: f64, cmd: [f64; 2]) -> (f64, f64) {
-        let (a, n) = frame(theta);
+    /// Step 3 of §2.7: the velocity command `cmd` as `(v*, ω*)` for a robot heading along the
+    /// unit vector `a`.
+    pub fn map(&self, a: [f64; 2], cmd: [f64; 2]) -> (f64, f64) {
+        let n = [-a[1], a[0]];
         let v = dot(a, cmd);
         let side = dot(n, cmd);
-        let omega = match self.mapping {
-            Mapping::Robotarium { angular_gain } => {
-                angular_gain * side.atan2(v) / std::f64::consts::FRAC_PI_2
+        let quarter = std::f64::consts::FRAC_PI_2;
+        match self.mapping {
+            Mapping::Robotarium { angular_gain } => (v, angular_gain * side.atan2(v) / quarter),
+            // Behind: the back is the front (a → −a, n → −n), and the speed changes sign.
+            Mapping::RobotariumBackwards { angular_gain } if v < 0.0 => {
+                (v, angular_gain * (-side).atan2(-v) / quarter)
             }
-            Mapping::Projection { distance } => side / distance,
-        };
-        (v, omega)
+            Mapping::RobotariumBackwards { angular_gain } => {
+                (v, angular_gain * side.atan2(v) / quarter)
+            }
+            Mapping::Projection { distance } => (v, side / distance),
+        }
     }
 
     /// Step 4 of §2.7: `(v*, ω*)` through the wheels, both scaled when one would turn faster
     /// than `max_wheel_speed` (the curvature `ω/v` kept).
     pub fn clamp_wheels(&self, v: f64, omega: f64) -> Wheels {
         let (r, l) = (self.wheel_radius, self.axle_length);
-        let right = (2.0 * v + l * omega) / (2.0 * r);
-        let left = (2.0 * v - l * omega) / (2.0 * r);
+        let per_wheel = 0.5 / r;
+        let right = (2.0 * v + l * omega) * per_wheel;
+        let left = (2.0 * v - l * omega) * per_wheel;
         let fastest = right.abs().max(left.abs());
         if fastest <= self.max_wheel_speed {
             return Wheels {
@@ -139,47 +257,61 @@ impl Unicycle {
         }
     }
 
-    /// Steps 2–4 of §2.7 for one robot: its forward speed `speed` at heading `theta`, the
-    /// (already clamped) acceleration command `u`, held for the control period `dt`.
+    /// Steps 2–4 of §2.7 for one robot: its forward speed `speed` along the unit vector `a`,
+    /// the (already clamped) acceleration command `u`, held for the control period `dt`.
     pub fn command(
         &self,
-        theta: f64,
+        a: [f64; 2],
         speed: f64,
         u: [f64; 2],
         dt: f64,
         max_speed: Option<f64>,
     ) -> Wheels {
-        let (a, _) = frame(theta);
         let mut cmd = [speed * a[0] + dt * u[0], speed * a[1] + dt * u[1]];
         if let Some(max) = max_speed {
-            let norm = dot(cmd, cmd).sqrt();
-            if norm > max {
-                cmd = [cmd[0] * max / norm, cmd[1] * max / norm];
+            let norm2 = dot(cmd, cmd);
+            if norm2 > max * max {
+                let scale = max / norm2.sqrt();
+                cmd = [cmd[0] * scale, cmd[1] * scale];
             }
         }
-        let (v, omega) = self.map(theta, cmd);
+        let (v, omega) = self.map(a, cmd);
         self.clamp_wheels(v, omega)
     }
 }
 
-/// The pose after `h` seconds at constant `(v, ω)` from `q`, `theta`: the exact arc of radius
-/// `v/ω` (a straight segment when `|ω|·h < 1e-9`).
+/// One sub-step of `h` at constant `(v, ω)` from `q` heading `head`, `turn` being
+/// `Turn::new(ω, h)`: the exact arc of radius `v/ω`,
+/// `q + (v/ω)(sin(θ+ωh) − sin θ, cos θ − cos(θ+ωh))`, or the straight segment `q + h·v·a`
+/// when `|ω|·h < 1e-9`. Returns the end point and heading.
 #[inline]
-pub fn arc(q: [f64; 2], theta: f64, v: f64, omega: f64, h: f64) -> ([f64; 2], f64) {
-    let turn = omega * h;
-    if turn.abs() < STRAIGHT {
-        let (a, _) = frame(theta);
-        return ([q[0] + h * v * a[0], q[1] + h * v * a[1]], theta + turn);
+pub fn arc_step(
+    q: [f64; 2],
+    head: &Heading,
+    v: f64,
+    omega: f64,
+    turn: &Turn,
+    h: f64,
+) -> ([f64; 2], Heading) {
+    let end = head.turned(turn);
+    if turn.angle.abs() < STRAIGHT {
+        return ([q[0] + h * v * head.a[0], q[1] + h * v * head.a[1]], end);
     }
-    let end = theta + turn;
     let k = v / omega;
     (
         [
-            q[0] + k * (end.sin() - theta.sin()),
-            q[1] + k * (theta.cos() - end.cos()),
+            q[0] + k * (end.a[1] - head.a[1]),
+            q[1] + k * (head.a[0] - end.a[0]),
         ],
         end,
     )
+}
+
+/// The pose after `h` seconds at constant `(v, ω)` from `q`, `theta` ([`arc_step`]).
+#[inline]
+pub fn arc(q: [f64; 2], theta: f64, v: f64, omega: f64, h: f64) -> ([f64; 2], f64) {
+    let (end, head) = arc_step(q, &Heading::new(theta), v, omega, &Turn::new(omega, h), h);
+    (end, head.theta)
 }
 
 /// `theta` as an angle in `[−π, π)`.
@@ -193,12 +325,12 @@ pub fn wrap(theta: f64) -> f64 {
     }
 }
 
-/// The displacement of one sub-step of the arc, divided by `h`: the constant velocity that
-/// takes a point from the arc's start to its end in `h` (what the rapier backend drives a body
-/// at, so that its semi-implicit step lands on the arc).
+/// The displacement of one sub-step of the arc ([`arc_step`]), divided by `h`: the constant
+/// velocity that takes a point from the arc's start to its end in `h` (what the rapier backend
+/// drives a body at, so that its semi-implicit step lands on the arc).
 #[inline]
-pub fn chord_velocity(theta: f64, v: f64, omega: f64, h: f64) -> [f64; 2] {
-    let (end, _) = arc([0.0, 0.0], theta, v, omega, h);
+pub fn chord_velocity(head: &Heading, v: f64, omega: f64, turn: &Turn, h: f64) -> [f64; 2] {
+    let (end, _) = arc_step([0.0, 0.0], head, v, omega, turn, h);
     [end[0] / h, end[1] / h]
 }
 
@@ -264,9 +396,21 @@ mod tests {
     }
 
     #[test]
+    fn small_angles_sin_cos_is_the_library_s_to_rounding() {
+        for k in -2000..=2000 {
+            let x = k as f64 * 1e-4 * 0.99;
+            let (s, c) = small_sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            assert!((s - s0).abs() <= 2.0 * f64::EPSILON * s0.abs().max(1e-300), "{x}: {s} {s0}");
+            assert!((c - c0).abs() <= 2.0 * f64::EPSILON, "{x}: {c} {c0}");
+        }
+        assert_eq!(small_sin_cos(0.5), 0.5f64.sin_cos());
+    }
+
+    #[test]
     fn chord_velocity_lands_on_the_arc() {
         let (theta, v, omega, h) = (1.1, 0.18, -3.0, 0.033 / 8.0);
-        let c = chord_velocity(theta, v, omega, h);
+        let c = chord_velocity(&Heading::new(theta), v, omega, &Turn::new(omega, h), h);
         let (end, _) = arc([0.0, 0.0], theta, v, omega, h);
         assert!((c[0] * h - end[0]).abs() < 1e-15 && (c[1] * h - end[1]).abs() < 1e-15);
         // Its length is the chord's, a hair shorter than the arc's v·h.
@@ -278,25 +422,40 @@ mod tests {
     fn robotarium_map_reads_the_heading() {
         let u = gritsbot(ROBOTARIUM);
         // Along the heading: straight on, no turn.
-        let (v, w) = u.map(0.0, [0.1, 0.0]);
+        let (v, w) = u.map(frame(0.0).0, [0.1, 0.0]);
         assert_eq!((v, w), (0.1, 0.0));
         // At a right angle to the left: no forward speed, turn at the gain.
-        let (v, w) = u.map(0.0, [0.0, 0.1]);
+        let (v, w) = u.map(frame(0.0).0, [0.0, 0.1]);
         assert!(v.abs() < 1e-15 && (w - PI).abs() < 1e-12, "{v} {w}");
         // Straight behind: backs up and turns at twice the gain.
-        let (v, w) = u.map(0.0, [-0.1, 1e-12]);
+        let (v, w) = u.map(frame(0.0).0, [-0.1, 1e-12]);
         assert!(v < 0.0 && (w - 2.0 * PI).abs() < 1e-9, "{v} {w}");
         // The frame turns with the robot: heading π/2 and a command along +y is straight on.
-        let (v, w) = u.map(FRAC_PI_2, [0.0, 0.1]);
+        let (v, w) = u.map(frame(FRAC_PI_2).0, [0.0, 0.1]);
         assert!((v - 0.1).abs() < 1e-15 && w.abs() < 1e-12, "{v} {w}");
         // No command, no motion (atan2(0, 0) = 0).
-        assert_eq!(u.map(0.4, [0.0, 0.0]), (0.0, 0.0));
+        assert_eq!(u.map(frame(0.4).0, [0.0, 0.0]), (0.0, 0.0));
+    }
+
+    #[test]
+    fn backwards_map_reverses_instead_of_turning_around() {
+        let u = gritsbot(Mapping::RobotariumBackwards { angular_gain: PI });
+        // Ahead: the same as the Robotarium map.
+        assert_eq!(u.map(frame(0.3).0, [0.1, 0.05]), gritsbot(ROBOTARIUM).map(frame(0.3).0, [0.1, 0.05]));
+        // Straight behind: backs up at full speed, no turn.
+        let (v, w) = u.map(frame(0.0).0, [-0.1, 0.0]);
+        assert_eq!((v, w), (-0.1, 0.0));
+        // Behind and to the left: backs up, turning its back (not its front) towards it,
+        // that is clockwise (ω < 0), at the gain times the angle off the back / 90°.
+        let (v, w) = u.map(frame(0.0).0, [-0.1, 0.1]);
+        assert!((v + 0.1).abs() < 1e-15, "{v}");
+        assert!((w + PI * 0.5).abs() < 1e-12, "{w}");
     }
 
     #[test]
     fn projection_map_turns_at_side_over_distance() {
         let u = gritsbot(Mapping::Projection { distance: 0.05 });
-        let (v, w) = u.map(0.0, [0.1, 0.02]);
+        let (v, w) = u.map(frame(0.0).0, [0.1, 0.02]);
         assert_eq!(v, 0.1);
         assert!((w - 0.4).abs() < 1e-12, "{w}");
     }
@@ -341,13 +500,13 @@ mod tests {
     fn command_integrates_then_caps_then_maps() {
         let u = gritsbot(ROBOTARIUM);
         // At rest facing +x, pushed along +x for 0.033 s at 3 m/s²: ṽ = 0.099 m/s.
-        let w = u.command(0.0, 0.0, [3.0, 0.0], 0.033, None);
+        let w = u.command([1.0, 0.0], 0.0, [3.0, 0.0], 0.033, None);
         assert!((w.v - 0.099).abs() < 1e-15 && w.omega == 0.0 && !w.saturated);
         // The cap at 0.15 binds before the wheels do.
-        let w = u.command(0.0, 0.1, [100.0, 0.0], 0.033, Some(0.15));
+        let w = u.command([1.0, 0.0], 0.1, [100.0, 0.0], 0.033, Some(0.15));
         assert!((w.v - 0.15).abs() < 1e-15 && !w.saturated);
         // Without the cap the wheels clamp at 0.2.
-        let w = u.command(0.0, 0.1, [100.0, 0.0], 0.033, None);
+        let w = u.command([1.0, 0.0], 0.1, [100.0, 0.0], 0.033, None);
         assert!((w.v - 0.2).abs() < 1e-15 && w.saturated);
     }
 }

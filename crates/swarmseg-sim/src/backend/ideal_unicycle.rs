@@ -5,21 +5,24 @@
 //! with a heading: nothing but the controller and the walls keeps them apart.
 
 use super::arena::{Arena, WallTouches};
-use super::drive::{arc, frame, lift, planar, wrap, Unicycle};
+use super::drive::{arc_step, lift, planar, Heading, Turn, Unicycle};
 use super::{Actuator, Backend, StepReport, SubstepFn};
 use crate::threads::PARALLEL_MIN;
 use rayon::prelude::*;
 use swarmseg_core::Vector;
 
-/// One robot's drive state: heading, and the `(v, ω)` held this control step.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// One robot's drive state: heading, and the `(v, ω)` held this control step with its turn
+/// per sub-step.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pose {
-    /// Heading `θ`, rad.
-    pub theta: f64,
+    /// Heading.
+    pub head: Heading,
     /// Forward speed `v`, m/s.
     pub v: f64,
     /// Yaw rate `ω`, rad/s.
     pub omega: f64,
+    /// `Turn::new(ω, h)`.
+    pub turn: Turn,
 }
 
 /// Point unicycles under the exact arc.
@@ -54,8 +57,10 @@ impl<const D: usize> IdealUnicycle<D> {
             pose: headings
                 .iter()
                 .map(|&theta| Pose {
-                    theta,
-                    ..Default::default()
+                    head: Heading::new(theta),
+                    v: 0.0,
+                    omega: 0.0,
+                    turn: Turn::default(),
                 })
                 .collect(),
             vel: vec![Vector::<D>::zeros(); n],
@@ -70,8 +75,37 @@ impl<const D: usize> IdealUnicycle<D> {
     }
 }
 
-/// What one robot's command did: `‖m·u‖` applied and whether its wheels saturated.
-type Commanded = (f64, usize);
+/// One robot's part of a sub-step: its position, drive state, velocity and heading as
+/// reported, walls touched, and command.
+type Robot<'a, const D: usize> = (
+    (
+        (
+            (&'a mut Vector<D>, &'a mut Pose),
+            (&'a mut Vector<D>, &'a mut f64),
+        ),
+        &'a mut u8,
+    ),
+    &'a Vector<D>,
+);
+
+/// What robots did in a sub-step: the largest `‖m·u‖` applied, how many saturated a wheel,
+/// how many wall touches started.
+#[derive(Clone, Copy, Debug, Default)]
+struct Tally {
+    max_applied: f64,
+    saturated: usize,
+    walls: usize,
+}
+
+impl Tally {
+    fn join(self, other: Self) -> Self {
+        Self {
+            max_applied: self.max_applied.max(other.max_applied),
+            saturated: self.saturated + other.saturated,
+            walls: self.walls + other.walls,
+        }
+    }
+}
 
 impl<const D: usize> Backend<D> for IdealUnicycle<D> {
     fn positions(&self) -> &[Vector<D>] {
@@ -88,64 +122,78 @@ impl<const D: usize> Backend<D> for IdealUnicycle<D> {
 
     fn step(&mut self, u: &[Vector<D>], after_substep: &mut SubstepFn<'_, D>) -> StepReport {
         let h = self.dt / self.substeps as f64;
-        let (a, model, dt) = (self.actuator, self.model, self.dt);
+        let (a, model, dt, arena) = (self.actuator, self.model, self.dt, self.arena);
+        // On rayon's threads from `PARALLEL_MIN` robots on, as the other per-robot loops. A
+        // lower threshold for these heavier robots (an `atan2`, a turn and an arc, ~50 ns a
+        // robot against ~5 for a holonomic one) made this backend's step of 10⁴ robots 1.6×
+        // faster alone (0.49 → 0.31 ms) but the whole control step slower (docs/benchmarks.md).
         let parallel = self.q.len() >= PARALLEL_MIN;
-        // Steps 1–4 of §2.7: the held command, clamped, as a velocity command, mapped, and
-        // through the wheels.
-        let command = |(p, u): (&mut Pose, &Vector<D>)| -> Commanded {
-            let (force, norm) = a.force(u);
-            let accel = planar(&(force / a.mass));
-            let w = model.command(p.theta, p.v, accel, dt, a.max_speed);
-            (p.v, p.omega) = (w.v, w.omega);
-            (norm, usize::from(w.saturated))
-        };
-        let join = |x: Commanded, y: Commanded| (x.0.max(y.0), x.1 + y.1);
-        let (max_applied, saturated) = if parallel {
-            self.pose
-                .par_iter_mut()
-                .zip(u)
-                .with_min_len(4096)
-                .map(command)
-                .reduce(|| (0.0, 0), join)
-        } else {
-            self.pose.iter_mut().zip(u).map(command).fold((0.0, 0), join)
-        };
-        let arena = self.arena;
-        let mut wall_contacts_started = 0;
-        for k in 1..=self.substeps {
-            // Step 5: the exact arc, then the walls (which take the speed into them away).
-            let advance = |((q, p), last): ((&mut Vector<D>, &mut Pose), &mut u8)| -> usize {
-                let (end, theta) = arc(planar(q), p.theta, p.v, p.omega, h);
-                *q = lift(end);
-                p.theta = wrap(theta);
-                let Some(arena) = &arena else { return 0 };
-                let (dir, _) = frame(theta);
-                let mut w = lift::<D>([p.v * dir[0], p.v * dir[1]]);
-                let touching = arena.confine(q, &mut w);
-                if touching != 0 {
-                    p.v = dir[0] * w[0] + dir[1] * w[1];
+        let substeps = self.substeps;
+        // One pass over the robots a sub-step, each robot on its own: the command at the first
+        // (steps 1–4 of §2.7), the arc and the walls (step 5), the velocity the controller
+        // reads and the heading at the last.
+        let robot = |k: u32| {
+            move |((((q, p), (vel, heading)), last), u): Robot<'_, D>| -> Tally {
+                let mut tally = Tally::default();
+                if k == 1 {
+                    let (force, norm) = a.force(u);
+                    let accel = planar(&(force / a.mass));
+                    let w = model.command(p.head.a, p.v, accel, dt, a.max_speed);
+                    (p.v, p.omega, p.turn) = (w.v, w.omega, Turn::new(w.omega, h));
+                    tally.max_applied = norm;
+                    tally.saturated = usize::from(w.saturated);
                 }
-                WallTouches::update(last, touching)
-            };
-            let robots = self.q.iter_mut().zip(self.pose.iter_mut());
-            wall_contacts_started += if parallel {
+                let (end, head) = arc_step(planar(q), &p.head, p.v, p.omega, &p.turn, h);
+                *q = lift(end);
+                p.head = head;
+                if let Some(arena) = &arena {
+                    // The walls take the speed into them away; the heading stays.
+                    let dir = head.a;
+                    let mut w = lift::<D>([p.v * dir[0], p.v * dir[1]]);
+                    let touching = arena.confine(q, &mut w);
+                    if touching != 0 {
+                        p.v = dir[0] * w[0] + dir[1] * w[1];
+                    }
+                    tally.walls = WallTouches::update(last, touching);
+                }
+                if k == substeps {
+                    p.head = p.head.renormalized();
+                    let dir = p.head.a;
+                    *vel = lift([p.v * dir[0], p.v * dir[1]]);
+                    *heading = p.head.theta;
+                }
+                tally
+            }
+        };
+        let mut total = Tally::default();
+        // One mask a robot, walls or not (without walls it is never set).
+        let masks = self.walls.masks_mut();
+        for k in 1..=substeps {
+            let tally = if parallel {
                 self.q
                     .par_iter_mut()
                     .zip(self.pose.par_iter_mut())
-                    .zip(self.walls.masks_mut().par_iter_mut())
+                    .zip(self.vel.par_iter_mut().zip(self.headings.par_iter_mut()))
+                    .zip(masks.par_iter_mut())
+                    .zip(u.par_iter())
                     .with_min_len(4096)
-                    .map(advance)
-                    .sum::<usize>()
+                    .map(robot(k))
+                    .reduce(Tally::default, Tally::join)
             } else {
-                robots.zip(self.walls.masks_mut()).map(advance).sum()
+                self.q
+                    .iter_mut()
+                    .zip(self.pose.iter_mut())
+                    .zip(self.vel.iter_mut().zip(self.headings.iter_mut()))
+                    .zip(masks.iter_mut())
+                    .zip(u)
+                    .map(robot(k))
+                    .fold(Tally::default(), Tally::join)
             };
+            total = total.join(tally);
             after_substep(k, &self.q);
         }
-        for ((vel, heading), p) in self.vel.iter_mut().zip(&mut self.headings).zip(&self.pose) {
-            let (dir, _) = frame(p.theta);
-            *vel = lift([p.v * dir[0], p.v * dir[1]]);
-            *heading = p.theta;
-        }
+        let (max_applied, saturated, wall_contacts_started) =
+            (total.max_applied, total.saturated, total.walls);
         StepReport {
             max_applied,
             wheels_saturated: saturated,

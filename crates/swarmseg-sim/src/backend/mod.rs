@@ -74,7 +74,7 @@ pub trait Backend<const D: usize>: Send {
     }
 }
 
-/// Actuator limits shared by both backends (SPEC §5 `[robot]`).
+/// Actuator limits shared by both backends (docs/semantics.md §5 `[robot]`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Actuator {
     /// Robot mass `m`.

@@ -1,13 +1,14 @@
-//! Scene files (SPEC §5) as MuJoCo treats its models: a file is parsed into a raw layer that
+//! Scene files (docs/semantics.md §5) as MuJoCo treats its models: a file is parsed into a raw layer that
 //! mirrors it ([`raw`]), and compiled once ([`Scene::compile`], rules in `validate`) into an
 //! immutable [`Scene`] with every default filled in — the model every backend runs. Errors name
 //! the key (`controller.c_in`, `groups.sizes[2]`, …) or, for malformed TOML, the line.
 //!
 //! * [`raw`] — the serde structs of the file (unknown keys and wrong types rejected there);
-//! * `validate` — the rules of SPEC §5, key by key;
+//! * `validate` — the rules of docs/semantics.md §5, key by key;
 //! * `placement` — `[init]`: the uniform box (rejection sampling on a hash grid) and explicit
 //!   positions;
 //! * [`robot`] — `[robot]`: bodies, actuators and the drive (holonomic or differential);
+//! * [`physics`] — `[physics]`: the rapier backend's material and solver;
 //! * [`arena`] — `[arena]`: the walls; [`colors`] — `[groups] colors`;
 //! * `[faults]` are resolved beside their spec, in [`crate::faults`].
 //!
@@ -18,6 +19,7 @@ pub mod arena;
 pub mod colors;
 pub mod memory;
 mod placement;
+pub mod physics;
 pub mod raw;
 pub mod robot;
 mod validate;
@@ -36,6 +38,7 @@ pub use raw::{
     RawController, RawCurve, RawFailure, RawFaults, RawGroups, RawInit, RawNeighbors, RawPhysics,
     RawRobot, RawScene, RawTopology,
 };
+pub use physics::PhysicsSpec;
 pub use robot::{DriveSpec, RobotSpec, UnicycleSpec};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -109,7 +112,7 @@ impl BackendKind {
 /// The curve of a scene.
 #[derive(Clone, Debug, PartialEq)]
 pub enum CurveSpec {
-    /// One of SPEC §4's named curves.
+    /// One of docs/semantics.md §4's named curves.
     Named(NamedCurve),
     /// Expressions in `d`, one per coordinate.
     Expr(Vec<String>),
@@ -170,22 +173,6 @@ pub enum InitSpec {
         /// The positions.
         positions: Vec<Vec<f64>>,
     },
-}
-
-/// Contact material of the rapier backend.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PhysicsSpec {
-    /// Coefficient of restitution.
-    pub restitution: f64,
-    /// Coefficient of friction.
-    pub friction: f64,
-    /// rapier's solver iterations per rapier step (rapier's default 4). rapier integrates each
-    /// step in this many sub-steps; 1 makes its integration plain semi-implicit Euler, the same
-    /// as the ideal backend's.
-    pub solver_iterations: u32,
-    /// The natural frequency of rapier's soft contacts, Hz (rapier's default 30): higher is
-    /// stiffer, letting bodies sink less into each other under large forces.
-    pub contact_frequency: f64,
 }
 
 /// How the run loop finds neighbours (`[neighbors]`): a method and a Verlet skin. The pairs
@@ -269,7 +256,7 @@ impl Scene {
         Self::compile(raw)
     }
 
-    /// Validates a raw scene into a compiled one, every default filled in (SPEC §5): the one
+    /// Validates a raw scene into a compiled one, every default filled in (docs/semantics.md §5): the one
     /// place a `Scene` is made.
     pub fn compile(raw: RawScene) -> Result<Self, SceneError> {
         validate::compile(raw)
@@ -566,12 +553,7 @@ impl Scene {
             },
             init,
             robot: robot::to_raw(&self.robot),
-            physics: RawPhysics {
-                restitution: Some(self.physics.restitution),
-                friction: Some(self.physics.friction),
-                solver_iterations: Some(self.physics.solver_iterations),
-                contact_frequency: Some(self.physics.contact_frequency),
-            },
+            physics: physics::to_raw(&self.physics),
             faults: self.faults.to_raw(),
             neighbors: RawNeighbors {
                 method: Some(self.neighbors.method.name().into()),

@@ -230,6 +230,14 @@ pub struct RawPhysics {
     pub friction: Option<f64>,
     pub solver_iterations: Option<u32>,
     pub contact_frequency: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_damping: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub prediction_distance: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stabilization_iterations: Option<u32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pgs_iterations: Option<u32>,
 }
 
 /// `[faults]`.

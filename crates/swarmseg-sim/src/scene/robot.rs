@@ -193,25 +193,29 @@ pub(super) fn resolve(
 fn resolve_unicycle(raw: &RawRobot, radius: f64) -> Result<UnicycleSpec, SceneError> {
     use gritsbot as g;
     let mapping = match raw.mapping.as_deref().unwrap_or("robotarium") {
-        "robotarium" => {
+        name @ ("robotarium" | "robotarium-backwards") => {
             if raw.projection_distance.is_some() {
                 return Err(SceneError::at(
                     "robot.projection_distance",
-                    "only for mapping = \"projection\" (mapping is \"robotarium\")",
+                    format!("only for mapping = \"projection\" (mapping is {name:?})"),
                 ));
             }
-            Mapping::Robotarium {
-                angular_gain: positive(
-                    "robot.angular_gain",
-                    raw.angular_gain.unwrap_or(g::ANGULAR_GAIN),
-                )?,
+            let angular_gain = positive(
+                "robot.angular_gain",
+                raw.angular_gain.unwrap_or(g::ANGULAR_GAIN),
+            )?;
+            if name == "robotarium" {
+                Mapping::Robotarium { angular_gain }
+            } else {
+                Mapping::RobotariumBackwards { angular_gain }
             }
         }
         "projection" => {
             if raw.angular_gain.is_some() {
                 return Err(SceneError::at(
                     "robot.angular_gain",
-                    "only for mapping = \"robotarium\" (mapping is \"projection\")",
+                    "only for mapping = \"robotarium\" or \"robotarium-backwards\" (mapping \
+                     is \"projection\")",
                 ));
             }
             Mapping::Projection {
@@ -224,7 +228,10 @@ fn resolve_unicycle(raw: &RawRobot, radius: f64) -> Result<UnicycleSpec, SceneEr
         other => {
             return Err(SceneError::at(
                 "robot.mapping",
-                format!("unknown mapping {other:?} (expected \"robotarium\" or \"projection\")"),
+                format!(
+                    "unknown mapping {other:?} (expected \"robotarium\", \"robotarium-backwards\" \
+                     or \"projection\")"
+                ),
             ))
         }
     };
@@ -276,7 +283,9 @@ pub(super) fn to_raw(spec: &RobotSpec) -> RawRobot {
         raw.max_wheel_speed = Some(m.max_wheel_speed);
         raw.mapping = Some(m.mapping.name().into());
         match m.mapping {
-            Mapping::Robotarium { angular_gain } => raw.angular_gain = Some(angular_gain),
+            Mapping::Robotarium { angular_gain } | Mapping::RobotariumBackwards { angular_gain } => {
+                raw.angular_gain = Some(angular_gain)
+            }
             Mapping::Projection { distance } => raw.projection_distance = Some(distance),
         }
         raw.traction = Some(m.traction);

@@ -3,8 +3,8 @@
 
 use super::{
     arena, colors, derive_seed, placement, robot, BackendKind, CurveSpec, Group, InitSpec,
-    NeighborsSpec, PhysicsSpec, RawController, RawCurve, RawGroups, RawNeighbors, RawPhysics,
-    RawScene, RawTopology, Scene, SceneError, SeedPurpose, DEFAULT_SKIN_OF_C,
+    NeighborsSpec, RawController, RawCurve, RawGroups, RawNeighbors, RawScene, RawTopology, Scene,
+    SceneError, SeedPurpose, DEFAULT_SKIN_OF_C,
 };
 use crate::expr_curve::ExprCurve;
 use crate::faults::FaultSpec;
@@ -113,7 +113,7 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
     let controller = resolve_controller(raw.controller, &kind)?;
     let robot = robot::resolve(raw.robot, dim, &controller, &kind)?;
     let arena = arena::resolve(raw.arena, dim, robot.radius)?;
-    let physics = resolve_physics(raw.physics)?;
+    let physics = super::physics::resolve(raw.physics)?;
     let n: usize = groups.iter().map(|g| g.size).sum();
     if let ControllerKind::Santos2014(p) = &kind {
         if p.neighbourhood == Neighbourhood::Global && n > MAX_GLOBAL_ROBOTS {
@@ -572,35 +572,6 @@ fn resolve_topology(raw: RawTopology, n: usize) -> Result<TopologyKind, SceneErr
             format!("unknown topology {other:?} (expected \"random-tree\", \"ring\", \"path\" or \"complete\")"),
         )),
     }
-}
-
-/// The default contact stiffness (measured: the table in the rapier backend's doc comment).
-pub const DEFAULT_CONTACT_FREQUENCY: f64 = 30.0;
-
-fn resolve_physics(raw: RawPhysics) -> Result<PhysicsSpec, SceneError> {
-    let restitution = non_negative("physics.restitution", raw.restitution.unwrap_or(0.0))?;
-    if restitution > 1.0 {
-        return Err(SceneError::at(
-            "physics.restitution",
-            format!("must be at most 1, got {restitution}"),
-        ));
-    }
-    let solver_iterations = raw.solver_iterations.unwrap_or(4);
-    if solver_iterations == 0 {
-        return Err(SceneError::at(
-            "physics.solver_iterations",
-            "must be at least 1",
-        ));
-    }
-    Ok(PhysicsSpec {
-        restitution,
-        friction: non_negative("physics.friction", raw.friction.unwrap_or(0.5))?,
-        solver_iterations,
-        contact_frequency: positive(
-            "physics.contact_frequency",
-            raw.contact_frequency.unwrap_or(DEFAULT_CONTACT_FREQUENCY),
-        )?,
-    })
 }
 
 fn resolve_neighbors(raw: RawNeighbors, c: &ControllerParams) -> Result<NeighborsSpec, SceneError> {

@@ -1,4 +1,4 @@
-//! The `rapier` backend (SPEC §2 step 6): every robot is a dynamic rapier rigid body — a ball of
+//! The `rapier` backend (docs/semantics.md §2.6): every robot is a dynamic rapier rigid body — a ball of
 //! radius `R_b` and mass `m`, rotations locked, no gravity, no damping (the controller damps),
 //! sleeping off, `restitution` and `friction` from `[physics]`. Contacts are real: bodies touch,
 //! push and are pushed.
@@ -41,7 +41,7 @@ pub mod wheels;
 pub use physics::{Ball, BodyPose, Physics, WorldSettings};
 
 use super::arena::Arena;
-use super::drive::Wheels;
+use super::drive::{Turn, Wheels};
 use super::{Actuator, Backend, StepReport, SubstepFn};
 use crate::scene::Scene;
 use swarmseg_core::{Dim, Vector};
@@ -117,9 +117,14 @@ where
     ) -> Self {
         let h = scene.dt() / scene.substeps() as f64;
         let walls = scene.arena_spec().is_some();
+        let physics = scene.physics();
         let settings = WorldSettings {
-            solver_iterations: scene.physics().solver_iterations,
-            contact_frequency: scene.physics().contact_frequency,
+            solver_iterations: physics.solver_iterations,
+            contact_frequency: physics.contact_frequency,
+            contact_damping: physics.contact_damping,
+            prediction_distance: physics.prediction_distance,
+            stabilization_iterations: physics.stabilization_iterations,
+            pgs_iterations: physics.pgs_iterations,
             ccd: walls,
         };
         let mut world = <Dim<D>>::world(h, &settings);
@@ -162,6 +167,7 @@ where
                     };
                     n
                 ],
+                turns: vec![Turn::default(); n],
                 poses: Vec::with_capacity(n),
                 applied: vec![Wrench::default(); n],
                 external: vec![Wrench::default(); n],
@@ -190,7 +196,7 @@ where
             arena: scene.arena::<D>(),
             wall_slop: WALL_SLOP_OF_RADIUS * ball.radius,
         };
-        backend.read_back(None, true);
+        backend.read_back(None, true, true);
         backend
     }
 
@@ -205,7 +211,7 @@ where
             drive.poses.clear();
             drive.external.fill(Wrench::default());
         }
-        self.read_back(None, true);
+        self.read_back(None, true, true);
     }
 
     /// Rebuilds rapier's broad phase once the bodies have moved, on average, `rebuild_drift`
@@ -261,10 +267,11 @@ where
 
     /// Reads every body's position and velocity, its speed first capped at `max` (if any):
     /// one visit of each body. Unicycles (never capped here: their wheels hold the capped
-    /// command) also give their heading and yaw rate and what contacts did to them since the
-    /// last read (`first`: nothing yet); their velocity as the controller reads it is their
-    /// odometry's, and the largest skid speed is returned.
-    fn read_back(&mut self, max: Option<f64>, first: bool) -> f64 {
+    /// command) also give their heading (its angle only at the step's `last` sub-step) and yaw
+    /// rate and what contacts did to them since the last read (`first`: nothing yet); their
+    /// velocity as the controller reads it is their odometry's, and the largest skid speed is
+    /// returned.
+    fn read_back(&mut self, max: Option<f64>, first: bool, last: bool) -> f64 {
         let h = self.h;
         let Some(drive) = &mut self.drive else {
             for ((b, q), v) in self.bodies.iter().zip(&mut self.q).zip(&mut self.v) {
@@ -284,7 +291,10 @@ where
             let pose = <Dim<D>>::read_pose(&self.world, *b);
             let (slide, odometry) = Drive::odometry(&pose);
             skid = skid.max(slide);
-            (*q, *v, *heading) = (pose.q, odometry, pose.heading);
+            (*q, *v) = (pose.q, odometry);
+            if last {
+                *heading = pose.theta();
+            }
             if first {
                 drive.poses.push(pose);
             } else {
@@ -322,15 +332,16 @@ where
     /// Gives each unicycle the wheels' and tyres' force and torque for the next rapier step.
     fn apply_wheels(&mut self) {
         let Some(drive) = &mut self.drive else { return };
-        for ((((b, pose), cmd), ext), applied) in self
+        for (((((b, pose), cmd), turn), ext), applied) in self
             .bodies
             .iter()
             .zip(&drive.poses)
             .zip(&drive.wheels)
+            .zip(&drive.turns)
             .zip(&drive.external)
             .zip(&mut drive.applied)
         {
-            *applied = drive.servo.wrench(pose, cmd, ext, self.h);
+            *applied = drive.servo.wrench(pose, cmd, turn, ext, self.h);
             <Dim<D>>::set_wrench(&mut self.world, *b, &applied.force(), applied.torque);
         }
     }
@@ -404,11 +415,11 @@ where
         if let Some(drive) = &mut self.drive {
             let dt = self.h * self.substeps as f64;
             (report.max_applied, report.wheels_saturated) =
-                drive.command(u, &self.actuator, dt);
+                drive.command(u, &self.actuator, dt, self.h);
             for k in 1..=self.substeps {
                 self.apply_wheels();
                 self.rapier_step(&mut report);
-                let skid = self.read_back(None, false);
+                let skid = self.read_back(None, false, k == self.substeps);
                 self.keep_inside();
                 report.max_skid_speed = report.max_skid_speed.max(skid);
                 after_substep(k, &self.q);
@@ -423,7 +434,7 @@ where
         for k in 1..=self.substeps {
             self.apply_forces(k == 1);
             self.rapier_step(&mut report);
-            self.read_back(self.actuator.max_speed, false);
+            self.read_back(self.actuator.max_speed, false, k == self.substeps);
             self.keep_inside();
             after_substep(k, &self.q);
         }

@@ -81,6 +81,13 @@ pub struct WorldSettings {
     pub solver_iterations: u32,
     /// The natural frequency of the soft contacts, Hz.
     pub contact_frequency: f64,
+    /// Their damping ratio.
+    pub contact_damping: f64,
+    /// How far ahead contacts are made, m.
+    pub prediction_distance: f64,
+    /// Stabilization and inner PGS iterations per solver iteration.
+    pub stabilization_iterations: u32,
+    pub pgs_iterations: u32,
     /// Continuous collision detection against fixed colliders (the walls): on when the world
     /// has walls, off otherwise (module docs).
     pub ccd: bool,
@@ -93,10 +100,18 @@ pub struct BodyPose<const D: usize> {
     pub q: Vector<D>,
     /// Velocity.
     pub v: Vector<D>,
-    /// Heading about the plane's normal, rad.
-    pub heading: f64,
+    /// The unit vector of its heading in the plane, `(cos θ, sin θ)` (rapier keeps the
+    /// rotation so: no trigonometry to read it).
+    pub a: [f64; 2],
     /// Yaw rate, rad/s.
     pub yaw_rate: f64,
+}
+
+impl<const D: usize> BodyPose<D> {
+    /// The heading `θ` in `(−π, π]`.
+    pub fn theta(&self) -> f64 {
+        self.a[1].atan2(self.a[0])
+    }
 }
 
 /// A robot's body and material.
@@ -124,8 +139,8 @@ mod yaw2 {
     pub fn torque(t: f64) -> AngVector {
         t as f32
     }
-    pub fn heading(r: &Rotation) -> f64 {
-        r.angle() as f64
+    pub fn heading(r: &Rotation) -> [f64; 2] {
+        [r.cos() as f64, r.sin() as f64]
     }
     pub fn rate(w: AngVector) -> f64 {
         w as f64
@@ -147,8 +162,10 @@ mod yaw3 {
     pub fn torque(t: f64) -> AngVector {
         Vector::new(0.0, 0.0, t as f32)
     }
-    pub fn heading(r: &Rotation) -> f64 {
-        r.to_euler(rapier3d::glamx::EulerRot::ZYX).0 as f64
+    pub fn heading(r: &Rotation) -> [f64; 2] {
+        let x = *r * Vector::X;
+        let norm = (x.x * x.x + x.y * x.y).sqrt() as f64;
+        [x.x as f64 / norm, x.y as f64 / norm]
     }
     pub fn rate(w: AngVector) -> f64 {
         w.z as f64
@@ -172,9 +189,14 @@ macro_rules! rapier_physics {
                     // CCD sweeps fast dynamic bodies against the fixed colliders: off without
                     // walls, where there are none (module docs).
                     max_ccd_substeps: usize::from(settings.ccd),
+                    normalized_prediction_distance: settings.prediction_distance as f32,
+                    num_internal_stabilization_iterations: settings.stabilization_iterations
+                        as usize,
+                    num_internal_pgs_iterations: settings.pgs_iterations as usize,
                     ..Default::default()
                 };
                 p.contact_softness.natural_frequency = settings.contact_frequency as f32;
+                p.contact_softness.damping_ratio = settings.contact_damping as f32;
                 PhysicsWorld {
                     gravity: Vector::ZERO,
                     integration_parameters: p,
@@ -249,7 +271,7 @@ macro_rules! rapier_physics {
                 BodyPose {
                     q: Vector::<$d>::from_fn(|k, _| q[k] as f64),
                     v: Vector::<$d>::from_fn(|k, _| v[k] as f64),
-                    heading: $yaw::heading(b.rotation()),
+                    a: $yaw::heading(b.rotation()),
                     yaw_rate: $yaw::rate(b.angvel()),
                 }
             }

@@ -34,7 +34,7 @@
 //! hold the capped command, and what a contact adds is the push the servo meets next.
 //! `tests/unicycle.rs` measures the servo against the ideal arc and the skid threshold.
 
-use super::super::drive::{chord_velocity, frame, lift, planar, Unicycle, Wheels, GRAVITY};
+use super::super::drive::{chord_velocity, lift, planar, Heading, Turn, Unicycle, Wheels, GRAVITY};
 use super::super::Actuator;
 use super::physics::BodyPose;
 use swarmseg_core::Vector;
@@ -67,17 +67,20 @@ impl Servo {
         }
     }
 
-    /// The force and torque on a body at `pose` driven at `cmd` for a sub-step of `h`, with
-    /// `ext` what contacts did to it in the last sub-step.
+    /// The force and torque on a body at `pose` driven at `cmd` (whose turn a sub-step of `h`
+    /// is `turn`), with `ext` what contacts did to it in the last sub-step.
     pub fn wrench<const D: usize>(
         &self,
         pose: &BodyPose<D>,
         cmd: &Wheels,
+        turn: &Turn,
         ext: &Wrench,
         h: f64,
     ) -> Wrench {
-        let (a, n) = frame(pose.heading);
-        let target = chord_velocity(pose.heading, cmd.v, cmd.omega, h);
+        let a = pose.a;
+        let n = [-a[1], a[0]];
+        let head = Heading { theta: 0.0, a };
+        let target = chord_velocity(&head, cmd.v, cmd.omega, turn, h);
         let v = planar(&pose.v);
         let k = self.mass / h;
         let need = [
@@ -150,8 +153,9 @@ pub struct Drive<const D: usize> {
     pub model: Unicycle,
     /// The wheels and tyres.
     pub servo: Servo,
-    /// Each robot's command this control step.
+    /// Each robot's command this control step, and its turn a sub-step.
     pub wheels: Vec<Wheels>,
+    pub turns: Vec<Turn>,
     /// Each body's pose after the last sub-step.
     pub poses: Vec<BodyPose<D>>,
     /// What the servo gave each body for the last sub-step, and what contacts added.
@@ -162,19 +166,22 @@ pub struct Drive<const D: usize> {
 }
 
 impl<const D: usize> Drive<D> {
-    /// Steps 1–4 of §2.7 for every robot: the command `u`, clamped, as wheel speeds. Returns
-    /// the largest `‖m·u‖` applied and how many robots' wheels saturated.
-    pub fn command(&mut self, u: &[Vector<D>], a: &Actuator, dt: f64) -> (f64, usize) {
+    /// Steps 1–4 of §2.7 for every robot: the command `u`, clamped, as wheel speeds held over
+    /// sub-steps of `h`. Returns the largest `‖m·u‖` applied and how many robots' wheels
+    /// saturated.
+    pub fn command(&mut self, u: &[Vector<D>], a: &Actuator, dt: f64, h: f64) -> (f64, usize) {
         let mut max_applied = 0.0f64;
         let mut saturated = 0;
-        for ((w, pose), u) in self.wheels.iter_mut().zip(&self.poses).zip(u) {
+        let robots = self.wheels.iter_mut().zip(&mut self.turns).zip(&self.poses);
+        for (((w, turn), pose), u) in robots.zip(u) {
             let (force, norm) = a.force(u);
             max_applied = max_applied.max(norm);
-            let (dir, _) = frame(pose.heading);
+            let dir = pose.a;
             let speed = dir[0] * pose.v[0] + dir[1] * pose.v[1];
             *w = self
                 .model
-                .command(pose.heading, speed, planar(&(force / a.mass)), dt, a.max_speed);
+                .command(dir, speed, planar(&(force / a.mass)), dt, a.max_speed);
+            *turn = Turn::new(w.omega, h);
             saturated += usize::from(w.saturated);
         }
         (max_applied, saturated)
@@ -182,7 +189,8 @@ impl<const D: usize> Drive<D> {
 
     /// A body's skid speed, `|n·V|`, and the velocity its odometry reads, `(a·V)·a`.
     pub fn odometry(pose: &BodyPose<D>) -> (f64, Vector<D>) {
-        let (a, n) = frame(pose.heading);
+        let a = pose.a;
+        let n = [-a[1], a[0]];
         let v = planar(&pose.v);
         let forward = a[0] * v[0] + a[1] * v[1];
         let skid = (n[0] * v[0] + n[1] * v[1]).abs();
@@ -217,7 +225,7 @@ mod tests {
         BodyPose {
             q: Vector::<2>::zeros(),
             v: Vector::<2>::zeros(),
-            heading,
+            a: Heading::new(heading).a,
             yaw_rate: 0.0,
         }
     }
@@ -231,8 +239,9 @@ mod tests {
             saturated: false,
         };
         let h = 0.004;
-        let w = s.wrench(&at_rest(0.3), &cmd, &Wrench::default(), h);
-        let c = chord_velocity(0.3, 0.15, 2.0, h);
+        let turn = Turn::new(2.0, h);
+        let w = s.wrench(&at_rest(0.3), &cmd, &turn, &Wrench::default(), h);
+        let c = chord_velocity(&Heading::new(0.3), 0.15, 2.0, &turn, h);
         let f = w.force;
         assert!((f[0] * h - c[0]).abs() < 1e-12 && (f[1] * h - c[1]).abs() < 1e-12);
         assert!((w.torque * h / s.inertia - 2.0).abs() < 1e-12);
@@ -241,7 +250,7 @@ mod tests {
             force: [0.0, 0.7],
             torque: 0.01,
         };
-        let w2 = s.wrench(&at_rest(0.3), &cmd, &push, h);
+        let w2 = s.wrench(&at_rest(0.3), &cmd, &turn, &push, h);
         assert!((w2.force[1] - (w.force[1] - 0.7)).abs() < 1e-12);
         assert!((w2.torque - (w.torque - 0.01)).abs() < 1e-12);
     }
@@ -256,7 +265,8 @@ mod tests {
             saturated: false,
         };
         let none = Wrench::default();
-        let w = s.wrench(&at_rest(0.0), &cmd, &none, 0.001);
+        let straight = Turn::new(0.0, 0.001);
+        let w = s.wrench(&at_rest(0.0), &cmd, &straight, &none, 0.001);
         let (f, t) = (w.force, w.torque);
         assert!((f[0] - 4.905).abs() < 1e-9 && f[1].abs() < 1e-12 && t.abs() < 1e-12);
         // Pushed sideways at 1 m/s: the grip resists with its whole μ·m·g, no more.
@@ -267,11 +277,11 @@ mod tests {
             omega: 0.0,
             saturated: false,
         };
-        let f = s.wrench(&pose, &still, &none, 0.001).force;
+        let f = s.wrench(&pose, &still, &straight, &none, 0.001).force;
         assert!((f[1] + 4.905).abs() < 1e-9, "{f:?}");
         // The motors bind first when max_force is below the grip.
         let s = servo(Some(1.0), 0.5);
-        let f = s.wrench(&at_rest(0.0), &cmd, &none, 0.001).force;
+        let f = s.wrench(&at_rest(0.0), &cmd, &straight, &none, 0.001).force;
         assert!((f[0] - 1.0).abs() < 1e-12, "{f:?}");
         // A turn in place within the motors' torque: (F_R − F_L)·L/2 with F_R = −F_L = 0.5 N.
         let spin = Wheels {
@@ -279,7 +289,7 @@ mod tests {
             omega: 100.0,
             saturated: false,
         };
-        let w = s.wrench(&at_rest(0.0), &spin, &none, 0.001);
+        let w = s.wrench(&at_rest(0.0), &spin, &Turn::new(100.0, 0.001), &none, 0.001);
         let (f, t) = (w.force, w.torque);
         assert!(f[0].abs() < 1e-12 && f[1].abs() < 1e-12, "{f:?}");
         assert!((t - 0.5 * 0.105).abs() < 1e-12, "{t}");
