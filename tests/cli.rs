@@ -61,7 +61,15 @@ fn robotarium_json_is_segregated_without_collisions() {
 fn wall_and_wheel_fields_only_where_they_apply() {
     let json = |scene: &str, backend: &str| -> serde_json::Value {
         let path = common::root().join(format!("scenes/{scene}.toml"));
-        let args = ["run", path.to_str().unwrap(), "--json", "--steps", "300", "--backend", backend];
+        let args = [
+            "run",
+            path.to_str().unwrap(),
+            "--json",
+            "--steps",
+            "300",
+            "--backend",
+            backend,
+        ];
         let (code, out, err) = common::cli(&args);
         assert_eq!(code, 0, "{err}");
         serde_json::from_str(&out).unwrap()
@@ -74,7 +82,10 @@ fn wall_and_wheel_fields_only_where_they_apply() {
     let w = ideal["wheel_saturation"].as_f64().unwrap();
     assert!((0.0..=1.0).contains(&w), "a fraction: {w}");
     assert_eq!(has(&json("robotarium", "rapier")), [true, true, true]);
-    assert_eq!(has(&json("robotarium-holonomic", "rapier")), [true, false, false]);
+    assert_eq!(
+        has(&json("robotarium-holonomic", "rapier")),
+        [true, false, false]
+    );
     assert_eq!(has(&json("curve-a", "ideal")), [false, false, false]);
 }
 
@@ -190,8 +201,9 @@ fn bench_neighbors_prints_a_table_with_ratios() {
         out.contains("ideal-step") && out.contains("rapier-bare-step"),
         "{out}"
     );
-    // Interleaved, the rapier step beside the bare one: the overhead line (issue 14's measure)
-    // follows the table; without the bare step there is nothing to print it from.
+    // Interleaved, the rapier step beside the bare one: below the table, our share of the
+    // rapier step from its own steps, and the old measure against the bare step, labelled as
+    // the bound it is.
     let (code, out, err) = step(&[
         "--only",
         "rapier-step,rapier-bare-step",
@@ -200,22 +212,34 @@ fn bench_neighbors_prints_a_table_with_ratios() {
         "2",
     ]);
     assert_eq!(code, 0, "{err}");
-    let overhead = "(rapier-step − rapier-bare-step) / rapier-bare-step: ";
-    let line = out.lines().find(|l| l.starts_with(overhead));
-    let values: Vec<f64> = line
-        .unwrap_or_else(|| panic!("no overhead line in\n{out}"))
-        .trim_start_matches(overhead)
-        .split(',')
-        .map(|v| v.split_whitespace().next().unwrap().parse().unwrap())
-        .collect();
+    let ours = "ours / rapier's, (rapier-step − rapier-physics) / rapier-physics: ";
+    let bare = "(rapier-step − rapier-bare-step) / rapier-bare-step: ";
+    // The numbers after `prefix` on its line, up to the first `;` or `over`.
+    let numbers = |out: &str, prefix: &str| -> Vec<f64> {
+        let line = out.lines().find(|l| l.starts_with(prefix));
+        line.unwrap_or_else(|| panic!("no {prefix:?} line in\n{out}"))
+            .trim_start_matches(prefix)
+            .split(';')
+            .next()
+            .unwrap()
+            .split(", ")
+            .filter_map(|v| v.split_whitespace().next()?.parse().ok())
+            .collect()
+    };
+    let shares = numbers(&out, bare);
     assert!(
-        values.len() == 2 && values.iter().all(|v| v.is_finite() && *v > -1.0),
+        shares.len() == 2 && shares.iter().all(|v| v.is_finite() && *v > -1.0),
         "{out}"
     );
-    let (code, out, err) = step(&["--only", "rapier-step"]);
+    assert!(out.contains("a lower bound on our share"), "{out}");
+    let share = numbers(&out, ours);
+    assert!(share.len() == 1 && share[0] > 0.0, "{out}");
+    assert!(out.contains("broad-phase rebuilds among them"), "{out}");
+    // rapier-physics is made from rapier-step's steps: asked alone, rapier-step comes too.
+    let (code, out, err) = step(&["--only", "rapier-physics"]);
     assert_eq!(code, 0, "{err}");
     assert!(
-        out.contains("rapier-step") && !out.contains(overhead),
+        out.contains("rapier-step") && out.contains(ours) && !out.contains(bare),
         "{out}"
     );
 }

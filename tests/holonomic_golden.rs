@@ -8,10 +8,37 @@
 //! rapier, touch). `tests/golden/robotarium-open.toml` is the Robotarium scene as it was then
 //! (holonomic discs in the open plane); `scenes/robotarium.toml` is now the experiment as run,
 //! with unicycles and walls.
+//!
+//! The rapier backend's contact defaults changed after that build (issue 35: stiffer contacts,
+//! more solver iterations, a prediction distance that follows the bodies' speed), so the rapier
+//! entries run with the old settings written out in the scene's `[physics]` table
+//! ([`OLD_PHYSICS`]): what must not have changed is everything else.
 
 mod common;
 
 use serde_json::Value;
+
+/// The `[physics]` defaults of commit 83354b4 (rapier's own).
+const OLD_PHYSICS: &str =
+    "adaptive_prediction = false\ncontact_frequency = 30.0\nsolver_iterations = 4\n";
+
+/// `file` with [`OLD_PHYSICS`] in its `[physics]` table, written beside the test's other
+/// outputs; the path to run.
+fn with_old_physics(file: &std::path::Path) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(file).unwrap();
+    let text = match text.find("\n[physics]\n") {
+        Some(at) => {
+            let cut = at + "\n[physics]\n".len();
+            format!("{}{OLD_PHYSICS}{}", &text[..cut], &text[cut..])
+        }
+        None => format!("{text}\n[physics]\n{OLD_PHYSICS}"),
+    };
+    let dir = common::root().join("target/holonomic-golden");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join(file.file_name().unwrap());
+    std::fs::write(&out, text).unwrap();
+    out
+}
 
 #[test]
 fn holonomic_summaries_are_bit_identical_to_before_drives_and_walls() {
@@ -28,6 +55,11 @@ fn holonomic_summaries_are_bit_identical_to_before_drives_and_walls() {
         if !scene.exists() {
             panic!("{file} is gone: update tests/golden/holonomic.json's list");
         }
+        let scene = if backend == "rapier" {
+            with_old_physics(&scene)
+        } else {
+            scene
+        };
         let (code, out, err) = common::cli(&[
             "run",
             scene.to_str().unwrap(),

@@ -163,7 +163,7 @@ fn threads_do_not_change_a_step() {
         swarmseg::swarmseg_sim::threads::PARALLEL_MIN + 500,
         2,
         swarmseg::swarmseg_sim::BackendKind::Ideal,
-        false,
+        swarmseg::swarmseg_bench::workload::Robots::Plain,
     );
     let one = rayon_one_thread();
     let mut a = swarmseg::swarmseg_sim::Simulation::<2>::new(&scene).unwrap();

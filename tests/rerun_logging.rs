@@ -114,7 +114,11 @@ fn memory_recording_2d_has_entities_points_and_class_ids() {
                 .collect::<Vec<_>>()
         })
         .collect();
-    assert_eq!(arrows, vec![scene.robot_count(); 21], "one heading a robot a frame");
+    assert_eq!(
+        arrows,
+        vec![scene.robot_count(); 21],
+        "one heading a robot a frame"
+    );
 }
 
 /// A holonomic scene in the open plane logs no headings, chassis, walls or their series.
@@ -125,7 +129,10 @@ fn holonomic_open_recording_has_no_drive_or_walls() {
     for absent in ["/swarm/headings", "/swarm/chassis", "/swarm/arena"] {
         assert!(!paths.contains(absent), "{absent} logged: {paths:?}");
     }
-    assert!(!paths.iter().any(|p| p.starts_with("/metrics/robot")), "{paths:?}");
+    assert!(
+        !paths.iter().any(|p| p.starts_with("/metrics/robot")),
+        "{paths:?}"
+    );
 }
 
 #[test]
@@ -306,7 +313,11 @@ fn recordings_carry_the_layout_a_researcher_wants() {
         ),
         // GRITSbots in walls: the "wheels and walls" series beside the curve controller's
         // three; on rapier the contacts too.
-        (common::shipped("robotarium").with_steps(20).unwrap(), "2D", 4),
+        (
+            common::shipped("robotarium").with_steps(20).unwrap(),
+            "2D",
+            4,
+        ),
         (
             common::shipped("robotarium")
                 .with_steps(20)

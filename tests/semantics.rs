@@ -38,7 +38,9 @@ fn project_files() -> Vec<PathBuf> {
     }
     let root = common::root();
     let mut files = vec![root.join("README.md")];
-    for dir in ["crates", "src", "tests", "benches", "scenes", "docs", "tools", "fuzz"] {
+    for dir in [
+        "crates", "src", "tests", "benches", "scenes", "docs", "tools", "fuzz",
+    ] {
         walk(&root.join(dir), &mut files);
     }
     files
@@ -51,8 +53,12 @@ fn citations(text: &str) -> Vec<String> {
     for (at, _) in text.match_indices("semantics.md") {
         let mut rest = &text[at + "semantics.md".len()..];
         loop {
-            let trimmed = rest.trim_start_matches([' ', ',', '\n']).trim_start_matches("and ");
-            let Some(after) = trimmed.strip_prefix('§') else { break };
+            let trimmed = rest
+                .trim_start_matches([' ', ',', '\n'])
+                .trim_start_matches("and ");
+            let Some(after) = trimmed.strip_prefix('§') else {
+                break;
+            };
             let number: String = after
                 .chars()
                 .take_while(|c| c.is_ascii_digit() || *c == '.')
@@ -71,15 +77,22 @@ fn citations(text: &str) -> Vec<String> {
 #[test]
 fn every_cited_section_exists() {
     let have = sections();
-    for s in ["1", "2", "2.5", "2.6", "2.7", "2.8", "3", "4", "5", "6", "7"] {
-        assert!(have.iter().any(|h| h == s), "docs/semantics.md has no §{s}: {have:?}");
+    for s in [
+        "1", "2", "2.5", "2.6", "2.7", "2.8", "3", "4", "5", "6", "7",
+    ] {
+        assert!(
+            have.iter().any(|h| h == s),
+            "docs/semantics.md has no §{s}: {have:?}"
+        );
     }
     let mut count = 0;
     for path in project_files() {
         if path.ends_with("tests/semantics.rs") {
             continue;
         }
-        let Ok(text) = std::fs::read_to_string(&path) else { continue };
+        let Ok(text) = std::fs::read_to_string(&path) else {
+            continue;
+        };
         for number in citations(&text) {
             assert!(
                 have.contains(&number),
@@ -89,7 +102,10 @@ fn every_cited_section_exists() {
             count += 1;
         }
     }
-    assert!(count >= 60, "only {count} citations found: is the scan looking?");
+    assert!(
+        count >= 60,
+        "only {count} citations found: is the scan looking?"
+    );
 }
 
 #[test]
@@ -98,7 +114,9 @@ fn nothing_cites_the_outside_contract() {
         if path.ends_with("tests/semantics.rs") {
             continue;
         }
-        let Ok(text) = std::fs::read_to_string(&path) else { continue };
+        let Ok(text) = std::fs::read_to_string(&path) else {
+            continue;
+        };
         for needle in ["SPEC §", "SPEC.md", "shared/SPEC"] {
             assert!(
                 !text.contains(needle),

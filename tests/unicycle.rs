@@ -94,13 +94,19 @@ fn rapier_unicycles_follow_the_ideal_arcs_without_contacts() {
     // The command is capped at 0.15 m/s, below the wheels' 0.2: they saturate in turns.
     assert!(saturated > 30, "the wheels saturated: {saturated}");
     // rapier is f32: its heading gains ~1e-8 rad of rounding a sub-step, 8,000 sub-steps here.
-    assert!(apart < 1e-4, "1 iteration: {apart} m apart after 1000 steps");
+    assert!(
+        apart < 1e-4,
+        "1 iteration: {apart} m apart after 1000 steps"
+    );
     assert!(turned < 3e-4, "1 iteration: headings {turned} apart");
     // rapier's default 4 iterations integrate each step in 4 parts of their own: the servo's
     // force lands the body a little off the arc while it accelerates.
     let (apart, turned, _) = ideal_against_rapier(&free_unicycles(4), 1000);
     println!("4 iterations: {apart:.2e} m, {turned:.2e} rad");
-    assert!(apart < 2e-3, "4 iterations: {apart} m apart after 1000 steps");
+    assert!(
+        apart < 2e-3,
+        "4 iterations: {apart} m apart after 1000 steps"
+    );
     assert!(turned < 1e-2, "4 iterations: headings {turned} apart");
 }
 
@@ -174,8 +180,13 @@ fn tyres_hold_below_their_grip_and_skid_above_it() {
         let (slid, skid) = pushed_sideways(push, mu, steps);
         let (slid_longer, _) = pushed_sideways(push, mu, 2 * steps);
         let bound = h * h * push + (h * push).powi(2) / (2.0 * (grip - push));
-        println!("{fraction} of the grip: slid {slid:.2e} m (bound {bound:.2e}), skid {skid:.2e} m/s");
-        assert!(slid.abs() < 1.5 * bound, "{fraction}·μmg: slid {slid} m in {t} s");
+        println!(
+            "{fraction} of the grip: slid {slid:.2e} m (bound {bound:.2e}), skid {skid:.2e} m/s"
+        );
+        assert!(
+            slid.abs() < 1.5 * bound,
+            "{fraction}·μmg: slid {slid} m in {t} s"
+        );
         assert!(skid.abs() < 1e-6, "{fraction}·μmg: skids at {skid} m/s");
         assert!((slid_longer - slid).abs() < 1e-9, "{fraction}·μmg: creeps");
     }

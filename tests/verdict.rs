@@ -48,7 +48,8 @@ fn a_scattered_swarm_with_disjoint_hulls_and_no_mixed_pairs_is_not_segregated() 
 /// mixed pairs few or none, but groups are scattered: not segregated, on either backend.
 #[test]
 fn robotarium_without_its_speed_cap_flies_apart_and_is_not_segregated() {
-    let text = std::fs::read_to_string(common::root().join("scenes/robotarium-holonomic.toml")).unwrap();
+    let text =
+        std::fs::read_to_string(common::root().join("scenes/robotarium-holonomic.toml")).unwrap();
     let text = text
         .lines()
         .filter(|l| !l.starts_with("max_speed"))

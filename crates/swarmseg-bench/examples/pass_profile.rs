@@ -12,9 +12,14 @@ fn run<const D: usize>(n: usize, skin: f64)
 where
     Dim<D>: SimDim<D>,
 {
-    let scene = step_scene(n, D, BackendKind::Ideal, false)
-        .edit(|r| r.neighbors.skin = Some(skin))
-        .unwrap();
+    let scene = step_scene(
+        n,
+        D,
+        BackendKind::Ideal,
+        swarmseg_bench::workload::Robots::Plain,
+    )
+    .edit(|r| r.neighbors.skin = Some(skin))
+    .unwrap();
     let mut sim = Simulation::<D>::new(&scene).unwrap();
     let c = scene.controller();
     let radii = Radii {

@@ -3,7 +3,7 @@
 
 use crate::canonical;
 use crate::methods::Method;
-use crate::steps::{StepKind, Workload};
+use crate::steps::{Share, StepKind, Workload};
 use crate::workload::{motion, Shape};
 use std::time::{Duration, Instant};
 use swarmseg_core::Dim;
@@ -284,20 +284,74 @@ fn interleaved<T>(
 /// within a slow minute of the machine.
 const STEP_TURN: Duration = Duration::from_millis(100);
 
+/// The rows of [`steps`], and what `rapier-step`'s own steps spent when it was timed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepTable {
+    /// One row per workload asked for, in that order (`rapier-step` added before
+    /// `rapier-physics` when only the latter was asked for).
+    pub rows: Vec<Row>,
+    /// Every step of the `rapier-step` workload, whole and rapier's part.
+    pub share: Option<Share>,
+}
+
 /// Times each workload of `kinds` for `n` robots in `D` dimensions, after one untimed call of
 /// each (and `timing.warmup` more), in turn or interleaved; each workload's timing ends with
 /// a window of steps ([`Workload::window_done`]), so all of them cover whole windows but the
-/// first calls.
+/// first calls. `rapier-physics` is not a workload of its own here: it is rapier's part of
+/// `rapier-step`'s steps (every one of them, timed inside the backend), so the two come from
+/// the same steps.
 pub fn steps<const D: usize>(
     n: usize,
     kinds: &[StepKind],
     timing: Timing,
     progress: &mut dyn FnMut(&str),
-) -> Vec<Row>
+) -> StepTable
 where
     Dim<D>: SimDim<D>,
 {
+    let mut asked: Vec<StepKind> = Vec::new();
+    for &k in kinds {
+        if k == StepKind::RapierPhysics && !kinds.contains(&StepKind::Rapier) {
+            asked.push(StepKind::Rapier);
+        }
+        asked.push(k);
+    }
+    let timed: Vec<StepKind> = asked
+        .iter()
+        .copied()
+        .filter(|&k| k != StepKind::RapierPhysics)
+        .collect();
+    let (times, share) = time_steps::<D>(n, &timed, timing, progress);
     let row = |k: StepKind, samples: Vec<Duration>| Row::of(k.name(), false, D, n, samples, None);
+    let mut times: Vec<Option<Vec<Duration>>> = times.into_iter().map(Some).collect();
+    let rows = asked
+        .iter()
+        .map(|&k| match k {
+            StepKind::RapierPhysics => {
+                let share = share.as_ref().expect("rapier-step was timed");
+                row(k, share.physics.clone())
+            }
+            _ => {
+                let at = timed.iter().position(|&t| t == k).expect("timed");
+                row(k, times[at].take().expect("one row per workload"))
+            }
+        })
+        .collect();
+    StepTable { rows, share }
+}
+
+/// The samples of each of `kinds`, and `rapier-step`'s [`Share`] when it is one of them.
+fn time_steps<const D: usize>(
+    n: usize,
+    kinds: &[StepKind],
+    timing: Timing,
+    progress: &mut dyn FnMut(&str),
+) -> (Vec<Vec<Duration>>, Option<Share>)
+where
+    Dim<D>: SimDim<D>,
+{
+    let share_of =
+        |k: StepKind, w: &Workload<D>| (k == StepKind::Rapier).then(|| w.share().clone());
     let mut set_up = |k: StepKind| {
         progress(k.name());
         let mut w = Workload::<D>::new(k, n);
@@ -305,20 +359,25 @@ where
         w
     };
     match timing.order {
-        Order::InTurn => kinds
-            .iter()
-            .map(|&k| {
-                let mut w = set_up(k);
-                for _ in 0..timing.warmup {
-                    w.sample();
-                }
-                let mut times = time_calls(|| w.sample(), timing.min_samples, timing.budget);
-                while !w.window_done() {
-                    times.push(w.sample());
-                }
-                row(k, times)
-            })
-            .collect(),
+        Order::InTurn => {
+            let mut share = None;
+            let times = kinds
+                .iter()
+                .map(|&k| {
+                    let mut w = set_up(k);
+                    for _ in 0..timing.warmup {
+                        w.sample();
+                    }
+                    let mut times = time_calls(|| w.sample(), timing.min_samples, timing.budget);
+                    while !w.window_done() {
+                        times.push(w.sample());
+                    }
+                    share = share.take().or_else(|| share_of(k, &w));
+                    times
+                })
+                .collect();
+            (times, share)
+        }
         Order::Interleaved => {
             let mut all: Vec<_> = kinds.iter().map(|&k| set_up(k)).collect();
             progress("all workloads, interleaved");
@@ -331,7 +390,8 @@ where
                 Some(STEP_TURN),
                 Workload::window_done,
             );
-            kinds.iter().zip(times).map(|(&k, t)| row(k, t)).collect()
+            let share = kinds.iter().zip(&all).find_map(|(&k, w)| share_of(k, w));
+            (times, share)
         }
     }
 }
@@ -371,7 +431,12 @@ mod tests {
 
     #[test]
     fn interleaved_step_workloads_are_timed_in_warm_turns() {
-        let kinds = [StepKind::Ideal, StepKind::Rapier, StepKind::RapierBare];
+        let kinds = [
+            StepKind::Ideal,
+            StepKind::Rapier,
+            StepKind::RapierPhysics,
+            StepKind::RapierBare,
+        ];
         for order in [Order::InTurn, Order::Interleaved] {
             let timing = Timing {
                 min_samples: 4,
@@ -380,18 +445,39 @@ mod tests {
                 order,
             };
             let mut told = Vec::new();
-            let rows = steps::<2>(300, &kinds, timing, &mut |m| told.push(m.to_string()));
+            let table = steps::<2>(300, &kinds, timing, &mut |m| told.push(m.to_string()));
+            let rows = &table.rows;
             let names: Vec<_> = rows.iter().map(|r| r.name.as_str()).collect();
-            assert_eq!(names, ["ideal-step", "rapier-step", "rapier-bare-step"]);
+            assert_eq!(
+                names,
+                [
+                    "ideal-step",
+                    "rapier-step",
+                    "rapier-physics",
+                    "rapier-bare-step"
+                ]
+            );
+            // rapier-physics is rapier's part of rapier-step's own steps, every one of them.
+            let share = table.share.as_ref().expect("rapier-step was timed");
+            assert_eq!(share.physics.len() as u64, share.steps);
+            assert_eq!(rows[2].samples as u64, share.steps);
+            assert!(share.steps as usize > rows[1].samples, "{share:?}");
+            let physics: Duration = share.physics.iter().sum();
+            assert!(
+                physics > Duration::ZERO && physics < share.total,
+                "{share:?}"
+            );
+            assert!(share.ours_over_rapier() > 0.0);
             assert!(rows.iter().all(|r| r.samples >= 4), "{order:?}: {rows:?}");
             assert!(rows.iter().all(|r| r.mean > Duration::ZERO), "{rows:?}");
             if order == Order::InTurn {
                 // Whole windows: the untimed calls (1 + 2) and the timed ones end one.
-                let window = crate::steps::WINDOW as usize;
-                assert!(
-                    rows.iter().all(|r| (r.samples + 3) % window == 0),
-                    "{rows:?}"
-                );
+                for (r, k) in rows.iter().zip(kinds) {
+                    if k != StepKind::RapierPhysics {
+                        let window = k.window() as usize;
+                        assert_eq!((r.samples + 3) % window, 0, "{rows:?}");
+                    }
+                }
             } else {
                 assert_eq!(
                     told.last().map(String::as_str),

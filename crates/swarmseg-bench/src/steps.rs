@@ -2,7 +2,7 @@
 //! rapier step of the same bodies, and the neighbour pass alone, so the controller's share of
 //! the cost is visible.
 
-use crate::workload::step_scene;
+use crate::workload::{step_scene, Robots};
 use std::time::{Duration, Instant};
 use swarmseg_core::{Dim, Vector};
 use swarmseg_geometry::{BvhMode, NeighborSearch, ProximityPass, Radii, SearchMethod};
@@ -37,11 +37,15 @@ pub enum StepKind {
     IdealUnicycle,
     /// [`StepKind::Rapier`] with differential-drive robots (2D only).
     RapierUnicycle,
+    /// [`StepKind::Ideal`] behind the barrier-certificate safety layer.
+    IdealBarrier,
+    /// [`StepKind::Rapier`] behind the barrier-certificate safety layer.
+    RapierBarrier,
 }
 
 impl StepKind {
     /// Every workload.
-    pub const ALL: [StepKind; 9] = [
+    pub const ALL: [StepKind; 11] = [
         StepKind::Query,
         StepKind::BvhRebuildQuery,
         StepKind::Ideal,
@@ -51,6 +55,8 @@ impl StepKind {
         StepKind::RapierBare,
         StepKind::IdealUnicycle,
         StepKind::RapierUnicycle,
+        StepKind::IdealBarrier,
+        StepKind::RapierBarrier,
     ];
 
     /// Whether the workload exists in `dim` dimensions (unicycles are planar).
@@ -58,9 +64,40 @@ impl StepKind {
         dim == 2 || !self.unicycle()
     }
 
+    /// Whether it steps rapier bodies.
+    pub fn on_rapier(self) -> bool {
+        matches!(
+            self,
+            StepKind::Rapier
+                | StepKind::RapierPhysics
+                | StepKind::RapierBare
+                | StepKind::RapierUnicycle
+                | StepKind::RapierBarrier
+        )
+    }
+
+    /// Steps of a run timed before it starts over ([`WINDOW`], or [`RAPIER_WINDOW`] for the
+    /// rapier workloads).
+    pub fn window(self) -> u64 {
+        if self.on_rapier() {
+            RAPIER_WINDOW
+        } else {
+            WINDOW
+        }
+    }
+
     /// Whether its robots are unicycles.
     pub fn unicycle(self) -> bool {
         matches!(self, StepKind::IdealUnicycle | StepKind::RapierUnicycle)
+    }
+
+    /// What its robots are.
+    pub fn robots(self) -> Robots {
+        match self {
+            StepKind::IdealUnicycle | StepKind::RapierUnicycle => Robots::Unicycle,
+            StepKind::IdealBarrier | StepKind::RapierBarrier => Robots::Barrier,
+            _ => Robots::Plain,
+        }
     }
 
     /// Short name, as used on the command line and in bench ids.
@@ -75,6 +112,8 @@ impl StepKind {
             StepKind::RapierBare => "rapier-bare-step",
             StepKind::IdealUnicycle => "ideal-unicycle-step",
             StepKind::RapierUnicycle => "rapier-unicycle-step",
+            StepKind::IdealBarrier => "ideal-barrier-step",
+            StepKind::RapierBarrier => "rapier-barrier-step",
         }
     }
 }
@@ -84,6 +123,34 @@ impl StepKind {
 /// configurations. Robots converge onto the curve over a run, and the neighbour sets grow
 /// with the density, so "a step at step 5000" would be a different workload.
 pub const WINDOW: u64 = 50;
+
+/// [`WINDOW`] for the rapier workloads: long enough to hold rapier's broad-phase rebuilds (the
+/// backend rebuilds it once the bodies drifted 10 radii on average: in the bench's swarm, two
+/// in every window of 300 steps at N = 10³ and at 10⁴, by `swarmseg bench step`'s count),
+/// which a window of the first 50 steps never saw.
+pub const RAPIER_WINDOW: u64 = 300;
+
+/// What the steps of the `rapier-step` workload spent, all of them (timed or not, windows
+/// included): the whole step and the part inside rapier's own `step`, from the same steps.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Share {
+    /// Steps taken.
+    pub steps: u64,
+    /// Their whole time.
+    pub total: Duration,
+    /// Their time inside rapier's step, one entry a step.
+    pub physics: Vec<Duration>,
+    /// Broad-phase rebuilds among them.
+    pub rebuilds: u64,
+}
+
+impl Share {
+    /// Our part of a step over rapier's: `(step − physics) / physics`.
+    pub fn ours_over_rapier(&self) -> f64 {
+        let physics = self.physics.iter().sum::<Duration>().as_secs_f64();
+        (self.total.as_secs_f64() - physics) / physics
+    }
+}
 
 /// A workload of `n` robots in `D` dimensions: each [`Workload::sample`] call does one unit
 /// of its [`StepKind`] and returns how long that took (setup and untimed stepping excluded).
@@ -100,6 +167,8 @@ where
     bare: Option<RapierBackend<D>>,
     zeros: Vec<Vector<D>>,
     one_thread: Option<rayon::ThreadPool>,
+    /// `rapier-step` only: every step's whole time and rapier's part of it.
+    share: Share,
 }
 
 impl<const D: usize> Workload<D>
@@ -112,10 +181,11 @@ where
             StepKind::Rapier
             | StepKind::RapierPhysics
             | StepKind::RapierBare
-            | StepKind::RapierUnicycle => BackendKind::Rapier,
+            | StepKind::RapierUnicycle
+            | StepKind::RapierBarrier => BackendKind::Rapier,
             _ => BackendKind::Ideal,
         };
-        let scene = step_scene(n, D, backend, kind.unicycle());
+        let scene = step_scene(n, D, backend, kind.robots());
         let sim = Simulation::<D>::new(&scene).expect("the bench scene is valid");
         let bare = (kind == StepKind::RapierBare).then(|| {
             let actuator = Actuator {
@@ -154,6 +224,7 @@ where
             bare,
             zeros: vec![Vector::<D>::zeros(); n],
             one_thread,
+            share: Share::default(),
         }
     }
 
@@ -162,13 +233,20 @@ where
     /// step goes from ~70 ms in its first ten steps to ~90 ms in its last ten, the controlled
     /// one less), so two workloads compare alike only over whole windows.
     pub fn window_done(&self) -> bool {
-        self.sim.steps_done() >= WINDOW
+        self.sim.steps_done() >= self.kind.window()
+    }
+
+    /// `rapier-step`'s steps so far, every one of them ([`Share`]).
+    pub fn share(&self) -> &Share {
+        &self.share
     }
 
     /// One timed unit.
     pub fn sample(&mut self) -> Duration {
-        if self.sim.steps_done() >= WINDOW {
+        if self.window_done() {
+            let share = std::mem::take(&mut self.share);
             *self = Self::new(self.kind, self.n);
+            self.share = share;
         }
         match self.kind {
             StepKind::Query => {
@@ -201,10 +279,25 @@ where
                 self.sim.step().expect("a bench step stays finite");
                 self.sim.physics_time() - before
             }
+            StepKind::Rapier => {
+                // Rapier's part of this very step is read off the backend's clock.
+                let (physics, rebuilds) =
+                    (self.sim.physics_time(), self.sim.broad_phase_rebuilds());
+                let start = Instant::now();
+                self.sim.step().expect("a bench step stays finite");
+                let took = start.elapsed();
+                let share = &mut self.share;
+                share.steps += 1;
+                share.total += took;
+                share.physics.push(self.sim.physics_time() - physics);
+                share.rebuilds += self.sim.broad_phase_rebuilds() - rebuilds;
+                took
+            }
             StepKind::Ideal
-            | StepKind::Rapier
             | StepKind::IdealUnicycle
-            | StepKind::RapierUnicycle => {
+            | StepKind::RapierUnicycle
+            | StepKind::IdealBarrier
+            | StepKind::RapierBarrier => {
                 let start = Instant::now();
                 self.sim.step().expect("a bench step stays finite");
                 start.elapsed()

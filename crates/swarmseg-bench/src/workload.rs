@@ -297,9 +297,20 @@ pub fn lattice<const D: usize>(side: usize, r: f64) -> Vec<Vector<D>> {
         .collect()
 }
 
+/// What the robots of a step bench are.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Robots {
+    /// Holonomic, no safety layer.
+    Plain,
+    /// Differential drive with the GRITSbot's wheels (2D only).
+    Unicycle,
+    /// Holonomic, behind the barrier-certificate safety layer.
+    Barrier,
+}
+
 /// A scene of `n` robots in `dim` dimensions (10 groups, curve A or a 3D line, random tree),
-/// started uniform at the density of [`cloud`], on `backend`, holonomic or (`unicycle`, 2D
-/// only) differential-drive robots with the GRITSbot's wheels: the input of the step benches.
+/// started uniform at the density of [`cloud`], on `backend`, with `robots`: the input of the
+/// step benches.
 ///
 /// The robots' speed is capped at 0.5 m/s (curve A's own run peaks at 0.5 m/s) and they start
 /// at least 0.15 m apart. Without the cap a swarm this large is not a run anyone studies: the
@@ -307,7 +318,7 @@ pub fn lattice<const D: usize>(side: usize, r: f64) -> Vec<Vector<D>> {
 /// then fires between robots closer than `c_in` within one control period, and by step 20 the
 /// swarm moves at 400 m/s on average (2.6 km/s at most) — every robot crossing several `C_i`
 /// per step, so no neighbour list outlives a step and the bench timed an explosion.
-pub fn step_scene(n: usize, dim: usize, backend: BackendKind, unicycle: bool) -> Scene {
+pub fn step_scene(n: usize, dim: usize, backend: BackendKind, robots: Robots) -> Scene {
     let groups = 10.min(n.max(1));
     let mut sizes = vec![n / groups; groups];
     for s in sizes.iter_mut().take(n % groups) {
@@ -342,12 +353,23 @@ kind = "uniform"
 center = {center}
 half_extent = {extent}
 min_separation = 0.15
+[controller]
+safety = "{safety}"
 [robot]
 max_speed = 0.5
 drive = "{drive}"
 "#,
         backend = backend.name(),
-        drive = if unicycle { "unicycle" } else { "holonomic" },
+        drive = if robots == Robots::Unicycle {
+            "unicycle"
+        } else {
+            "holonomic"
+        },
+        safety = if robots == Robots::Barrier {
+            "barrier"
+        } else {
+            "none"
+        },
     );
     Scene::from_toml_str(&text).expect("the bench scene is valid")
 }
@@ -372,7 +394,7 @@ mod tests {
     #[test]
     fn step_scenes_are_valid_in_both_dimensions() {
         for dim in [2, 3] {
-            let s = step_scene(1000, dim, BackendKind::Rapier, false);
+            let s = step_scene(1000, dim, BackendKind::Rapier, Robots::Plain);
             assert_eq!(s.robot_count(), 1000);
             assert_eq!(s.groups().len(), 10);
         }

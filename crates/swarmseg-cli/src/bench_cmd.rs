@@ -187,7 +187,7 @@ struct Steps<'a> {
 }
 
 impl InDimension for Steps<'_> {
-    type Output = Vec<Row>;
+    type Output = quick::StepTable;
     fn run<const D: usize>(self) -> Self::Output
     where
         Dim<D>: SimDim<D>,
@@ -243,16 +243,35 @@ fn table_unwritten(e: std::io::Error) -> Failure {
     Failure::from(anyhow::Error::new(e).context("writing the table"))
 }
 
-/// Below a step table holding both `rapier-step` and `rapier-bare-step`: what the backend and
-/// the run loop add to rapier's own work, `(step − bare) / bare`, from the means and from the
-/// medians (issue 14's measure).
-fn rapier_overhead(out: &mut dyn Write, rows: &[Row]) -> Result<(), Failure> {
+/// Below a step table with `rapier-step`: our share of its steps, `(step − physics) /
+/// physics` with rapier's part timed inside each of the same steps (every step the workload
+/// took, its broad-phase rebuilds among them). With `rapier-bare-step` too, the old measure
+/// against it, labelled for what it is: the bare step's teleported bodies cost rapier more
+/// than its own step does, so it bounds rapier's cost from above and our share from below.
+fn rapier_overhead(
+    out: &mut dyn Write,
+    rows: &[Row],
+    share: Option<&swarmseg_bench::Share>,
+) -> Result<(), Failure> {
+    if let Some(s) = share {
+        writeln!(
+            out,
+            "ours / rapier's, (rapier-step − rapier-physics) / rapier-physics: {:.2}, over the \
+             same {} steps ({} broad-phase rebuilds among them)",
+            s.ours_over_rapier(),
+            s.steps,
+            s.rebuilds
+        )
+        .map_err(table_unwritten)?;
+    }
     let find = |k: StepKind| rows.iter().find(|r| r.name == k.name());
     if let (Some(step), Some(bare)) = (find(StepKind::Rapier), find(StepKind::RapierBare)) {
         let over = |s: Duration, b: Duration| (s.as_secs_f64() - b.as_secs_f64()) / b.as_secs_f64();
         writeln!(
             out,
-            "(rapier-step − rapier-bare-step) / rapier-bare-step: {:.2} (means), {:.2} (medians)",
+            "(rapier-step − rapier-bare-step) / rapier-bare-step: {:.2} (means), {:.2} \
+             (medians); a lower bound on our share (the bare step, its bodies teleported each \
+             step, is an upper bound on rapier's cost)",
             over(step.mean, bare.mean),
             over(step.median, bare.median)
         )
@@ -261,13 +280,16 @@ fn rapier_overhead(out: &mut dyn Write, rows: &[Row]) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Below a step table holding a unicycle step beside its backend's holonomic one: what the
-/// differential drive costs, `unicycle / holonomic`, from the means and the medians.
+/// Below a step table holding a unicycle step (or a step behind the safety layer) beside its
+/// backend's plain one: what the differential drive (or the barrier certificates) cost, as the
+/// ratio of the two, from the means and the medians.
 fn unicycle_cost(out: &mut dyn Write, rows: &[Row]) -> Result<(), Failure> {
     let find = |k: StepKind| rows.iter().find(|r| r.name == k.name());
     for (uni, holo) in [
         (StepKind::IdealUnicycle, StepKind::Ideal),
         (StepKind::RapierUnicycle, StepKind::Rapier),
+        (StepKind::IdealBarrier, StepKind::Ideal),
+        (StepKind::RapierBarrier, StepKind::Rapier),
     ] {
         if let (Some(u), Some(h)) = (find(uni), find(holo)) {
             let ratio = |a: Duration, b: Duration| a.as_secs_f64() / b.as_secs_f64();
@@ -312,11 +334,12 @@ fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
             timing: timing(&q, 3, budget),
             tell: &mut tell,
         };
-        let rows = dispatch(dimension(&q)?, task);
+        let steps = dispatch(dimension(&q)?, task);
+        let rows = &steps.rows;
         bar.suspend(|| {
-            table(out, &rows, "neighbour-pass", None)?;
-            rapier_overhead(out, &rows)?;
-            unicycle_cost(out, &rows)
+            table(out, rows, "neighbour-pass", None)?;
+            rapier_overhead(out, rows, steps.share.as_ref())?;
+            unicycle_cost(out, rows)
         })?;
     }
     bar.finish_and_clear();

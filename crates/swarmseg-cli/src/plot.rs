@@ -372,7 +372,10 @@ fn robot_panel(
         ))?
         .label("robot–wall pairs touching")
         .legend(|(x, y)| {
-            PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(60, 60, 60).stroke_width(3))
+            PathElement::new(
+                vec![(x, y), (x + 20, y)],
+                RGBColor(60, 60, 60).stroke_width(3),
+            )
         });
     legend!(chart, 13);
     Ok(())

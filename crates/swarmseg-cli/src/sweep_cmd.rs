@@ -233,13 +233,10 @@ impl FigureRecorder {
                 })
                 .collect(),
             series: self.series.clone(),
-            headings: self.headings.clone().zip(
-                scene
-                    .robot()
-                    .drive
-                    .unicycle()
-                    .map(|u| u.chassis),
-            ),
+            headings: self
+                .headings
+                .clone()
+                .zip(scene.robot().drive.unicycle().map(|u| u.chassis)),
             arena: scene
                 .arena_spec()
                 .map(|a| [(a.min[0], a.min[1]), (a.max[0], a.max[1])]),

@@ -612,11 +612,19 @@ where
     let grey = Rgba32::from_rgb(200, 200, 200);
     let c = |k: usize, hi: bool| (if hi { max[k] } else { min[k] }) as f32;
     if D == 2 {
-        let ring = [(false, false), (true, false), (true, true), (false, true), (false, false)]
-            .map(|(x, y)| [c(0, x), c(1, y)]);
+        let ring = [
+            (false, false),
+            (true, false),
+            (true, true),
+            (false, true),
+            (false, false),
+        ]
+        .map(|(x, y)| [c(0, x), c(1, y)]);
         rec.log_static(
             "swarm/arena",
-            &LineStrips2D::new([ring]).with_colors([grey]).with_radii([0.01]),
+            &LineStrips2D::new([ring])
+                .with_colors([grey])
+                .with_radii([0.01]),
         )?;
     } else {
         let corner = |b: usize| [c(0, b & 1 != 0), c(1, b & 2 != 0), c(2, b & 4 != 0)];
@@ -628,7 +636,9 @@ where
             .collect();
         rec.log_static(
             "swarm/arena",
-            &LineStrips3D::new(edges).with_colors([grey]).with_radii([0.01]),
+            &LineStrips3D::new(edges)
+                .with_colors([grey])
+                .with_radii([0.01]),
         )?;
     }
     Ok(())

@@ -19,6 +19,7 @@ pub mod expr_curve;
 pub mod faults;
 pub mod observer;
 pub mod run;
+pub mod safety;
 pub mod scene;
 pub mod summary;
 pub mod threads;

@@ -71,6 +71,8 @@ pub struct Frame<'a, const D: usize> {
     pub measures: StepMeasures,
     /// What the backend saw during the step.
     pub report: StepReport,
+    /// What the safety layer did in the step (zero without one).
+    pub safety: crate::safety::SafetyReport,
     /// The segregation error, once known (from the measures, or computed by the first observer
     /// that asks).
     pub error: std::cell::OnceCell<f64>,

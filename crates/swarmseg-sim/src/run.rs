@@ -17,6 +17,7 @@ use crate::backend::{Backend, StepReport};
 use crate::dim::{dispatch, InDimension, SimDim};
 use crate::faults::Faults;
 use crate::observer::{cohesion, Frame, NoObserver, Observer, ObserverError, StepMeasures};
+use crate::safety::{Barrier, FilterCx, SafetyReport};
 use crate::scene::{Scene, SceneError, SeedPurpose};
 use crate::summary::Summary;
 use crate::threads::Threads;
@@ -117,6 +118,9 @@ struct Totals {
     /// Robot-steps with wheels scaled down (unicycles).
     wheels_saturated: u64,
     max_skid_speed: f64,
+    /// Robot-steps whose command the safety layer changed, and those whose QP had no solution.
+    safety_filtered: u64,
+    safety_infeasible: u64,
 }
 
 /// A scene being simulated in `D` dimensions (D = the scene's `dim`).
@@ -144,6 +148,10 @@ where
     report: StepReport,
     totals: Totals,
     faults: Faults,
+    /// The barrier certificates between the law and the actuators (`[controller] safety`).
+    safety: Option<Barrier>,
+    /// What they did in the last step.
+    safety_report: SafetyReport,
 }
 
 /// Onsets of overlapping bodies (centres closer than `2 R_b`), checked after every sub-step
@@ -266,6 +274,8 @@ where
             report: StepReport::default(),
             totals: Totals::default(),
             faults: Faults::new(scene.faults(), n, scene.seed_for(SeedPurpose::Faults)),
+            safety: scene.safety().map(|spec| Barrier::new(*spec)),
+            safety_report: SafetyReport::default(),
         };
         if sim.scene.controller_kind().is_curve() {
             desired_points(&sim.model, &sim.state, &mut sim.desired);
@@ -309,6 +319,12 @@ where
         self.backend.physics_time()
     }
 
+    /// How many times the physics engine's broad phase was rebuilt so far (rapier; zero on
+    /// `ideal`).
+    pub fn broad_phase_rebuilds(&self) -> u64 {
+        self.backend.broad_phase_rebuilds()
+    }
+
     /// The measures of the current positions.
     pub fn measures(&self) -> StepMeasures {
         self.measures
@@ -330,6 +346,7 @@ where
             pass: &self.pass,
             measures: self.measures,
             report: self.report,
+            safety: self.safety_report,
             error: self
                 .measures
                 .segregation_error
@@ -408,6 +425,31 @@ where
             } else {
                 control_perceived(model, desired, q, v, links, avoid, &Exact, u, &robots);
             }
+        }
+        if let Some(barrier) = &mut self.safety {
+            // The safety layer, between the law and the actuators: the smallest change to each
+            // robot's command that keeps its barriers (docs/semantics.md §2.9).
+            let robot = self.scene.robot();
+            let projection = robot.drive.unicycle().map(|u| match u.model.mapping {
+                crate::backend::drive::Mapping::Projection { distance } => distance,
+                _ => crate::safety::ROBOTARIUM_PROJECTION,
+            });
+            let headings = self.backend.headings().zip(projection);
+            let skip = |i: usize| faults.failed(i, step);
+            let cx = FilterCx {
+                q,
+                v,
+                headings,
+                heard: comm,
+                dt: self.scene.dt(),
+                max_accel: robot.max_force.map(|f| f / robot.mass),
+                max_speed: robot.max_speed,
+                arena: self.scene.arena::<D>(),
+                skip: &skip,
+            };
+            self.safety_report = barrier.filter(&cx, &mut self.command);
+            self.totals.safety_filtered += self.safety_report.filtered as u64;
+            self.totals.safety_infeasible += self.safety_report.infeasible as u64;
         }
         let u = &mut self.command;
         if faults.active() {
@@ -576,6 +618,11 @@ where
             max_skid_speed: (self.scene.robot().drive.unicycle().is_some()
                 && self.backend.name() == "rapier")
                 .then_some(t.max_skid_speed),
+            safety_filtered: self.safety.as_ref().map(|_| {
+                let robot_steps = self.step * self.model.len() as u64;
+                t.safety_filtered as f64 / robot_steps.max(1) as f64
+            }),
+            safety_infeasible: self.safety.as_ref().map(|_| t.safety_infeasible),
         }
     }
 

@@ -66,12 +66,26 @@ pub struct Summary {
     /// rapier).
     #[serde(default)]
     pub max_skid_speed: Option<f64>,
+    /// The fraction of robot-steps whose command the safety layer changed (`None` without one;
+    /// docs/semantics.md §2.9).
+    #[serde(default)]
+    pub safety_filtered: Option<f64>,
+    /// Robot-steps whose safety QP had no solution (the robot was told to stop).
+    #[serde(default)]
+    pub safety_infeasible: Option<u64>,
 }
 
-/// The summary fields that only some runs have (an arena, unicycles, unicycles on rapier):
+/// The summary fields that only some runs have (an arena, unicycles, unicycles on rapier, a
+/// safety layer):
 /// left out of the JSON when they do not apply, and out of a sweep's `runs.csv` when no run of
 /// the sweep has them.
-pub const OPTIONAL_FIELDS: [&str; 3] = ["wall_contacts", "wheel_saturation", "max_skid_speed"];
+pub const OPTIONAL_FIELDS: [&str; 5] = [
+    "wall_contacts",
+    "wheel_saturation",
+    "max_skid_speed",
+    "safety_filtered",
+    "safety_infeasible",
+];
 
 impl Summary {
     /// The summary as `swarmseg run --json` prints it: every field, but the
@@ -142,6 +156,12 @@ impl Summary {
         }
         if let Some(s) = self.max_skid_speed {
             robot.push(format!("max skid speed: {s:.4} m/s"));
+        }
+        if let (Some(f), Some(i)) = (self.safety_filtered, self.safety_infeasible) {
+            robot.push(format!(
+                "safety layer: {:.1}% of commands changed, {i} infeasible",
+                100.0 * f
+            ));
         }
         if !robot.is_empty() {
             s += &robot.join("   ");

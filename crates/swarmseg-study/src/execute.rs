@@ -150,7 +150,12 @@ pub fn execute(
     write_folder(
         out,
         &csv_text(
-            &runs_header(&sweep.params, sweep.has_axes, sweep.has_cases, &sweep.optional),
+            &runs_header(
+                &sweep.params,
+                sweep.has_axes,
+                sweep.has_cases,
+                &sweep.optional,
+            ),
             &records,
         ),
         &rows_text(&series),

@@ -71,6 +71,10 @@ pub struct CellStats {
     pub wheel_saturation: Option<f64>,
     /// The largest skid speed in any run, m/s (`None` but for unicycles on rapier).
     pub max_skid_speed: Option<f64>,
+    /// The safety layer's changed commands (summed fractions; divide by `runs`) and infeasible
+    /// QPs (summed) (`None`: no safety layer).
+    pub safety_filtered: Option<f64>,
+    pub safety_infeasible: Option<u64>,
 }
 
 impl CellStats {
@@ -154,6 +158,11 @@ fn read_cells(dir: &Path) -> Result<(Vec<CellStats>, BTreeMap<usize, String>), S
             .max_skid_speed
             .map(|x| c.max_skid_speed.unwrap_or(0.0).max(x))
             .or(c.max_skid_speed);
+        c.safety_filtered = add(c.safety_filtered, s.safety_filtered);
+        c.safety_infeasible = s
+            .safety_infeasible
+            .map(|k| c.safety_infeasible.unwrap_or(0) + k)
+            .or(c.safety_infeasible);
     }
     for c in &mut cells {
         c.steps_to_segregation.sort_unstable();
@@ -192,25 +201,34 @@ pub fn summary_table(cells: &[CellStats]) -> String {
     md
 }
 
-/// The second table of a sweep whose runs have walls or wheels (`None` otherwise): per cell the
-/// median time to segregation in seconds, the mean wall contacts a run, the mean fraction of
-/// robot-steps with saturated wheels and the largest skid speed (`–` where a cell's runs have
-/// no walls, no wheels or no rapier wheels).
+/// The second table of a sweep whose runs have walls, wheels or a safety layer (`None`
+/// otherwise): per cell the median time to segregation in seconds, the mean wall contacts a
+/// run, the mean fraction of robot-steps with saturated wheels and the largest skid speed (`–`
+/// where a cell's runs have no walls, no wheels or no rapier wheels); with a safety layer in
+/// some cell also the mean fraction of commands it changed and the infeasible QPs.
 pub fn robot_table(cells: &[CellStats]) -> Option<String> {
     let any = cells.iter().any(|c| {
-        c.wall_contacts.is_some() || c.wheel_saturation.is_some() || c.max_skid_speed.is_some()
+        c.wall_contacts.is_some()
+            || c.wheel_saturation.is_some()
+            || c.max_skid_speed.is_some()
+            || c.safety_filtered.is_some()
     });
     if !any {
         return None;
     }
+    let safety = cells.iter().any(|c| c.safety_filtered.is_some());
     let mut md = String::from(
-        "| cell | median time to segregation (s) | wall contacts a run | wheel saturation | max skid speed (m/s) |\n\
-         |---|---|---|---|---|\n",
+        "| cell | median time to segregation (s) | wall contacts a run | wheel saturation | max skid speed (m/s) |",
     );
+    md += if safety {
+        " commands the safety layer changed | infeasible QPs |\n|---|---|---|---|---|---|---|\n"
+    } else {
+        "\n|---|---|---|---|---|\n"
+    };
     let dash = || "–".to_string();
     for c in cells {
         let runs = c.runs.max(1) as f64;
-        let _ = writeln!(
+        let _ = write!(
             md,
             "| {} | {} | {} | {} | {} |",
             c.cell,
@@ -222,6 +240,16 @@ pub fn robot_table(cells: &[CellStats]) -> Option<String> {
                 .map_or_else(dash, |w| format!("{:.1}%", 100.0 * w / runs)),
             c.max_skid_speed.map_or_else(dash, |v| format!("{v:.3}")),
         );
+        if safety {
+            let _ = write!(
+                md,
+                " {} | {} |",
+                c.safety_filtered
+                    .map_or_else(dash, |f| format!("{:.2}%", 100.0 * f / runs)),
+                c.safety_infeasible.map_or_else(dash, |k| k.to_string()),
+            );
+        }
+        md.push('\n');
     }
     Some(md)
 }

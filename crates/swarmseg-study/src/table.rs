@@ -70,19 +70,20 @@ pub fn summary_columns<'a>(optional: &'a [&str]) -> impl Iterator<Item = &'stati
 }
 
 /// The [`OPTIONAL_FIELDS`] some run of a sweep of `scenes` has, in summary order: walls
-/// (`wall_contacts`), unicycles (`wheel_saturation`) and unicycles on rapier
-/// (`max_skid_speed`). Decided from the plan, so every shard of a sweep writes one header.
+/// (`wall_contacts`), unicycles (`wheel_saturation`), unicycles on rapier (`max_skid_speed`)
+/// and a safety layer (`safety_filtered`, `safety_infeasible`). Decided from the plan, so every shard of a sweep writes one header.
 pub fn optional_columns<'a>(scenes: impl IntoIterator<Item = &'a Scene>) -> Vec<&'static str> {
-    let (mut walls, mut wheels, mut skid) = (false, false, false);
+    let (mut walls, mut wheels, mut skid, mut safety) = (false, false, false, false);
     for s in scenes {
         let unicycle = s.robot().drive.unicycle().is_some();
         walls |= s.arena_spec().is_some();
         wheels |= unicycle;
         skid |= unicycle && s.backend() == BackendKind::Rapier;
+        safety |= s.safety().is_some();
     }
     OPTIONAL_FIELDS
         .into_iter()
-        .zip([walls, wheels, skid])
+        .zip([walls, wheels, skid, safety, safety])
         .filter(|(_, on)| *on)
         .map(|(f, _)| f)
         .collect()
@@ -157,7 +158,8 @@ pub fn run_record(key: &RunKey<'_>, summary: &Summary, optional: &[&str]) -> csv
     }
     record.push_field(&sizes.join(";"));
     for (name, value) in summary_fields().iter().zip(fields.iter()) {
-        let optional_off = OPTIONAL_FIELDS.contains(&name.as_str()) && !optional.contains(&name.as_str());
+        let optional_off =
+            OPTIONAL_FIELDS.contains(&name.as_str()) && !optional.contains(&name.as_str());
         if name != UNRECORDED && !optional_off {
             record.push_field(value);
         }
@@ -221,7 +223,13 @@ pub fn read_runs(path: &Path) -> Result<RunsTable, String> {
     // optional fields it has come last.
     let optional: Vec<&str> = OPTIONAL_FIELDS
         .into_iter()
-        .filter(|f| header.iter().rev().take(OPTIONAL_FIELDS.len()).any(|h| h == *f))
+        .filter(|f| {
+            header
+                .iter()
+                .rev()
+                .take(OPTIONAL_FIELDS.len())
+                .any(|h| h == *f)
+        })
         .collect();
     let tail: csv::StringRecord = summary_columns(&optional).collect();
     let k = tail.len();

@@ -151,7 +151,11 @@ mod tests {
     use super::*;
 
     fn unit_box() -> Arena<2> {
-        Arena::new(Vector::<2>::new(-1.0, -0.5), Vector::<2>::new(1.0, 0.5), 0.1)
+        Arena::new(
+            Vector::<2>::new(-1.0, -0.5),
+            Vector::<2>::new(1.0, 0.5),
+            0.1,
+        )
     }
 
     #[test]
@@ -162,7 +166,10 @@ mod tests {
         let walls = a.confine(&mut q, &mut v);
         assert_eq!(q, Vector::<2>::new(0.9, -0.4));
         assert_eq!(v, Vector::<2>::new(0.0, 0.0));
-        assert_eq!(walls, 0b0110, "the max-x wall (bit 1) and the min-y wall (bit 2)");
+        assert_eq!(
+            walls, 0b0110,
+            "the max-x wall (bit 1) and the min-y wall (bit 2)"
+        );
         // Moving away from the wall it sits on: kept, and it still touches.
         let mut v = Vector::<2>::new(-0.3, 0.2);
         assert_eq!(a.confine(&mut q, &mut v), 0b0110);
@@ -202,7 +209,11 @@ mod tests {
         assert_eq!(WallTouches::update(&mut m[0], 0b01), 0, "still touching");
         assert_eq!(WallTouches::update(&mut m[0], 0b11), 1, "a second wall");
         assert_eq!(WallTouches::update(&mut m[0], 0), 0);
-        assert_eq!(WallTouches::update(&mut m[0], 0b01), 1, "back after leaving");
+        assert_eq!(
+            WallTouches::update(&mut m[0], 0b01),
+            1,
+            "back after leaving"
+        );
         assert_eq!(t.active(), 1);
     }
 }

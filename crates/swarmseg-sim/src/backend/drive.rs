@@ -381,10 +381,7 @@ mod tests {
         }
         // A full turn takes 2π/ω: 2000 steps of 3.3 ms are 6.6 s, ω·t = 3.96 rad.
         assert!((t - (theta + omega * 6.6)).abs() < 1e-9, "{t}");
-        let expected = [
-            centre[0] + radius * t.sin(),
-            centre[1] - radius * t.cos(),
-        ];
+        let expected = [centre[0] + radius * t.sin(), centre[1] - radius * t.cos()];
         assert!((q[0] - expected[0]).abs() < 1e-12 && (q[1] - expected[1]).abs() < 1e-12);
     }
 
@@ -392,7 +389,9 @@ mod tests {
     fn in_place_turn_does_not_move() {
         let (q, t) = drive(-1.0, 0.0, 2.0, 0.01, 157);
         assert_eq!(q, [0.0, 0.0]);
-        assert!((t - (-1.0 + 3.14)).abs() < 1e-12);
+        // 157 steps of 0.01 s at 2 rad/s: 3.14 rad (not π: the step count's own value).
+        let turned = 157.0 * 0.01 * 2.0;
+        assert!((t - (-1.0 + turned)).abs() < 1e-12);
     }
 
     #[test]
@@ -401,7 +400,10 @@ mod tests {
             let x = k as f64 * 1e-4 * 0.99;
             let (s, c) = small_sin_cos(x);
             let (s0, c0) = x.sin_cos();
-            assert!((s - s0).abs() <= 2.0 * f64::EPSILON * s0.abs().max(1e-300), "{x}: {s} {s0}");
+            assert!(
+                (s - s0).abs() <= 2.0 * f64::EPSILON * s0.abs().max(1e-300),
+                "{x}: {s} {s0}"
+            );
             assert!((c - c0).abs() <= 2.0 * f64::EPSILON, "{x}: {c} {c0}");
         }
         assert_eq!(small_sin_cos(0.5), 0.5f64.sin_cos());
@@ -441,7 +443,10 @@ mod tests {
     fn backwards_map_reverses_instead_of_turning_around() {
         let u = gritsbot(Mapping::RobotariumBackwards { angular_gain: PI });
         // Ahead: the same as the Robotarium map.
-        assert_eq!(u.map(frame(0.3).0, [0.1, 0.05]), gritsbot(ROBOTARIUM).map(frame(0.3).0, [0.1, 0.05]));
+        assert_eq!(
+            u.map(frame(0.3).0, [0.1, 0.05]),
+            gritsbot(ROBOTARIUM).map(frame(0.3).0, [0.1, 0.05])
+        );
         // Straight behind: backs up at full speed, no turn.
         let (v, w) = u.map(frame(0.0).0, [-0.1, 0.0]);
         assert_eq!((v, w), (-0.1, 0.0));

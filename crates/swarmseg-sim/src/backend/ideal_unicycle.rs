@@ -251,7 +251,10 @@ mod tests {
             let r = b.step(&[push], &mut |_, _| {});
             let v = (2.0 * 0.033 * step as f64).min(0.2);
             assert!((b.velocities()[0].norm() - v).abs() < 1e-12, "step {step}");
-            assert_eq!(r.wheels_saturated, usize::from(2.0 * 0.033 * step as f64 > 0.2));
+            assert_eq!(
+                r.wheels_saturated,
+                usize::from(2.0 * 0.033 * step as f64 > 0.2)
+            );
             x += v * 0.033;
             assert!((b.positions()[0].norm() - x).abs() < 1e-12);
             assert!((b.headings().unwrap()[0] - theta).abs() < 1e-15);
@@ -261,7 +264,11 @@ mod tests {
     /// A robot pressed into a wall stays on it and loses the speed into it; its heading stays.
     #[test]
     fn a_wall_stops_the_robot_and_counts_one_contact() {
-        let arena = Arena::new(Vector::<2>::new(-1.0, -1.0), Vector::<2>::new(0.5, 1.0), 0.055);
+        let arena = Arena::new(
+            Vector::<2>::new(-1.0, -1.0),
+            Vector::<2>::new(0.5, 1.0),
+            0.055,
+        );
         let mut b = IdealUnicycle::<2>::new(
             vec![Vector::<2>::new(0.3, 0.0)],
             &[0.0],

@@ -45,10 +45,15 @@ pub struct StepReport {
     pub wall_contacts_started: usize,
     /// Robot–wall pairs touching at the end of the step.
     pub wall_contacts_active: usize,
+    /// Total robot–wall contact impulse of the step, N·s (rapier): divided by `dt`, the mean
+    /// force the walls took.
+    pub wall_impulse: f64,
     /// Robots whose wheel speeds were scaled down this step (unicycles, §2.7 step 4).
     pub wheels_saturated: usize,
     /// The largest skid speed after any sub-step of the step, m/s (unicycles on rapier).
     pub max_skid_speed: f64,
+    /// Sub-steps that fast bodies split into several rapier steps (rapier).
+    pub split_steps: usize,
 }
 
 /// A source of dynamics for `D`-dimensional robots.
@@ -71,6 +76,11 @@ pub trait Backend<const D: usize>: Send {
     /// the benchmarks can split a control step into the engine's part and ours.
     fn physics_time(&self) -> std::time::Duration {
         std::time::Duration::ZERO
+    }
+    /// How many times the physics engine's broad phase was rebuilt so far (rapier's; zero for
+    /// `ideal`), so the benchmarks can say whether a window of steps included one.
+    fn broad_phase_rebuilds(&self) -> u64 {
+        0
     }
 }
 

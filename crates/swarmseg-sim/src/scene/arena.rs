@@ -64,7 +64,10 @@ pub(super) fn resolve(
                 if min[k] >= max[k] {
                     return Err(SceneError::at(
                         format!("arena.max[{k}]"),
-                        format!("must be greater than arena.min[{k}] = {}, got {}", min[k], max[k]),
+                        format!(
+                            "must be greater than arena.min[{k}] = {}, got {}",
+                            min[k], max[k]
+                        ),
                     ));
                 }
                 if max[k] - min[k] <= 2.0 * radius {
@@ -102,7 +105,11 @@ pub(super) fn check_start(
                 ("", true)
             };
             if !ok {
-                let bound = if key == "min" { arena.min[k] } else { arena.max[k] };
+                let bound = if key == "min" {
+                    arena.min[k]
+                } else {
+                    arena.max[k]
+                };
                 return Err(SceneError::at(
                     format!("arena.{key}[{k}]"),
                     format!(

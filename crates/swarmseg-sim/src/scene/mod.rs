@@ -18,10 +18,11 @@
 pub mod arena;
 pub mod colors;
 pub mod memory;
-mod placement;
 pub mod physics;
+mod placement;
 pub mod raw;
 pub mod robot;
+mod safety;
 mod validate;
 
 /// The value checks of `validate`, for the tables resolved beside their specs ([`crate::faults`]).
@@ -31,14 +32,14 @@ pub(crate) mod validate_helpers {
 
 use crate::expr_curve::ExprCurve;
 use crate::faults::FaultSpec;
+pub use arena::{ArenaSpec, RawArena};
+pub use physics::PhysicsSpec;
 use rand::rngs::SmallRng;
 use rand::SeedableRng;
-pub use arena::{ArenaSpec, RawArena};
 pub use raw::{
     RawController, RawCurve, RawFailure, RawFaults, RawGroups, RawInit, RawNeighbors, RawPhysics,
     RawRobot, RawScene, RawTopology,
 };
-pub use physics::PhysicsSpec;
 pub use robot::{DriveSpec, RobotSpec, UnicycleSpec};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -218,6 +219,8 @@ pub struct Scene {
     headings: Option<Vec<f64>>,
     /// `groups.colors` as given.
     colors: Option<Vec<String>>,
+    /// The safety layer (`[controller] safety = "barrier"`).
+    safety: Option<crate::safety::BarrierSpec>,
     warnings: Vec<String>,
 }
 
@@ -434,6 +437,11 @@ impl Scene {
         )
     }
 
+    /// The barrier certificates between the law and the actuators (`None`: no safety layer).
+    pub fn safety(&self) -> Option<&crate::safety::BarrierSpec> {
+        self.safety.as_ref()
+    }
+
     /// Group `k`'s colour (hierarchy order).
     pub fn group_color(&self, k: usize) -> [u8; 3] {
         self.groups[k].color
@@ -570,6 +578,7 @@ impl Scene {
             rc.d_other = Some(p.d_other);
             rc.neighbourhood = Some(p.neighbourhood.name().into());
         }
+        safety::to_raw(&self.safety, &mut raw.controller);
         raw
     }
 }

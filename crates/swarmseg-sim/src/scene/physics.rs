@@ -13,18 +13,30 @@ pub struct PhysicsSpec {
     pub restitution: f64,
     /// Coefficient of friction between bodies (default: `0.5`).
     pub friction: f64,
-    /// rapier's solver iterations per rapier step (default: rapier's `4`). rapier integrates
-    /// each step in this many sub-steps; 1 makes its integration plain semi-implicit Euler, the
-    /// same as the ideal backend's.
+    /// rapier's solver iterations per rapier step (default: `8`, where rapier's is 4: a pushed
+    /// column comes to rest with 8; the rapier backend's module docs). rapier integrates each
+    /// step in this many sub-steps; 1 makes its integration plain semi-implicit Euler, the same
+    /// as the ideal backend's.
     pub solver_iterations: u32,
-    /// The natural frequency of rapier's soft contacts, Hz (default: rapier's `30`): higher is
-    /// stiffer.
+    /// The natural frequency of rapier's soft contacts, Hz (default: `240`, where rapier's is
+    /// 30): higher is stiffer.
     pub contact_frequency: f64,
     /// The damping ratio of rapier's soft contacts (default: rapier's `10`, overdamped).
     pub contact_damping: f64,
     /// How far ahead of touching rapier makes a contact, m (default: rapier's `0.02`): two
     /// bodies closing faster than this per rapier step can pass their contact's first step.
+    /// With `adaptive_prediction` it is the floor.
     pub prediction_distance: f64,
+    /// The prediction distance follows the bodies' speed each rapier step (default: `true`):
+    /// 5 times the most two bodies can close in the step, within `prediction_distance` and
+    /// `2·R_b`.
+    pub adaptive_prediction: bool,
+    /// With `adaptive_prediction`, the most rapier steps a sub-step is split into when bodies
+    /// are so fast that two of them could close more than `2·R_b` in one (default: `32`: no
+    /// pair passes through another up to rapier's own speed limit of 400 m/s at `h = 0.01 s`
+    /// and `R_b = 5 cm`; 256 also keeps them within 5% of `R_b`, at up to 8 times the cost of
+    /// a step where bodies are that fast; the rapier backend's module docs); `1` never splits.
+    pub max_parts: u32,
     /// rapier's stabilization iterations per solver iteration (default: rapier's `1`): the
     /// passes that push interpenetrating bodies apart.
     pub stabilization_iterations: u32,
@@ -32,13 +44,18 @@ pub struct PhysicsSpec {
     pub pgs_iterations: u32,
 }
 
-/// The default contact stiffness, Hz (rapier's).
-pub const DEFAULT_CONTACT_FREQUENCY: f64 = 30.0;
+/// The default contact stiffness, Hz (rapier's is 30).
+pub const DEFAULT_CONTACT_FREQUENCY: f64 = 240.0;
+/// The default solver iterations (rapier's is 4).
+pub const DEFAULT_SOLVER_ITERATIONS: u32 = 8;
 /// The default contact damping ratio (rapier's).
 pub const DEFAULT_CONTACT_DAMPING: f64 = 10.0;
 /// The default prediction distance, m (rapier's `normalized_prediction_distance` at a length
 /// unit of 1 m).
 pub const DEFAULT_PREDICTION_DISTANCE: f64 = 0.02;
+
+/// The default of `max_parts`.
+pub const DEFAULT_MAX_PARTS: u32 = 32;
 
 /// The most iterations of any kind a scene may ask of rapier's solver.
 pub const MAX_ITERATIONS: u32 = 1000;
@@ -70,7 +87,11 @@ pub(super) fn resolve(raw: RawPhysics) -> Result<PhysicsSpec, SceneError> {
     Ok(PhysicsSpec {
         restitution,
         friction: non_negative("physics.friction", raw.friction.unwrap_or(0.5))?,
-        solver_iterations: iterations("physics.solver_iterations", raw.solver_iterations, 4)?,
+        solver_iterations: iterations(
+            "physics.solver_iterations",
+            raw.solver_iterations,
+            DEFAULT_SOLVER_ITERATIONS,
+        )?,
         contact_frequency: positive(
             "physics.contact_frequency",
             raw.contact_frequency.unwrap_or(DEFAULT_CONTACT_FREQUENCY),
@@ -86,6 +107,8 @@ pub(super) fn resolve(raw: RawPhysics) -> Result<PhysicsSpec, SceneError> {
             1,
         )?,
         pgs_iterations: iterations("physics.pgs_iterations", raw.pgs_iterations, 1)?,
+        adaptive_prediction: raw.adaptive_prediction.unwrap_or(true),
+        max_parts: iterations("physics.max_parts", raw.max_parts, DEFAULT_MAX_PARTS)?,
     })
 }
 
@@ -100,5 +123,7 @@ pub(super) fn to_raw(spec: &PhysicsSpec) -> RawPhysics {
         prediction_distance: Some(spec.prediction_distance),
         stabilization_iterations: Some(spec.stabilization_iterations),
         pgs_iterations: Some(spec.pgs_iterations),
+        adaptive_prediction: Some(spec.adaptive_prediction),
+        max_parts: Some(spec.max_parts),
     }
 }

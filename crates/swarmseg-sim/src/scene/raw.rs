@@ -90,6 +90,14 @@ pub struct RawController {
     pub d_other: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub neighbourhood: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub safety: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub safety_distance: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub barrier_gain: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub safety_solver: Option<String>,
 }
 
 /// The `[controller]` keys of the curve controller alone (not `c`, `c_out`: every controller
@@ -238,6 +246,10 @@ pub struct RawPhysics {
     pub stabilization_iterations: Option<u32>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pgs_iterations: Option<u32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub adaptive_prediction: Option<bool>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_parts: Option<u32>,
 }
 
 /// `[faults]`.

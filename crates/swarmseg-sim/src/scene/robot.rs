@@ -1,5 +1,5 @@
 //! `[robot]`: the bodies, their actuators and their drive (docs/semantics.md §2.6, §2.7),
-//! resolved from the raw table and written back to it ([`resolve`], [`to_raw`]), in the
+//! resolved from the raw table and written back to it (`resolve`, `to_raw`), in the
 //! pattern of [`crate::faults`].
 
 use super::validate::{positive, vector};
@@ -283,7 +283,8 @@ pub(super) fn to_raw(spec: &RobotSpec) -> RawRobot {
         raw.max_wheel_speed = Some(m.max_wheel_speed);
         raw.mapping = Some(m.mapping.name().into());
         match m.mapping {
-            Mapping::Robotarium { angular_gain } | Mapping::RobotariumBackwards { angular_gain } => {
+            Mapping::Robotarium { angular_gain }
+            | Mapping::RobotariumBackwards { angular_gain } => {
                 raw.angular_gain = Some(angular_gain)
             }
             Mapping::Projection { distance } => raw.projection_distance = Some(distance),

@@ -110,8 +110,15 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
         .as_deref()
         .map(|c| colors::resolve(c, groups.len()))
         .transpose()?;
+    let raw_controller = raw.controller.clone();
     let controller = resolve_controller(raw.controller, &kind)?;
     let robot = robot::resolve(raw.robot, dim, &controller, &kind)?;
+    let safety = super::safety::resolve(
+        &raw_controller,
+        robot.radius,
+        controller.c,
+        controller.c_out,
+    )?;
     let arena = arena::resolve(raw.arena, dim, robot.radius)?;
     let physics = super::physics::resolve(raw.physics)?;
     let n: usize = groups.iter().map(|g| g.size).sum();
@@ -151,7 +158,11 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
     ) -> Vec<T> {
         order
             .iter()
-            .flat_map(|&k| per_robot[starts[k]..starts[k] + groups[k].size].iter().cloned())
+            .flat_map(|&k| {
+                per_robot[starts[k]..starts[k] + groups[k].size]
+                    .iter()
+                    .cloned()
+            })
             .collect()
     }
     let init = match init {
@@ -187,6 +198,7 @@ pub(super) fn compile(raw: RawScene) -> Result<Scene, SceneError> {
         arena,
         headings,
         colors: colors_given,
+        safety,
         warnings: Vec::new(),
     };
 

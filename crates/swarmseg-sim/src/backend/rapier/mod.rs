@@ -1,7 +1,8 @@
-//! The `rapier` backend (docs/semantics.md §2.6): every robot is a dynamic rapier rigid body — a ball of
-//! radius `R_b` and mass `m`, rotations locked, no gravity, no damping (the controller damps),
-//! sleeping off, `restitution` and `friction` from `[physics]`. Contacts are real: bodies touch,
-//! push and are pushed.
+//! The `rapier` backend (docs/semantics.md §2.6–2.8): every robot is a dynamic rapier rigid
+//! body — a ball of radius `R_b` and mass `m`, no gravity, no damping (the controller damps),
+//! sleeping off, `restitution` and `friction` from `[physics]`; rotations locked for holonomic
+//! robots, free about the plane's normal for unicycles. Contacts are real: bodies touch, push
+//! and are pushed.
 //!
 //! Each control step: the controller's `u_i` is computed once (by the run loop) from the
 //! positions and velocities rapier reports; the force `m·u_i` (clamped to `max_force`)
@@ -27,13 +28,96 @@
 //! | CCD off world-wide (`max_ccd_substeps = 0`): rapier 0.36's default (`1`) sweeps every fast dynamic body against the fixed colliders, and a swarm has none | CCD's frames were 7.3% (2D, 10⁴) and 8.1% (3D, 10⁵) of the samples in the backend's step, now none (`perf record` of `swarmseg bench step --only rapier-step`, before and after); the same summaries, contacts included | yes |
 //! | the speed cap reads each body through `Index`, and takes `IndexMut` (which marks the body modified for rapier's next step) only to cap it | `IndexMut` on the bodies 4.4% → 3.2% (2D, 10⁴) and 6.4% → 3.9% (3D, 10⁵) of the backend's step, same profiles | yes |
 //! | after each rapier step, each body visited once (its speed capped and its state read together, where a capping pass and a reading pass visited every body twice), and the robots of a contact pair read from the collider handles (robot `i`'s collider is the world's `i`-th, asserted when it is added) instead of the colliders' `user_data` | the backend's own frames (`RapierBackend::step`, the body and collider lookups, the cap, reads and forces) 8.6% → 6.2% of the rapier step's samples (2D, 10⁵), 7.3% → 6.5% (3D, 10⁴; `perf record` of `swarmseg bench step --only rapier-step`, before and after); the same summaries | yes |
-//! | contact stiffness (`contact_natural_frequency` 30, 120, 480 Hz) | no consistent effect on `max_penetration` (N = 100 and 1,000 under the unsaturated collision potential: 0.065–0.088 m at every setting) | rapier's default, 30 Hz |
 //!
-//! Penetration: with actuators saturated (`scenes/saturated-contact.toml`, forces ≤ 0.4 N) the
-//! bodies stay apart to under 1% of `R_b`. Under the collision potential's unclamped kN-scale
-//! forces rapier cannot hold 5% of `R_b` at any stiffness tried: the force is held for a whole
-//! control period, so a pair closes faster than a soft contact can push back within one
-//! step; clamping `max_force` (the study in docs/contact-scale.md) is what keeps them apart.
+//! ## Contacts in a crowd
+//!
+//! A force-limited crowd that piles up pressed bodies 15–74 mm (30–150% of `R_b`) into each
+//! other under rapier's defaults. The cause is prediction, not stiffness: rapier makes a
+//! contact only for pairs within `prediction_distance` (0.02 m) at the start of a step, and
+//! pairs closing faster than that per step meet unannounced, already overlapping, and a soft
+//! contact lets them sink further before it pushes back. The defaults now:
+//!
+//! - **adaptive prediction** (`adaptive_prediction = true`): before every rapier step the
+//!   prediction distance is [`PREDICTION_MARGIN`] times the most two bodies can close in that
+//!   step (twice the largest `|v + h·F/m|·h`), within `prediction_distance` and
+//!   [`PREDICTION_CAP_RADII`]` · R_b`;
+//! - **splitting**: when even the cap is less than two bodies can close in a sub-step, the
+//!   sub-step is taken in up to `max_parts` (default 32) equal rapier steps, each short enough
+//!   that they close at most a [`SPLIT_FINENESS`]-th of the cap (only fast bodies do this: at
+//!   `h = 0.01 s` and `R_b = 5 cm`, relative speeds above 10 m/s; rapier's own 400 m/s limit
+//!   would need 240 parts for that);
+//! - **contacts of 240 Hz** (`contact_frequency`) solved in **8 iterations**
+//!   (`solver_iterations`); damping, stabilization and PGS iterations stay rapier's.
+//!
+//! Measured on `scenes/contact-scale.toml` (release, one run each, the same machine; `max
+//! penetration` the deepest overlap of two bodies after any sub-step, `time` the run's wall
+//! time, both from `swarmseg run --json`; ±30% timing noise on this machine):
+//!
+//! | setting (changes from rapier's defaults) | N, force limit, steps | max penetration | time |
+//! |---|---|---|---|
+//! | rapier's defaults (30 Hz, 4 iterations, prediction 0.02 m) | 100, 1 N, 2·10⁴ | 12.4 mm | — |
+//! | adaptive prediction, 240 Hz, 8 iterations (**the defaults**) | 100, 1 N, 2·10⁴ | < 0.01 mm | — |
+//! | rapier's defaults | 1,000, 1 N, 2·10⁴ | 15.7 mm | 18.6 s |
+//! | `solver_iterations = 16` | 1,000, 1 N, 2·10⁴ | 17.1 mm | 1.1× |
+//! | `contact_frequency = 120` | 1,000, 1 N, 2·10⁴ | 18.5 mm | 1.2× |
+//! | `substeps = 2`, 4, 8 | 1,000, 1 N, 2·10⁴ | 10.0, 4.9, 3.1 mm | 1.05×, 2.4×, 2.2× (loaded machine) |
+//! | `prediction_distance = 0.1` (fixed) | 1,000, 1 N, 2·10⁴ | 2.4 mm | — |
+//! | adaptive prediction, 120 Hz | 1,000, 1 N, 2·10⁴ | 0.9 mm | — |
+//! | adaptive prediction, 120 Hz, 4 iterations | 10,000, 1 N, 2·10³ | 4.8 mm | — |
+//! | adaptive, 120 Hz, 8 iterations | 10,000, 1 N, 2·10³ | 5.1 mm | — |
+//! | adaptive, 120 Hz, `stabilization_iterations = 4` | 10,000, 1 N, 2·10³ | 6.0 mm | — |
+//! | adaptive, 240 Hz, 4 iterations | 10,000, 1 N, 2·10³ | 3.1 mm | — |
+//! | adaptive, 240 Hz, 8 iterations (**the defaults**) | 10,000, 1 N, 2·10³ | 1.5 mm | — |
+//! | rapier's defaults | 10,000, 1 N, 5·10³ | 73.5 mm | 209.5 s |
+//! | **the defaults** | 10,000, 1 N, 5·10³ | 1.7 mm (3.5% of `R_b`) | 435.6 s (2.08×) |
+//!
+//! Iterations alone, stiffness alone or stabilization do nothing for penetration (the
+//! contacts are not there to be solved); prediction does most, stiffness then halves what is
+//! left, and 8 iterations are what keeps a pushed column still (`tests/contact_physics.rs`: at
+//! 240 Hz with 4 it jitters by more than 1 mm/s; with 8, 20 robots pushed by 1 N into a wall
+//! are at rest with every gap within 0.002 mm and the wall taking 1.000 N). The cost at 10⁴
+//! robots, 2.08× rapier's defaults, is the 8 iterations' (the prediction adds contacts only
+//! where bodies are fast). The 2× budget is missed by 4%, within this machine's noise, one
+//! measurement each. Splitting costs only where bodies are fast: a force-limited crowd never
+//! splits (its bodies stay below 5 m/s), an unlimited one does at most steps (the collision
+//! potential launches bodies to rapier's 400 m/s). Two bodies fired head-on at 400 m/s each
+//! (`tests/contact_physics.rs`) pass through each other with no splitting, and from 50 m/s
+//! with 8 parts; with 32, 64, 128 and 256 parts they stay apart and sink at most 6.8, 4.8, 3.0
+//! and 1.9 mm. In a crowd whose force is unlimited splitting does not keep the bodies apart
+//! (the collision potential's kN forces sink them 60–100 mm at any count) and costs in
+//! proportion: 40 robots in a 3 m box (the crowd of `tests/arena.rs`, faults on, 10⁴ steps)
+//! ran 2.5 s with no splitting, 23.6 s with 32 parts and 121.7 s with 256, for 100, 100 and
+//! 62 mm. So the default is 32, the fewest that never tunnel at rapier's speed limit: it misses
+//! the 5% target in a head-on impact at 400 m/s (13.6%), which a scene that needs it at
+//! hundreds of m/s meets with `max_parts = 256`.
+//!
+//! ## Unicycles and walls
+//!
+//! A unicycle's wheels and tyres are a bounded velocity servo ([`wheels`], whose module docs
+//! give the model): each sub-step the force and torque that would put the body on the ideal
+//! backend's arc, the wheels' part at most `min(max_force, μ·m·g)` and the tyres' sideways part
+//! at most `μ·m·g` (`traction = μ`, default 0.8, a textbook figure for rubber on a smooth
+//! floor, not a measurement of ours), with what contacts did in the last sub-step met in full.
+//! Measured in `tests/unicycle.rs`: with nothing to push it and unlimited grip, a rapier
+//! unicycle stays within 0.1 mm and 3·10⁻⁴ rad of the ideal arc over 1,000 control steps with one
+//! solver iteration (the servo aims at a semi-implicit step) and within 1.5 mm and 7·10⁻³ rad with
+//! rapier's default four; pushed sideways by 0.2–0.95 of its grip it slides 0.03–1.3 mm in the
+//! first sub-steps and then not at all, and pushed by 1.2 or 2 times its grip it slides as a
+//! free body would, `½ (P − μ·m·g) t² / m`, to 1%.
+//!
+//! Walls are fixed cuboids ([`Physics::add_wall`]) just outside the arena, each
+//! [`WALL_THICKNESS_OF_SIDE`] of the arena's largest side thick (at least
+//! [`WALL_MIN_THICKNESS`]); their contacts are counted apart from robot–robot ones. With walls,
+//! rapier's continuous collision detection is on (`max_ccd_substeps = 1`: fast bodies swept
+//! against fixed colliders), where a swarm without fixed colliders keeps it off. Measured in
+//! `tests/arena.rs`: a robot fired at a wall at 800 m/s (twice rapier's 400 m/s speed limit,
+//! which the unsaturated collision potential reaches in `contact-scale`) is stopped by the sweep
+//! 5 mm inside the wall's face and, without the backstop below, passes through at the next step
+//! (its contact, soft, does not take the 400 m/s away); so a body whose disc reaches more than
+//! [`WALL_SLOP_OF_RADIUS`]` · R_b` past a wall is put back on it, its velocity into the wall
+//! removed, as the ideal backend does. In a crowd of 40 robots pressed into a 3 m box for 10⁵
+//! steps the deepest reach past a wall was 0.01 mm at 0.3 N and 25 mm (the backstop) with the
+//! force unlimited.
 
 mod physics;
 pub mod wheels;
@@ -55,6 +139,17 @@ pub const BROAD_PHASE_DRIFT_RADII: f64 = 10.0;
 /// [`WALL_MIN_THICKNESS`]): a body would have to cross half of it within one sub-step to come
 /// out on the other side (module docs).
 pub const WALL_THICKNESS_OF_SIDE: f64 = 0.5;
+
+/// With `physics.adaptive_prediction`, the prediction distance is this many times the most two
+/// bodies can close in a step (module docs: measured).
+pub const PREDICTION_MARGIN: f64 = 5.0;
+
+/// ... and at most this many body radii (module docs: measured).
+pub const PREDICTION_CAP_RADII: f64 = 2.0;
+
+/// A sub-step that fast bodies split is split into parts in which two bodies close at most
+/// the prediction cap over this (module docs: measured).
+pub const SPLIT_FINENESS: f64 = 3.0;
 
 /// The thinnest a wall is, m.
 pub const WALL_MIN_THICKNESS: f64 = 1.0;
@@ -82,7 +177,12 @@ where
     /// The wheels of differential-drive robots (`None`: holonomic robots).
     drive: Option<Drive<D>>,
     substeps: u32,
+    /// The sub-step, `dt / substeps`, and the rapier step being taken (the sub-step, or a part
+    /// of it when fast bodies split it).
     h: f64,
+    part: f64,
+    /// The most parts a sub-step is split into (`physics.max_parts`).
+    max_parts: u32,
     actuator: Actuator,
     /// Robot–robot pairs touching after the last rapier step (sorted), and this step's.
     touching: Vec<(u32, u32)>,
@@ -93,6 +193,8 @@ where
     walls_scratch: Vec<(u32, u32)>,
     /// Time spent inside rapier's own step (for the benchmarks' split).
     physics_time: std::time::Duration,
+    /// Broad-phase rebuilds so far (for the benchmarks).
+    rebuilds: u64,
     /// rapier rests bodies a few µm apart: a contact point this close counts as touching.
     touch_tolerance: f64,
     /// Positions when rapier's broad phase was last built, and the mean drift that rebuilds it.
@@ -101,6 +203,12 @@ where
     /// The walls, for the backstop ([`WALL_SLOP_OF_RADIUS`]).
     arena: Option<Arena<D>>,
     wall_slop: f64,
+    /// The prediction distance's floor and cap, m, when it follows the bodies' speed
+    /// (`physics.adaptive_prediction`; `None`: fixed at `physics.prediction_distance`).
+    prediction: Option<(f64, f64)>,
+    /// The farthest any body moves in the coming rapier step, m (its velocity after the held
+    /// force times `h`), found while the forces are given.
+    reach: f64,
 }
 
 impl<const D: usize> RapierBackend<D>
@@ -184,17 +292,25 @@ where
             drive,
             substeps: scene.substeps(),
             h,
+            part: h,
+            max_parts: physics.max_parts,
             actuator,
             touching: Vec::new(),
             scratch: Vec::new(),
             walls_touching: Vec::new(),
             walls_scratch: Vec::new(),
             physics_time: std::time::Duration::ZERO,
+            rebuilds: 0,
             touch_tolerance: 1e-3 * ball.radius,
             built_at: positions.to_vec(),
             rebuild_drift: BROAD_PHASE_DRIFT_RADII * ball.radius,
             arena: scene.arena::<D>(),
             wall_slop: WALL_SLOP_OF_RADIUS * ball.radius,
+            prediction: physics.adaptive_prediction.then(|| {
+                let cap = PREDICTION_CAP_RADII * ball.radius;
+                (physics.prediction_distance.min(cap), cap)
+            }),
+            reach: 0.0,
         };
         backend.read_back(None, true, true);
         backend
@@ -229,6 +345,7 @@ where
         if drift > self.rebuild_drift {
             <Dim<D>>::rebuild_broad_phase(&mut self.world, &self.bodies);
             self.built_at.clone_from(&self.q);
+            self.rebuilds += 1;
         }
     }
 
@@ -243,7 +360,8 @@ where
     /// do not lengthen differences), so `max_force` still holds. Contacts may push a body past
     /// the cap within the step; its speed is capped again after it.
     fn apply_forces(&mut self, first: bool) {
-        let (h, a) = (self.h, self.actuator);
+        let (h, a) = (self.part, self.actuator);
+        let mut reach = 0.0f64;
         for (((held, applied), v), b) in self
             .forces
             .iter()
@@ -258,10 +376,24 @@ where
                     f = (a.cap_speed(reached) - v) * (a.mass / h);
                 }
             }
+            reach = reach.max((v + f * (h / a.mass)).norm_squared());
             if first || f != *applied {
                 <Dim<D>>::set_force(&mut self.world, *b, &f);
                 *applied = f;
             }
+        }
+        self.reach = reach.sqrt() * h;
+    }
+
+    /// Sets rapier's prediction distance for the coming step, when it follows the bodies'
+    /// speed: [`PREDICTION_MARGIN`] times the most two bodies can close in the step (twice
+    /// `reach`), within the floor and the cap (module docs: a pair that closes more than the
+    /// prediction distance in one step is not in contact at its start and passes into each
+    /// other).
+    fn predict(&mut self) {
+        if let Some((floor, cap)) = self.prediction {
+            let p = (PREDICTION_MARGIN * 2.0 * self.reach).clamp(floor, cap);
+            <Dim<D>>::set_prediction_distance(&mut self.world, p);
         }
     }
 
@@ -272,7 +404,7 @@ where
     /// velocity as the controller reads it is their odometry's, and the largest skid speed is
     /// returned.
     fn read_back(&mut self, max: Option<f64>, first: bool, last: bool) -> f64 {
-        let h = self.h;
+        let h = self.part;
         let Some(drive) = &mut self.drive else {
             for ((b, q), v) in self.bodies.iter().zip(&mut self.q).zip(&mut self.v) {
                 (*q, *v) = <Dim<D>>::read_capped(&mut self.world, *b, max);
@@ -332,6 +464,9 @@ where
     /// Gives each unicycle the wheels' and tyres' force and torque for the next rapier step.
     fn apply_wheels(&mut self) {
         let Some(drive) = &mut self.drive else { return };
+        let (h, m) = (self.part, self.actuator.mass);
+        let split = h != self.h;
+        let mut reach = 0.0f64;
         for (((((b, pose), cmd), turn), ext), applied) in self
             .bodies
             .iter()
@@ -341,9 +476,17 @@ where
             .zip(&drive.external)
             .zip(&mut drive.applied)
         {
-            *applied = drive.servo.wrench(pose, cmd, turn, ext, self.h);
+            // A split sub-step turns by its part's angle (rare: only fast bodies split).
+            let turn = if split {
+                Turn::new(cmd.omega, h)
+            } else {
+                *turn
+            };
+            *applied = drive.servo.wrench(pose, cmd, &turn, ext, h);
             <Dim<D>>::set_wrench(&mut self.world, *b, &applied.force(), applied.torque);
+            reach = reach.max((pose.v + applied.force::<D>() * (h / m)).norm_squared());
         }
+        self.reach = reach.sqrt() * h;
     }
 
     /// One rapier step of `h`, then the contact bookkeeping into `report`: the touching pairs
@@ -355,7 +498,7 @@ where
         self.physics_time += start.elapsed();
         self.scratch.clear();
         self.walls_scratch.clear();
-        let (h, tol) = (self.h, self.touch_tolerance);
+        let (h, tol) = (self.part, self.touch_tolerance);
         let n = self.bodies.len() as u32;
         let (scratch, walls) = (&mut self.scratch, &mut self.walls_scratch);
         <Dim<D>>::contact_pairs(&self.world, &mut |a, b, impulse, closest| {
@@ -365,6 +508,7 @@ where
             let (lo, hi) = (a.min(b), a.max(b));
             if hi >= n {
                 // Colliders past the robots' are the walls (added after every robot).
+                report.wall_impulse += impulse;
                 if touching {
                     walls.push((lo, hi - n));
                 }
@@ -382,6 +526,63 @@ where
         report.wall_contacts_started += onsets(&mut self.walls_scratch, &self.walls_touching);
         report.wall_contacts_active = self.walls_scratch.len();
         std::mem::swap(&mut self.walls_touching, &mut self.walls_scratch);
+    }
+}
+
+impl<const D: usize> RapierBackend<D>
+where
+    Dim<D>: Physics<D>,
+{
+    /// Gives every body its force (and a unicycle its torque) for the coming rapier step.
+    fn give(&mut self, first: bool) {
+        if self.drive.is_some() {
+            self.apply_wheels();
+        } else {
+            self.apply_forces(first);
+        }
+    }
+
+    /// One sub-step of `h` under the held command (`first`/`last`: the control step's), in one
+    /// rapier step, or in several equal ones when a body moves so fast that two bodies could
+    /// close more than the prediction cap within it (module docs): then no pair passes through
+    /// another between two steps. Returns the largest skid speed (unicycles).
+    fn substep(&mut self, first: bool, last: bool, report: &mut StepReport) -> f64 {
+        self.part = self.h;
+        self.give(first);
+        let parts = match self.prediction {
+            // Split only when two bodies could close more than the cap in one step, and then
+            // finely enough that they close a third of it a part (module docs: measured).
+            Some((_, cap)) if self.max_parts > 1 && 2.0 * self.reach > cap => {
+                ((SPLIT_FINENESS * 2.0 * self.reach / cap).ceil() as u32).clamp(1, self.max_parts)
+            }
+            _ => 1,
+        };
+        if parts > 1 {
+            self.part = self.h / parts as f64;
+            <Dim<D>>::set_step(&mut self.world, self.part);
+            self.give(true);
+            report.split_steps += 1;
+        }
+        let mut skid = 0.0f64;
+        for p in 0..parts {
+            if p > 0 {
+                self.give(false);
+            }
+            self.predict();
+            self.rapier_step(report);
+            let cap = self
+                .drive
+                .is_none()
+                .then_some(self.actuator.max_speed)
+                .flatten();
+            skid = skid.max(self.read_back(cap, false, last && p + 1 == parts));
+            self.keep_inside();
+        }
+        if parts > 1 {
+            self.part = self.h;
+            <Dim<D>>::set_step(&mut self.world, self.h);
+        }
+        skid
     }
 }
 
@@ -416,26 +617,16 @@ where
             let dt = self.h * self.substeps as f64;
             (report.max_applied, report.wheels_saturated) =
                 drive.command(u, &self.actuator, dt, self.h);
-            for k in 1..=self.substeps {
-                self.apply_wheels();
-                self.rapier_step(&mut report);
-                let skid = self.read_back(None, false, k == self.substeps);
-                self.keep_inside();
-                report.max_skid_speed = report.max_skid_speed.max(skid);
-                after_substep(k, &self.q);
+        } else {
+            for (f, u) in self.forces.iter_mut().zip(u) {
+                let (force, norm) = self.actuator.force(u);
+                *f = force;
+                report.max_applied = report.max_applied.max(norm);
             }
-            return report;
-        }
-        for (f, u) in self.forces.iter_mut().zip(u) {
-            let (force, norm) = self.actuator.force(u);
-            *f = force;
-            report.max_applied = report.max_applied.max(norm);
         }
         for k in 1..=self.substeps {
-            self.apply_forces(k == 1);
-            self.rapier_step(&mut report);
-            self.read_back(self.actuator.max_speed, false, k == self.substeps);
-            self.keep_inside();
+            let skid = self.substep(k == 1, k == self.substeps, &mut report);
+            report.max_skid_speed = report.max_skid_speed.max(skid);
             after_substep(k, &self.q);
         }
         report
@@ -447,6 +638,10 @@ where
 
     fn physics_time(&self) -> std::time::Duration {
         self.physics_time
+    }
+
+    fn broad_phase_rebuilds(&self) -> u64 {
+        self.rebuilds
     }
 }
 

@@ -49,6 +49,10 @@ pub trait Physics<const D: usize>: Space<D> {
     ) -> (Vector<D>, Vector<D>);
     /// One rapier step.
     fn step(world: &mut Self::World);
+    /// Sets how far ahead of touching rapier makes contacts from the next step on, m.
+    fn set_prediction_distance(world: &mut Self::World, distance: f64);
+    /// Sets the length of rapier's next steps, s.
+    fn set_step(world: &mut Self::World, h: f64);
     /// Calls `f(i, j, impulse, closest)` for every narrow-phase contact pair: the robots'
     /// indices, the pair's total impulse this step and its closest contact-point distance
     /// (`∞` without points).
@@ -299,6 +303,13 @@ macro_rules! rapier_physics {
             }
             fn step(world: &mut Self::World) {
                 world.step();
+            }
+            fn set_step(world: &mut Self::World, h: f64) {
+                world.integration_parameters.dt = h as f32;
+            }
+            fn set_prediction_distance(world: &mut Self::World, distance: f64) {
+                let p = &mut world.integration_parameters;
+                p.normalized_prediction_distance = distance as f32 / p.length_unit;
             }
             fn contact_pairs(world: &Self::World, f: &mut impl FnMut(u32, u32, f64, f64)) {
                 for pair in world.narrow_phase.contact_pairs() {

@@ -1,0 +1,430 @@
+//! The Robotarium's safety layer: barrier certificates (docs/semantics.md §2.9), a filter
+//! between the control law and the actuators.
+//!
+//! The controller's acceleration `u_i` is held for the control period, so a robot's velocity at
+//! its end is `ṽ_i = v_i + dt·u_i`. The filter changes that velocity as little as it can,
+//!
+//! ```text
+//! minimise ‖x − ṽ_i‖²  over x ∈ ℝ^D, subject to
+//!   −2 (p_i − p_j)·x ≤ (γ/2) h_ij³,  h_ij = ‖p_i − p_j‖² − r²,  for every j it hears (C_i),
+//!   x_k ≤ 0.4 γ (max_k − r/2 − p_ik)³  and  −x_k ≤ 0.4 γ (p_ik − min_k − r/2)³  (walls),
+//!   a polytope inside ‖x‖ ≤ max_speed,  and one inside ‖x − v_i‖ ≤ dt·max_force/m,
+//! ```
+//!
+//! and the robot is commanded `u_i = (x − v_i)/dt`. `r` is `safety_distance`, `γ` is
+//! `barrier_gain`. These are the Robotarium simulator's single-integrator certificates
+//! (`create_si_barrier_certificate_with_boundary`, with its constants: the wall rows' 0.4, the
+//! octagon of the speed limit), in a **decentralised** form: each robot solves its own QP over
+//! its own velocity, with the neighbours it hears, taking half of each pair's margin (the
+//! Robotarium solves one QP over every robot; the two halves add up to the pair's constraint,
+//! `ḣ_ij ≥ −γ h_ij³`, whatever the neighbour does within its half). The actuator's limit is a
+//! constraint, not a clamp after the filter, which would undo it.
+//!
+//! Unicycles (docs/semantics.md §2.7) are filtered at their projection points
+//! `p_i = q_i + ℓ·a_i` with `r + 2ℓ`, as the Robotarium's unicycle certificates are (`ℓ` their
+//! `projection_distance`, or the Robotarium's 0.05 m with the Robotarium maps); holonomic
+//! robots at their centres.
+//!
+//! Each QP is the projection of `ṽ_i` onto a polytope in `D ≤ 3` dimensions: solved exactly by
+//! [`projection`] by default, or by `clarabel` (`safety_solver = "clarabel"`), 30 times slower.
+//! A robot whose command, as its actuators will carry it out (the force clamped at
+//! `max_force`, the speed capped at `max_speed`), keeps every barrier is left alone, with no QP
+//! (so "changed" counts the commands the barriers changed, not those the actuators clamp); the
+//! others' QPs have the actuators' limits as constraints. An infeasible (or failed) QP commands the robot to a
+//! stop (`x = 0`, the Robotarium's fallback), and is counted.
+
+pub mod projection;
+
+use crate::backend::arena::Arena;
+use crate::backend::drive::frame;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT,
+    SolverStatus,
+};
+use swarmseg_core::{NeighborLists, Vector};
+
+/// The projection distance of the Robotarium's unicycle certificates, m: where unicycles that
+/// map commands with the Robotarium's maps are filtered (those with `mapping = "projection"` at
+/// their own distance).
+pub const ROBOTARIUM_PROJECTION: f64 = 0.05;
+
+/// `[controller] safety = "barrier"` with its constants.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BarrierSpec {
+    /// `r`, the distance every pair is kept apart, m (default: `c_out`).
+    pub distance: f64,
+    /// `γ`, the barrier gain (default: the Robotarium's `100`).
+    pub gain: f64,
+    /// Which solver answers the QPs.
+    pub solver: QpSolver,
+}
+
+/// `[controller] safety_solver`: who solves a robot's QP. Both give the same answer (the unit
+/// tests of [`projection`] check them against each other).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum QpSolver {
+    /// The exact projection of [`projection`] (default: ~1 µs a QP).
+    #[default]
+    Exact,
+    /// `clarabel`'s interior-point method (~30 µs a QP).
+    Clarabel,
+}
+
+impl QpSolver {
+    /// The name in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            QpSolver::Exact => "exact",
+            QpSolver::Clarabel => "clarabel",
+        }
+    }
+}
+
+/// What the filter did in a control step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SafetyReport {
+    /// Robots whose command it changed.
+    pub filtered: usize,
+    /// Robots whose QP had no solution (they were commanded to stop).
+    pub infeasible: usize,
+}
+
+/// What the filter reads of a control step.
+pub struct FilterCx<'a, const D: usize> {
+    /// Positions and velocities at the step's start.
+    pub q: &'a [Vector<D>],
+    pub v: &'a [Vector<D>],
+    /// Unicycles' headings, with the projection distance `ℓ` (`None`: holonomic robots).
+    pub headings: Option<(&'a [f64], f64)>,
+    /// Who hears whom (`C_i`).
+    pub heard: &'a NeighborLists,
+    /// The control period, s.
+    pub dt: f64,
+    /// The actuator: `max_force / m` (m/s²) and `max_speed` (m/s), where set.
+    pub max_accel: Option<f64>,
+    pub max_speed: Option<f64>,
+    /// The walls.
+    pub arena: Option<Arena<D>>,
+    /// Robots not to filter (failed ones brake).
+    pub skip: &'a dyn Fn(usize) -> bool,
+}
+
+/// The barrier-certificate filter (a workspace for its QPs).
+pub struct Barrier {
+    spec: BarrierSpec,
+    settings: DefaultSettings<f64>,
+    rows: Vec<f64>,
+    bounds: Vec<f64>,
+}
+
+/// The directions of the polytopes that stand in for a ball: an octagon in 2D, the cube's and
+/// octahedron's 14 normals in 3D, with how far (as a fraction of the radius) their faces sit
+/// so that the polytope lies inside the ball (the Robotarium's octagon: `cos(π/8)`).
+fn polytope<const D: usize>() -> (Vec<Vector<D>>, f64) {
+    if D == 2 {
+        let dirs = (0..8)
+            .map(|k| {
+                let (s, c) = (k as f64 * std::f64::consts::FRAC_PI_4).sin_cos();
+                Vector::<D>::from_fn(|i, _| if i == 0 { c } else { s })
+            })
+            .collect();
+        (dirs, (std::f64::consts::PI / 8.0).cos())
+    } else {
+        let mut dirs = Vec::new();
+        for k in 0..D {
+            for sign in [-1.0, 1.0] {
+                dirs.push(Vector::<D>::from_fn(|i, _| if i == k { sign } else { 0.0 }));
+            }
+        }
+        let third = 1.0 / 3f64.sqrt();
+        for b in 0..8u32 {
+            dirs.push(Vector::<D>::from_fn(|i, _| {
+                if b >> i & 1 == 1 {
+                    third
+                } else {
+                    -third
+                }
+            }));
+        }
+        // The vertex (1, t, t) with t = (√3 − 1)/2 reaches 1.126 times the faces' distance.
+        (dirs, 1.0 / 1.126)
+    }
+}
+
+impl Barrier {
+    /// A filter with the constants of `spec`.
+    pub fn new(spec: BarrierSpec) -> Self {
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .presolve_enable(false)
+            .max_iter(100)
+            .build()
+            .expect("valid clarabel settings");
+        Self {
+            spec,
+            settings,
+            rows: Vec::new(),
+            bounds: Vec::new(),
+        }
+    }
+
+    /// Filters every robot's command `u` in place.
+    pub fn filter<const D: usize>(
+        &mut self,
+        cx: &FilterCx<'_, D>,
+        u: &mut [Vector<D>],
+    ) -> SafetyReport {
+        let (dirs, inside) = polytope::<D>();
+        let point = |i: usize| -> Vector<D> {
+            match cx.headings {
+                Some((h, ell)) => {
+                    let (a, _) = frame(h[i]);
+                    let mut p = cx.q[i];
+                    p[0] += ell * a[0];
+                    p[1] += ell * a[1];
+                    p
+                }
+                None => cx.q[i],
+            }
+        };
+        let r = self.spec.distance + cx.headings.map_or(0.0, |(_, ell)| 2.0 * ell);
+        let gain = self.spec.gain;
+        let mut report = SafetyReport::default();
+        for i in 0..u.len() {
+            if (cx.skip)(i) {
+                continue;
+            }
+            let p = point(i);
+            let want = cx.v[i] + u[i] * cx.dt;
+            // What the actuators will make of the command unfiltered: the force clamped, the
+            // speed capped. If that keeps every barrier the command stands.
+            let mut clamped = u[i];
+            if let Some(a) = cx.max_accel {
+                clamped = swarmseg_core::controller::saturate(clamped, a);
+            }
+            let mut reached = cx.v[i] + clamped * cx.dt;
+            if let Some(max) = cx.max_speed {
+                reached = swarmseg_core::controller::saturate(reached, max);
+            }
+            self.rows.clear();
+            self.bounds.clear();
+            let row = |a: Vector<D>, b: f64, rows: &mut Vec<f64>, bounds: &mut Vec<f64>| {
+                rows.extend(a.iter());
+                bounds.push(b);
+            };
+            for &j in cx.heard.of(i) {
+                let d = p - point(j as usize);
+                let h = d.norm_squared() - r * r;
+                row(
+                    d * -2.0,
+                    0.5 * gain * h * h * h,
+                    &mut self.rows,
+                    &mut self.bounds,
+                );
+            }
+            if let Some(arena) = &cx.arena {
+                for k in 0..D {
+                    let e = Vector::<D>::from_fn(|i, _| if i == k { 1.0 } else { 0.0 });
+                    let up = arena.max[k] - r / 2.0 - p[k];
+                    let down = p[k] - arena.min[k] - r / 2.0;
+                    row(
+                        e,
+                        0.4 * gain * up * up * up,
+                        &mut self.rows,
+                        &mut self.bounds,
+                    );
+                    row(
+                        -e,
+                        0.4 * gain * down * down * down,
+                        &mut self.rows,
+                        &mut self.bounds,
+                    );
+                }
+            }
+            let barriers = self.bounds.len();
+            let holds = self.rows[..barriers * D]
+                .chunks(D)
+                .zip(&self.bounds)
+                .all(|(a, &b)| {
+                    a.iter()
+                        .zip(reached.iter())
+                        .map(|(x, y)| x * y)
+                        .sum::<f64>()
+                        <= b
+                });
+            if holds {
+                continue;
+            }
+            if let Some(max) = cx.max_speed {
+                for d in &dirs {
+                    row(*d, max * inside, &mut self.rows, &mut self.bounds);
+                }
+            }
+            if let Some(a) = cx.max_accel {
+                for d in &dirs {
+                    let b = d.dot(&cx.v[i]) + a * cx.dt * inside;
+                    row(*d, b, &mut self.rows, &mut self.bounds);
+                }
+            }
+            let x = match self.spec.solver {
+                QpSolver::Exact => projection::project(&want, &self.rows, &self.bounds),
+                QpSolver::Clarabel => self.solve::<D>(&want),
+            };
+            let x = x.unwrap_or_else(|| {
+                report.infeasible += 1;
+                Vector::<D>::zeros()
+            });
+            u[i] = (x - cx.v[i]) / cx.dt;
+            report.filtered += 1;
+        }
+        report
+    }
+
+    /// `argmin ‖x − want‖²` subject to the rows gathered (`None`: no solution).
+    fn solve<const D: usize>(&self, want: &Vector<D>) -> Option<Vector<D>> {
+        let m = self.bounds.len();
+        // P = 2 I (upper triangle), q = −2 want.
+        let p = CscMatrix::new(D, D, (0..=D).collect(), (0..D).collect(), vec![2.0; D]);
+        let q: Vec<f64> = want.iter().map(|w| -2.0 * w).collect();
+        // A in compressed columns: column k holds every row's k-th coefficient.
+        let colptr: Vec<usize> = (0..=D).map(|k| k * m).collect();
+        let rowval: Vec<usize> = (0..D).flat_map(|_| 0..m).collect();
+        let nzval: Vec<f64> = (0..D)
+            .flat_map(|k| self.rows.chunks(D).map(move |r| r[k]))
+            .collect();
+        let a = CscMatrix::new(m, D, colptr, rowval, nzval);
+        let cones = [NonnegativeConeT(m)];
+        let mut solver =
+            DefaultSolver::new(&p, &q, &a, &self.bounds, &cones, self.settings.clone()).ok()?;
+        solver.solve();
+        match solver.solution.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => {
+                let x = &solver.solution.x;
+                x.iter()
+                    .all(|v| v.is_finite())
+                    .then(|| Vector::<D>::from_fn(|k, _| x[k]))
+            }
+            _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lists(pairs: &[(u32, u32)], n: usize) -> NeighborLists {
+        NeighborLists::from_pairs(n, pairs)
+    }
+
+    /// Two robots driven straight at each other: the filter slows each so that the pair's
+    /// barrier holds, and leaves a robot whose command is safe alone.
+    #[test]
+    fn head_on_commands_are_slowed_and_safe_ones_kept() {
+        let q = [Vector::<2>::new(0.0, 0.0), Vector::<2>::new(0.2, 0.0)];
+        let v = [Vector::<2>::new(0.1, 0.0), Vector::<2>::new(-0.1, 0.0)];
+        let heard = lists(&[(0, 1)], 2);
+        let skip = |_: usize| false;
+        let cx = FilterCx {
+            q: &q,
+            v: &v,
+            headings: None,
+            heard: &heard,
+            dt: 0.033,
+            max_accel: None,
+            max_speed: None,
+            arena: None,
+            skip: &skip,
+        };
+        let mut b = Barrier::new(BarrierSpec {
+            distance: 0.15,
+            gain: 100.0,
+            solver: QpSolver::Exact,
+        });
+        let mut u = [Vector::<2>::new(3.0, 0.0), Vector::<2>::new(-3.0, 0.0)];
+        let r = b.filter(&cx, &mut u);
+        assert_eq!(
+            r,
+            SafetyReport {
+                filtered: 2,
+                infeasible: 0
+            }
+        );
+        // h = 0.04 − 0.0225 = 0.0175: each may close at most (γ/2) h³ / (2·0.2) = 6.7e-4 m/s.
+        for (i, sign) in [(0, 1.0), (1, -1.0)] {
+            let x = v[i] + u[i] * 0.033;
+            assert!(sign * x.x <= 6.71e-4 + 1e-6, "robot {i}: {x:?}");
+        }
+        // Moving apart is safe: untouched.
+        let mut u = [Vector::<2>::new(-10.0, 0.0), Vector::<2>::new(10.0, 0.0)];
+        let before = u;
+        assert_eq!(b.filter(&cx, &mut u), SafetyReport::default());
+        assert_eq!(u, before);
+    }
+
+    /// Pairs already closer than `r` with an actuator too weak to part them in time: the QP has
+    /// no solution, the robot is told to stop, and it is counted.
+    #[test]
+    fn an_infeasible_qp_stops_the_robot_and_is_counted() {
+        let q = [Vector::<2>::new(0.0, 0.0), Vector::<2>::new(0.1, 0.0)];
+        let v = [Vector::<2>::new(0.0, 0.0); 2];
+        let heard = lists(&[(0, 1)], 2);
+        let skip = |_: usize| false;
+        let cx = FilterCx {
+            q: &q,
+            v: &v,
+            headings: None,
+            heard: &heard,
+            dt: 0.01,
+            max_accel: Some(0.001),
+            max_speed: None,
+            arena: None,
+            skip: &skip,
+        };
+        let mut b = Barrier::new(BarrierSpec {
+            distance: 0.5,
+            gain: 100.0,
+            solver: QpSolver::Clarabel,
+        });
+        let mut u = [Vector::<2>::new(1.0, 0.0), Vector::<2>::new(-1.0, 0.0)];
+        let r = b.filter(&cx, &mut u);
+        assert_eq!(r.infeasible, 2, "{r:?}");
+        assert_eq!(u, [Vector::<2>::zeros(); 2], "stopped (they were at rest)");
+    }
+
+    /// The walls keep a robot heading out inside, in 3D too.
+    #[test]
+    fn walls_hold_in_3d() {
+        let arena = Arena::new(
+            Vector::<3>::from_element(-1.0),
+            Vector::<3>::from_element(1.0),
+            0.05,
+        );
+        let q = [Vector::<3>::new(0.9, 0.0, 0.0)];
+        let v = [Vector::<3>::zeros()];
+        let heard = NeighborLists::empty(1);
+        let skip = |_: usize| false;
+        let cx = FilterCx {
+            q: &q,
+            v: &v,
+            headings: None,
+            heard: &heard,
+            dt: 0.01,
+            max_accel: None,
+            max_speed: Some(0.5),
+            arena: Some(arena),
+            skip: &skip,
+        };
+        let mut b = Barrier::new(BarrierSpec {
+            distance: 0.15,
+            gain: 100.0,
+            solver: QpSolver::Exact,
+        });
+        let mut u = [Vector::<3>::new(100.0, 0.0, 0.0)];
+        b.filter(&cx, &mut u);
+        let x = v[0] + u[0] * 0.01;
+        // 0.4 γ (1 − 0.075 − 0.9)³ = 6.25e-4 m/s at most towards the wall.
+        assert!(x.x <= 6.25e-4 + 1e-6, "{x:?}");
+    }
+}
