@@ -30,13 +30,30 @@ fn segregates_curve_a_swarm_on_both_backends() {
 }
 
 #[test]
-fn the_2014_setting_reaches_the_verdict() {
-    // The paper's parameters (150 robots, 5 types, α = 1, d_AA = 2, d_AB = 5): hulls apart,
-    // no mixed pair within c = 1 m and every type one cluster within its 8,000 steps.
+fn the_2014_setting_follows_its_paper_s_time_course() {
+    // The paper's set-up (150 robots, 5 types, d_AA = 2, d_AB = 5, a 10 m start) with the
+    // fitted α = 24: one run's M, in the paper's convention (half the ordered-pair sum), starts
+    // near the paper's 590, is within docs/baselines.md's target of the paper's 100 at
+    // iteration 100 and of its ≈ 1 at iteration 300 (the mean over 100 runs is the doc's).
     let scene = common::shipped("santos2014-paper");
-    let s = run_scene(&scene).unwrap();
-    assert!(s.segregated && s.cohesive, "{s:?}");
-    assert!(s.steps_to_segregation.unwrap() > 1000, "{s:?}");
+    let mut sim = swarmseg::swarmseg_sim::Simulation::<2>::new(&scene).unwrap();
+    let m = |sim: &swarmseg::swarmseg_sim::Simulation<2>| sim.summary(0.0).segregation_error / 2.0;
+    let start = m(&sim);
+    let mut at = Vec::new();
+    for step in 1..=299 {
+        sim.step().unwrap();
+        if step == 99 || step == 299 {
+            at.push(m(&sim));
+        }
+    }
+    println!(
+        "M: {start:.1} at the start, {:.1} at iteration 100, {:.1} at 300",
+        at[0], at[1]
+    );
+    assert!((start - 590.0).abs() <= 0.25 * 590.0, "{start}");
+    // One run spreads more than the mean (its sd is ~50 at iteration 100).
+    assert!(at[0] < 300.0 && at[0] < 0.5 * start, "{at:?}");
+    assert!(at[1] <= 15.0, "{at:?}");
 }
 
 #[test]
@@ -295,4 +312,48 @@ fn matches_an_independent_numpy_integration() {
     // The swarm moves and is still mixing at every compared step: a real comparison.
     assert!(compared.iter().all(|&m| m > 0.1), "{text}");
     assert!(compared[0] != compared[2], "{text}");
+}
+
+#[test]
+fn the_figure_script_draws_the_three_curves_and_refuses_bad_input() {
+    let Some(python) = common::outside_tool(
+        "santos2014::the_figure_script_draws_the_three_curves_and_refuses_bad_input",
+        "python3",
+        "SWARMSEG_PYTHON",
+        &["-c", "import matplotlib"],
+        common::PYTHON_TOOLS,
+    ) else {
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("swarmseg-santos-fig-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let script = common::root().join("tools/santos2014-figure");
+    let steps = common::root().join("docs/santos2014-paper/steps.csv");
+    let png = dir.join("fig.png");
+    let run = |args: &[&std::path::Path]| {
+        std::process::Command::new(&python)
+            .arg(&script)
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let out = run(&[&steps, &png]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = std::fs::read(&png).unwrap();
+    assert!(
+        bytes.starts_with(b"\x89PNG") && bytes.len() > 20_000,
+        "{}",
+        bytes.len()
+    );
+    // A steps.csv without the three type counts (the robustness study's) is refused, exit 2.
+    let other = common::root().join("docs/robustness/runs.csv");
+    let out = run(&[&other, &dir.join("bad.png")]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("santos2014-figure:"), "{err}");
+    assert!(!dir.join("bad.png").exists());
 }

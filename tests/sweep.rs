@@ -164,3 +164,25 @@ fn vary_grid_applies_values() {
         assert!(applied <= limit * (1.0 + 1e-6), "{l}");
     }
 }
+
+#[test]
+fn a_case_with_another_number_of_groups_drops_the_base_s_names_and_colours() {
+    // curve-a.toml names its 3 groups (red, green, blue): a case with 4 groups gets the
+    // default names and colours, one that keeps 3 keeps them, and a case that sets its own
+    // names keeps those.
+    let dir = temp("regroup");
+    let spec = write_sweep(
+        &dir,
+        "runs = 1\nsteps = 50\n[[cases]]\nlabel = \"three\"\n[[cases]]\nlabel = \"four\"\nset = { \"groups.sizes\" = [3, 3, 3, 3] }\n[[cases]]\nlabel = \"named\"\nset = { \"groups.sizes\" = [3, 3], \"groups.names\" = [\"a\", \"b\"] }\n",
+    );
+    let plan = swarmseg::swarmseg_study::Sweep::load(&spec).unwrap();
+    let names: Vec<Vec<String>> = plan
+        .runs
+        .iter()
+        .map(|r| r.scene.groups().iter().map(|g| g.name.clone()).collect())
+        .collect();
+    assert_eq!(names[0], ["red", "green", "blue"]);
+    assert_eq!(names[1].len(), 4);
+    assert!(!names[1].contains(&"red".to_string()), "{names:?}");
+    assert_eq!(names[2], ["a", "b"]);
+}

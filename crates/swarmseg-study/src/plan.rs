@@ -606,7 +606,9 @@ const KIND_PATH: &str = "controller.kind";
 /// cell or case sets them (`edited`), which the scene then refuses by name. So `[set]` can
 /// give the walls of the runs that have walls (`"arena.min"`, `"arena.max"`) beside
 /// `[vary] "arena.kind" = ["none", "box"]`. Switching them on needs no help: the keys have
-/// defaults (the GRITSbot's constants) or are the sweep's to give.
+/// defaults (the GRITSbot's constants) or are the sweep's to give. Likewise a run whose edits
+/// give another number of groups (`groups.sizes`) loses the base's `names`, `colors` and
+/// `order` of the old number (they take their defaults), unless it sets them itself.
 fn switched_off(v: &mut toml::Value, edited: &dyn Fn(&str) -> bool) {
     let get = |v: &toml::Value, table: &str, key: &str| -> Option<String> {
         v.get(table)?.get(key)?.as_str().map(str::to_string)
@@ -626,6 +628,15 @@ fn switched_off(v: &mut toml::Value, edited: &dyn Fn(&str) -> bool) {
     }
     if get(v, "arena", "kind").as_deref() == Some("none") {
         drop(v, "arena", &["min", "max"]);
+    }
+    let groups = v.get("groups");
+    let len = |key: &str| groups?.get(key)?.as_array().map(Vec::len);
+    if let Some(count) = len("sizes") {
+        let stale: Vec<&str> = ["names", "colors", "order"]
+            .into_iter()
+            .filter(|key| len(key).is_some_and(|l| l != count))
+            .collect();
+        drop(v, "groups", &stale);
     }
 }
 
