@@ -7,7 +7,8 @@
 //! runs, so the test stays quick, and long enough that every scene's robots meet and, on
 //! rapier, touch). `tests/golden/robotarium-open.toml` is the Robotarium scene as it was then
 //! (holonomic discs in the open plane); `scenes/robotarium.toml` is now the experiment as run,
-//! with unicycles and walls.
+//! with unicycles and walls; `tests/golden/santos2014-paper-alpha1.toml` is the 2014 baseline's
+//! scene as it was then (its α since fitted to the paper's figure).
 //!
 //! The rapier backend's contact defaults changed after that build (issue 35: stiffer contacts,
 //! more solver iterations, a prediction distance that follows the bodies' speed), so the rapier
