@@ -202,10 +202,13 @@ fn study_runs_are_what_the_code_makes_now() {
 /// N = 100 runs are indices 0–191 (the larger swarms would take minutes here).
 const CONTACT_SCALE_SHARD: &str = "1/150";
 
+/// One curve of the paper's figure: `(iteration, M)` at the iterations it is read at.
+type PaperCurve = [(u64, Option<f64>); 11];
+
 /// The 2014 paper's figure of mean M over 100 runs (each unordered pair of types once), read
 /// from its vector data: `(iteration, M)` for 5, 10 and 15 types; `None` where the paper's
 /// curve has left the plot.
-const PAPER: [(&str, [(u64, Option<f64>); 11]); 3] = [
+const PAPER: [(&str, PaperCurve); 3] = [
     (
         "5 types",
         [
