@@ -176,18 +176,21 @@ impl Barrier {
         u: &mut [Vector<D>],
     ) -> SafetyReport {
         let (dirs, inside) = polytope::<D>();
-        let point = |i: usize| -> Vector<D> {
-            match cx.headings {
-                Some((h, ell)) => {
-                    let (a, _) = frame(h[i]);
-                    let mut p = cx.q[i];
+        // Where each robot is filtered, once a step (every neighbour row reads them): the
+        // centres, or the unicycles' points ℓ ahead of the axle.
+        let projected: Option<Vec<Vector<D>>> = cx.headings.map(|(h, ell)| {
+            cx.q.iter()
+                .zip(h)
+                .map(|(q, &theta)| {
+                    let (a, _) = frame(theta);
+                    let mut p = *q;
                     p[0] += ell * a[0];
                     p[1] += ell * a[1];
                     p
-                }
-                None => cx.q[i],
-            }
-        };
+                })
+                .collect()
+        });
+        let points = projected.as_deref().unwrap_or(cx.q);
         let r = self.spec.distance + cx.headings.map_or(0.0, |(_, ell)| 2.0 * ell);
         let gain = self.spec.gain;
         let mut report = SafetyReport::default();
@@ -195,7 +198,7 @@ impl Barrier {
             if (cx.skip)(i) {
                 continue;
             }
-            let p = point(i);
+            let p = points[i];
             let want = cx.v[i] + u[i] * cx.dt;
             // What the actuators will make of the command unfiltered: the force clamped, the
             // speed capped. If that keeps every barrier the command stands.
@@ -214,7 +217,7 @@ impl Barrier {
                 bounds.push(b);
             };
             for &j in cx.heard.of(i) {
-                let d = p - point(j as usize);
+                let d = p - points[j as usize];
                 let h = d.norm_squared() - r * r;
                 row(
                     d * -2.0,
@@ -242,17 +245,14 @@ impl Barrier {
                     );
                 }
             }
-            let barriers = self.bounds.len();
-            let holds = self.rows[..barriers * D]
-                .chunks(D)
-                .zip(&self.bounds)
-                .all(|(a, &b)| {
-                    a.iter()
-                        .zip(reached.iter())
-                        .map(|(x, y)| x * y)
-                        .sum::<f64>()
-                        <= b
-                });
+            // Only the barriers so far: the actuators' rows come below, for the QP.
+            let holds = self.rows.chunks(D).zip(&self.bounds).all(|(a, &b)| {
+                a.iter()
+                    .zip(reached.iter())
+                    .map(|(x, y)| x * y)
+                    .sum::<f64>()
+                    <= b
+            });
             if holds {
                 continue;
             }
