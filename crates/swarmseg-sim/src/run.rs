@@ -15,6 +15,7 @@
 use crate::backend::rapier::Physics;
 use crate::backend::{Backend, StepReport};
 use crate::dim::{dispatch, InDimension, SimDim};
+use crate::external::{ControllerFailure, ExternalController, Observation};
 use crate::faults::Faults;
 use crate::observer::{cohesion, Frame, NoObserver, Observer, ObserverError, StepMeasures};
 use crate::safety::{Barrier, FilterCx, SafetyReport};
@@ -35,6 +36,7 @@ use swarmseg_geometry::{
 
 /// Why a run stopped.
 #[derive(Debug)]
+#[non_exhaustive]
 pub enum SimError {
     /// The scene is unusable.
     Scene(SceneError),
@@ -65,6 +67,13 @@ pub enum SimError {
         /// The bound on pairs.
         pairs: usize,
     },
+    /// An outside controller ([`ExternalController`]) failed.
+    Controller {
+        /// The step it was commanding.
+        step: u64,
+        /// What it reported.
+        failure: ControllerFailure,
+    },
 }
 
 impl fmt::Display for SimError {
@@ -89,6 +98,13 @@ impl fmt::Display for SimError {
                  the neighbour lists would exceed the memory bound (is c too large for the \
                  swarm's density?)"
             ),
+            SimError::Controller { step, failure } => {
+                write!(
+                    f,
+                    "the controller failed at step {step}: {}",
+                    failure.message
+                )
+            }
         }
     }
 }
@@ -364,6 +380,16 @@ where
 
     /// One control step (docs/semantics.md §2), with the scene's faults (if any) applied.
     pub fn step(&mut self) -> Result<(), SimError> {
+        self.step_with(None)
+    }
+
+    /// One control step with `external`'s command in place of the built-in law's (when
+    /// given): everything after the law — safety layer, faults, actuators, physics, measures
+    /// — is the same ([`crate::external`]).
+    pub fn step_with(
+        &mut self,
+        external: Option<&mut (dyn ExternalController<D> + '_)>,
+    ) -> Result<(), SimError> {
         let step = self.step + 1;
         let faults = &self.faults;
         let lossy = self.scene.faults().message_loss > 0.0;
@@ -387,7 +413,28 @@ where
         };
         let robots = self.threads;
         let (q, v) = (self.backend.positions(), self.backend.velocities());
-        if let ControllerKind::Santos2014(p) = self.scene.controller_kind() {
+        if let Some(external) = external {
+            let curve = self.scene.controller_kind().is_curve();
+            if curve {
+                // The estimates keep running (ranks, `b` and desired points stay measured).
+                let dt = self.scene.dt();
+                update_estimates_heard(&self.model, &mut self.state, comm, links, dt, &robots);
+                desired_points_with(&self.model, &self.state, &mut self.desired, &robots);
+            }
+            let obs = Observation {
+                step,
+                time: self.step as f64 * self.scene.dt(),
+                positions: q,
+                velocities: v,
+                headings: self.backend.headings(),
+                groups: &self.group,
+                neighbors: &self.pass.comm,
+                desired: curve.then_some(self.desired.as_slice()),
+            };
+            external
+                .command(&obs, &mut self.command)
+                .map_err(|failure| SimError::Controller { step, failure })?;
+        } else if let ControllerKind::Santos2014(p) = self.scene.controller_kind() {
             // The baseline: no estimates, no desired points; each robot sums over every other
             // (or over `C_i`) whose state it heard.
             let (types, u) = (&self.model.hierarchy, &mut self.command);
@@ -629,12 +676,21 @@ where
     /// Runs the remaining steps of the scene, calling `observer` at the start, after every
     /// step and with the summary.
     pub fn run(&mut self, observer: &mut dyn Observer<D>) -> Result<Summary, SimError> {
+        self.run_with(observer, None)
+    }
+
+    /// [`Simulation::run`] with `external`'s commands ([`Simulation::step_with`]).
+    pub fn run_with(
+        &mut self,
+        observer: &mut dyn Observer<D>,
+        mut external: Option<&mut dyn ExternalController<D>>,
+    ) -> Result<Summary, SimError> {
         let start = Instant::now();
         if self.step == 0 {
             observer.start(&self.frame()).map_err(SimError::Observer)?;
         }
         while self.step < self.scene.steps() {
-            self.step()?;
+            self.step_with(external.as_deref_mut())?;
             observer.step(&self.frame()).map_err(SimError::Observer)?;
         }
         let summary = self.summary(start.elapsed().as_secs_f64());

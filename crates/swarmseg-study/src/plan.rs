@@ -155,24 +155,9 @@ fn value_label(v: &toml::Value) -> String {
     }
 }
 
-/// Sets the dotted `path` of a scene's raw form (as a TOML value tree) to `value`, creating
-/// missing tables on the way.
+/// Sets the dotted `path` of a scene's raw form (as a TOML value tree) to `value`.
 fn set_path(root: &mut toml::Value, path: &str, value: toml::Value) -> Result<(), String> {
-    let mut cur = root;
-    let parts: Vec<&str> = path.split('.').collect();
-    for p in &parts[..parts.len() - 1] {
-        let table = cur
-            .as_table_mut()
-            .ok_or_else(|| format!("`{p}` is not a table"))?;
-        cur = table
-            .entry(p.to_string())
-            .or_insert_with(|| toml::Value::Table(Default::default()));
-    }
-    let table = cur
-        .as_table_mut()
-        .ok_or_else(|| "not a table".to_string())?;
-    table.insert(parts[parts.len() - 1].to_string(), value);
-    Ok(())
+    swarmseg_sim::scene::set_dotted(root, path, value)
 }
 
 /// `[draw]`: ranges the groups and sizes of each run are drawn from.

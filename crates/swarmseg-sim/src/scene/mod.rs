@@ -272,6 +272,36 @@ impl Scene {
         Self::compile(raw)
     }
 
+    /// This scene with each dotted key of `values` (a sweep's keys: `robot.max_force`,
+    /// `groups.sizes`, …) set to its value, compiled again (every rule checked). A key that
+    /// is not a scene key is refused by name.
+    pub fn with_values(&self, values: &[(String, toml::Value)]) -> Result<Self, SceneError> {
+        let base = toml::Value::try_from(self.to_raw())
+            .map_err(|e| SceneError::at("scene", format!("cannot edit: {e}")))?;
+        let mut root = base.clone();
+        for (key, value) in values {
+            set_dotted(&mut root, key, value.clone()).map_err(|m| SceneError::at(key, m))?;
+        }
+        let raw: RawScene = root.try_into().map_err(|e: toml::de::Error| {
+            let message = e.message().trim_end().to_string();
+            // serde does not say which field had the wrong type: the first edit that fails
+            // alone is the one.
+            let culprit = values.iter().find(|(key, value)| {
+                let mut one = base.clone();
+                set_dotted(&mut one, key, value.clone()).is_err()
+                    || RawScene::deserialize(one).is_err()
+            });
+            match culprit {
+                Some((k, _)) => SceneError::at(k.clone(), message),
+                None => SceneError {
+                    key: None,
+                    message: format!("invalid edit: {message}"),
+                },
+            }
+        })?;
+        Self::compile(raw)
+    }
+
     /// This scene running `steps` control steps.
     pub fn with_steps(&self, steps: u64) -> Result<Self, SceneError> {
         self.edit(|r| r.steps = Some(steps))
@@ -596,4 +626,27 @@ pub fn read_text(path: &Path) -> Result<String, SceneError> {
 pub fn derive_seed(seed: u64, purpose: u64) -> u64 {
     use swarmseg_core::seed::{mix64, GOLDEN};
     mix64(seed.wrapping_add(GOLDEN.wrapping_mul(purpose + 1)))
+}
+
+/// Sets the dotted `path` of a TOML value tree (a scene's or a sweep's raw form) to `value`,
+/// creating missing tables on the way.
+pub fn set_dotted(root: &mut toml::Value, path: &str, value: toml::Value) -> Result<(), String> {
+    let parts: Vec<&str> = path.split('.').collect();
+    if parts.iter().any(|p| p.is_empty()) {
+        return Err(format!("`{path}` is not a dotted key"));
+    }
+    let mut cur = root;
+    for p in &parts[..parts.len() - 1] {
+        let table = cur
+            .as_table_mut()
+            .ok_or_else(|| format!("`{p}` is not a table"))?;
+        cur = table
+            .entry(p.to_string())
+            .or_insert_with(|| toml::Value::Table(Default::default()));
+    }
+    let table = cur
+        .as_table_mut()
+        .ok_or_else(|| "not a table".to_string())?;
+    table.insert(parts[parts.len() - 1].to_string(), value);
+    Ok(())
 }
