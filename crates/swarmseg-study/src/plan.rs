@@ -532,7 +532,7 @@ impl Sweep {
                             .apply(&mut v, &current, seed)
                             .map_err(|m| bad("draw", m))?;
                     }
-                    switched_off(&mut v, &|p: &str| {
+                    swarmseg_sim::scene::switched_off(&mut v, &|p: &str| {
                         params.iter().any(|q| q == p) || case.set.contains_key(p)
                     });
                     let scene = compile_run(&raw, &params, v)
@@ -583,47 +583,6 @@ impl Sweep {
 
 /// The sweep path of the controller choice, whose edits retarget the base scene.
 const KIND_PATH: &str = "controller.kind";
-
-/// A base scene with unicycles or walls serves a sweep that switches them off: once a run's
-/// edits are made, the keys of a drive or arena it no longer has are dropped (`robot`'s
-/// unicycle keys and `init.headings` with `robot.drive = "holonomic"`, `arena.min`/`max` with
-/// `arena.kind = "none"`), whether the base scene or `[set]` gave them, unless the run's own
-/// cell or case sets them (`edited`), which the scene then refuses by name. So `[set]` can
-/// give the walls of the runs that have walls (`"arena.min"`, `"arena.max"`) beside
-/// `[vary] "arena.kind" = ["none", "box"]`. Switching them on needs no help: the keys have
-/// defaults (the GRITSbot's constants) or are the sweep's to give. Likewise a run whose edits
-/// give another number of groups (`groups.sizes`) loses the base's `names`, `colors` and
-/// `order` of the old number (they take their defaults), unless it sets them itself.
-fn switched_off(v: &mut toml::Value, edited: &dyn Fn(&str) -> bool) {
-    let get = |v: &toml::Value, table: &str, key: &str| -> Option<String> {
-        v.get(table)?.get(key)?.as_str().map(str::to_string)
-    };
-    let drop = |v: &mut toml::Value, table: &str, keys: &[&str]| {
-        if let Some(t) = v.get_mut(table).and_then(toml::Value::as_table_mut) {
-            for key in keys {
-                if !edited(&format!("{table}.{key}")) {
-                    t.remove(*key);
-                }
-            }
-        }
-    };
-    if get(v, "robot", "drive").as_deref() == Some("holonomic") {
-        drop(v, "robot", &swarmseg_sim::scene::robot::UNICYCLE_KEYS);
-        drop(v, "init", &["headings"]);
-    }
-    if get(v, "arena", "kind").as_deref() == Some("none") {
-        drop(v, "arena", &["min", "max"]);
-    }
-    let groups = v.get("groups");
-    let len = |key: &str| groups?.get(key)?.as_array().map(Vec::len);
-    if let Some(count) = len("sizes") {
-        let stale: Vec<&str> = ["names", "colors", "order"]
-            .into_iter()
-            .filter(|key| len(key).is_some_and(|l| l != count))
-            .collect();
-        drop(v, "groups", &stale);
-    }
-}
 
 /// A run's edited raw scene, compiled. An unknown path is the sweep's error (`Err(Ok(..))`,
 /// naming the sweep key); a rule the compiled scene breaks is the run's (`Err(Err(..))`).

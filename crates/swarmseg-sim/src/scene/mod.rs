@@ -17,6 +17,7 @@
 
 pub mod arena;
 pub mod colors;
+pub mod edit;
 pub mod memory;
 pub mod physics;
 mod placement;
@@ -33,6 +34,7 @@ pub(crate) mod validate_helpers {
 use crate::expr_curve::ExprCurve;
 use crate::faults::FaultSpec;
 pub use arena::{ArenaSpec, RawArena};
+pub use edit::{set_dotted, switched_off};
 pub use physics::PhysicsSpec;
 use rand::rngs::SmallRng;
 use rand::SeedableRng;
@@ -273,8 +275,8 @@ impl Scene {
     }
 
     /// This scene with each dotted key of `values` (a sweep's keys: `robot.max_force`,
-    /// `groups.sizes`, …) set to its value, compiled again (every rule checked). A key that
-    /// is not a scene key is refused by name.
+    /// `groups.sizes`, …) set to its value, compiled again (every rule checked), as a sweep
+    /// edits a run ([`switched_off`]). A key that is not a scene key is refused by name.
     pub fn with_values(&self, values: &[(String, toml::Value)]) -> Result<Self, SceneError> {
         let base = toml::Value::try_from(self.to_raw())
             .map_err(|e| SceneError::at("scene", format!("cannot edit: {e}")))?;
@@ -282,6 +284,9 @@ impl Scene {
         for (key, value) in values {
             set_dotted(&mut root, key, value.clone()).map_err(|m| SceneError::at(key, m))?;
         }
+        // As a sweep's run: keys of a model switched off, and group lists of another
+        // number of groups, go unless the edit sets them.
+        switched_off(&mut root, &|k| values.iter().any(|(key, _)| key == k));
         let raw: RawScene = root.try_into().map_err(|e: toml::de::Error| {
             let message = e.message().trim_end().to_string();
             // serde does not say which field had the wrong type: the first edit that fails
@@ -626,27 +631,4 @@ pub fn read_text(path: &Path) -> Result<String, SceneError> {
 pub fn derive_seed(seed: u64, purpose: u64) -> u64 {
     use swarmseg_core::seed::{mix64, GOLDEN};
     mix64(seed.wrapping_add(GOLDEN.wrapping_mul(purpose + 1)))
-}
-
-/// Sets the dotted `path` of a TOML value tree (a scene's or a sweep's raw form) to `value`,
-/// creating missing tables on the way.
-pub fn set_dotted(root: &mut toml::Value, path: &str, value: toml::Value) -> Result<(), String> {
-    let parts: Vec<&str> = path.split('.').collect();
-    if parts.iter().any(|p| p.is_empty()) {
-        return Err(format!("`{path}` is not a dotted key"));
-    }
-    let mut cur = root;
-    for p in &parts[..parts.len() - 1] {
-        let table = cur
-            .as_table_mut()
-            .ok_or_else(|| format!("`{p}` is not a table"))?;
-        cur = table
-            .entry(p.to_string())
-            .or_insert_with(|| toml::Value::Table(Default::default()));
-    }
-    let table = cur
-        .as_table_mut()
-        .ok_or_else(|| "not a table".to_string())?;
-    table.insert(parts[parts.len() - 1].to_string(), value);
-    Ok(())
 }
