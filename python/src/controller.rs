@@ -142,10 +142,11 @@ impl PyController<'_> {
             )));
         }
         let view = arr.readonly();
-        let a = view.as_array();
-        for (i, ui) in u.iter_mut().enumerate() {
-            for k in 0..D {
-                let x = a[[i, k]];
+        let values = view
+            .as_slice()
+            .map_err(|_| ControllerFailure::new("the controller's return is not contiguous"))?;
+        for (i, (ui, row)) in u.iter_mut().zip(values.chunks_exact(D)).enumerate() {
+            for (k, &x) in row.iter().enumerate() {
                 if !x.is_finite() {
                     return Err(ControllerFailure::new(format!(
                         "the controller returned a non-finite force for robot {i} ({x})"
