@@ -182,3 +182,38 @@ fn a_head_on_impact_at_the_fastest_speed_neither_tunnels_nor_sinks() {
         "with one part a 50 m/s pair tunnels (rapier's CCD ignores it)"
     );
 }
+
+/// The worst run of the contact-scale study (N = 100, 0.1 N, curve A): at step 1505 two bodies
+/// closing head-on meet 3.6 mm deep because rapier recycled their pair's empty contact
+/// manifold (the rapier backend's module docs, "contact recycling"). With the recycling window
+/// bounded by the prediction distance the whole run stays within the 5% target.
+#[test]
+fn bounded_contact_recycling_removes_the_studys_deepest_overlap() {
+    let text = std::fs::read_to_string(common::root().join("scenes/contact-scale.toml")).unwrap();
+    let text = text
+        .replace("seed = 1\n", "seed = 3898891640234728437\n")
+        .replace("backend = \"ideal\"", "backend = \"rapier\"")
+        .replace("mass = 1.0", "mass = 1.0\nmax_force = 0.1");
+    let run = |recycling: &str, steps: u64| {
+        let scene = Scene::from_toml_str(&format!(
+            "{text}\n[physics]\ncontact_recycling = \"{recycling}\"\n"
+        ))
+        .unwrap()
+        .with_steps(steps)
+        .unwrap();
+        swarmseg::swarmseg_sim::run_scene(&scene).unwrap()
+    };
+    let rapier = run("rapier", 1510);
+    assert!(
+        (rapier.max_penetration - 0.00361).abs() < 1e-4,
+        "rapier's recycling: the 3.6 mm overlap at step 1505, got {}",
+        rapier.max_penetration
+    );
+    let bounded = run("bounded", 100_000);
+    assert!(bounded.segregated);
+    assert!(
+        bounded.max_penetration < TARGET,
+        "bounded recycling: within 5% of R_b over the run, got {} m",
+        bounded.max_penetration
+    );
+}

@@ -604,6 +604,12 @@ fn drive_arena_and_colour_keys() {
             vec!["physics.max_parts"],
         ),
         (
+            "physics-recycling-unknown",
+            DEFAULT,
+            "[physics]\ncontact_recycling = \"sometimes\"".into(),
+            vec!["physics.contact_recycling", "bounded", "sometimes"],
+        ),
+        (
             "physics-frequency-negative",
             DEFAULT,
             "[physics]\ncontact_frequency = -1.0".into(),

@@ -122,6 +122,7 @@ fn pushed_sideways(push: f64, traction: f64, steps: usize) -> (f64, f64) {
         stabilization_iterations: 1,
         pgs_iterations: 1,
         ccd: false,
+        recycling: swarmseg::swarmseg_sim::scene::physics::Recycling::Rapier,
     };
     let mut world = <Dim<2>>::world(h, &settings);
     let ball = Ball {

@@ -33,6 +33,7 @@ where
                     stabilization_iterations: 1,
                     pgs_iterations: 1,
                     ccd: false,
+                    recycling: swarmseg_sim::scene::physics::Recycling::Rapier,
                 },
             ),
             colliders: Vec::new(),

@@ -42,6 +42,36 @@ pub struct PhysicsSpec {
     pub stabilization_iterations: u32,
     /// rapier's inner PGS iterations per solver iteration (default: rapier's `1`).
     pub pgs_iterations: u32,
+    /// How long rapier may reuse a contact pair's points instead of computing them again
+    /// (default: `rapier`, what the shipped studies ran; the rapier backend's module docs).
+    pub contact_recycling: Recycling,
+}
+
+/// `physics.contact_recycling`: rapier reuses a pair's contact points (none, for a pair not
+/// yet within the prediction distance) while the two bodies' relative pose drifts less than a
+/// window since they were last computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Recycling {
+    /// rapier's window, 5 cm at our length unit (the prediction distance for pairs without
+    /// points): a pair last seen just outside the prediction distance can close to just short
+    /// of touching with no points, then pass into each other in one step.
+    Rapier,
+    /// The window is half the prediction distance, following it: such a pair is at least half
+    /// the prediction distance apart, more than it can close in a step.
+    Bounded,
+    /// Every pair's points computed every step.
+    Off,
+}
+
+impl Recycling {
+    /// The scene file's word.
+    pub fn name(self) -> &'static str {
+        match self {
+            Recycling::Rapier => "rapier",
+            Recycling::Bounded => "bounded",
+            Recycling::Off => "off",
+        }
+    }
 }
 
 /// The default contact stiffness, Hz (rapier's is 30).
@@ -109,6 +139,17 @@ pub(super) fn resolve(raw: RawPhysics) -> Result<PhysicsSpec, SceneError> {
         pgs_iterations: iterations("physics.pgs_iterations", raw.pgs_iterations, 1)?,
         adaptive_prediction: raw.adaptive_prediction.unwrap_or(true),
         max_parts: iterations("physics.max_parts", raw.max_parts, DEFAULT_MAX_PARTS)?,
+        contact_recycling: match raw.contact_recycling.as_deref() {
+            None | Some("rapier") => Recycling::Rapier,
+            Some("bounded") => Recycling::Bounded,
+            Some("off") => Recycling::Off,
+            Some(other) => {
+                return Err(SceneError::at(
+                    "physics.contact_recycling",
+                    format!("expected \"rapier\", \"bounded\" or \"off\", got {other:?}"),
+                ))
+            }
+        },
     })
 }
 
@@ -125,5 +166,6 @@ pub(super) fn to_raw(spec: &PhysicsSpec) -> RawPhysics {
         pgs_iterations: Some(spec.pgs_iterations),
         adaptive_prediction: Some(spec.adaptive_prediction),
         max_parts: Some(spec.max_parts),
+        contact_recycling: Some(spec.contact_recycling.name().into()),
     }
 }

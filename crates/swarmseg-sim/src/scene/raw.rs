@@ -250,6 +250,8 @@ pub struct RawPhysics {
     pub adaptive_prediction: Option<bool>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_parts: Option<u32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_recycling: Option<String>,
 }
 
 /// `[faults]`.

@@ -91,6 +91,39 @@
 //! the 5% target in a head-on impact at 400 m/s (13.6%), which a scene that needs it at
 //! hundreds of m/s meets with `max_parts = 256`.
 //!
+//! ### The rare deep overlaps: contact recycling
+//!
+//! With the defaults above a few runs of the contact-scale study still met overlaps of 3–5 mm
+//! (one run in eight; docs/contact-scale.md). Followed on the worst one (N = 100, 0.1 N, curve A,
+//! seed 3898891640234728437, step 1505): two bodies, nothing else near, closing head-on at
+//! 0.62 m/s, 2.5 mm apart at the start of a step, 3.6 mm into each other at its end; their pair
+//! was in rapier's narrow phase but had **no contact points**, with the prediction distance at
+//! 3.9 cm. rapier 0.36 *recycles* a pair's points while the two bodies' relative pose drifts
+//! less than a window since they were last computed (`IntegrationParameters::contact_recycling`,
+//! `normalized_contact_recycle_distance`, 5 cm at our length unit; for a pair without points the
+//! window is capped at the prediction distance, so that it cannot come to touch unseen). That
+//! cap keeps such a pair from touching but not from arriving within a step's closing distance
+//! with no points: last seen just outside the prediction distance, it may close almost all of
+//! it recycled, and the step after passes into the other body with nothing to stop it.
+//! `physics.contact_recycling` chooses: `"rapier"` (rapier's window; the default, what the
+//! studies so far ran), `"bounded"` (the window is half the prediction distance and follows
+//! it: a pair without points is then at least half the prediction distance, 2.5 times what it
+//! can close in a step, from touching) or `"off"`. Measured side by side (release; the
+//! study's cells that missed the 5% / 10% targets, their seeds; deepest overlap over the runs):
+//!
+//! | cell (0.1 N) | runs × steps | `rapier` | `bounded` | `off` |
+//! |---|---|---|---|---|
+//! | N = 100, curve A | 8 × 10⁵ | 3.6 mm | 0.054 mm | — |
+//! | N = 100, spiral | 8 × 10⁵ | 2.4 mm | 0.052 mm | — |
+//! | the worst run (N = 100, curve A) | 1 × 10⁵ | 3.6 mm, 5.0 s | 0.014 mm, 4.8 s | 0.010 mm, 5.4 s |
+//! | N = 1,000, curve A / spiral | 2 × 2·10⁴ | 3.3 / 3.6 mm (the study) | 0.26 / 0.22 mm | — |
+//! | N = 10,000, curve A / spiral | 1 × 2·10³ | 5.2 / — mm (the study) | 0.11 / 0.06 mm | — |
+//!
+//! and its cost at 10⁴ robots (contact-scale, 1 N, 10³ steps, one run each): `rapier` 75.7 s,
+//! `bounded` 71.8 s (the same within this machine's noise; rapier's old defaults 17.8 s over
+//! these first, crowded 10³ steps). `bounded` is the fix; it becomes the default when the
+//! studies that quote rapier numbers are run again with it.
+//!
 //! ## Unicycles and walls
 //!
 //! A unicycle's wheels and tyres are a bounded velocity servo ([`wheels`], whose module docs
@@ -127,6 +160,7 @@ pub use physics::{Ball, BodyPose, Physics, WorldSettings};
 use super::arena::Arena;
 use super::drive::{Turn, Wheels};
 use super::{Actuator, Backend, StepReport, SubstepFn};
+use crate::scene::physics::Recycling;
 use crate::scene::Scene;
 use swarmseg_core::{Dim, Vector};
 use wheels::{Drive, Servo, Wrench};
@@ -183,6 +217,9 @@ where
     part: f64,
     /// The most parts a sub-step is split into (`physics.max_parts`).
     max_parts: u32,
+    /// The contact-recycling window follows the prediction distance
+    /// (`physics.contact_recycling = "bounded"`).
+    bounded_recycling: bool,
     actuator: Actuator,
     /// Robot–robot pairs touching after the last rapier step (sorted), and this step's.
     touching: Vec<(u32, u32)>,
@@ -234,6 +271,7 @@ where
             stabilization_iterations: physics.stabilization_iterations,
             pgs_iterations: physics.pgs_iterations,
             ccd: walls,
+            recycling: physics.contact_recycling,
         };
         let mut world = <Dim<D>>::world(h, &settings);
         let ball = Ball {
@@ -294,6 +332,7 @@ where
             h,
             part: h,
             max_parts: physics.max_parts,
+            bounded_recycling: physics.contact_recycling == Recycling::Bounded,
             actuator,
             touching: Vec::new(),
             scratch: Vec::new(),
@@ -393,7 +432,7 @@ where
     fn predict(&mut self) {
         if let Some((floor, cap)) = self.prediction {
             let p = (PREDICTION_MARGIN * 2.0 * self.reach).clamp(floor, cap);
-            <Dim<D>>::set_prediction_distance(&mut self.world, p);
+            <Dim<D>>::set_prediction_distance(&mut self.world, p, self.bounded_recycling);
         }
     }
 

@@ -3,6 +3,7 @@
 //! the backend makes, each a thin delegation.
 
 use super::super::arena::Wall;
+use crate::scene::physics::Recycling;
 use swarmseg_core::{Dim, Vector};
 use swarmseg_geometry::Space;
 
@@ -49,8 +50,10 @@ pub trait Physics<const D: usize>: Space<D> {
     ) -> (Vector<D>, Vector<D>);
     /// One rapier step.
     fn step(world: &mut Self::World);
-    /// Sets how far ahead of touching rapier makes contacts from the next step on, m.
-    fn set_prediction_distance(world: &mut Self::World, distance: f64);
+    /// Sets how far ahead of touching rapier makes contacts from the next step on, m (with
+    /// `bounded_recycling`, contact points are reused for half that drift:
+    /// [`Recycling::Bounded`]).
+    fn set_prediction_distance(world: &mut Self::World, distance: f64, bounded_recycling: bool);
     /// Sets the length of rapier's next steps, s.
     fn set_step(world: &mut Self::World, h: f64);
     /// Calls `f(i, j, impulse, closest)` for every narrow-phase contact pair: the robots'
@@ -95,6 +98,8 @@ pub struct WorldSettings {
     /// Continuous collision detection against fixed colliders (the walls): on when the world
     /// has walls, off otherwise (module docs).
     pub ccd: bool,
+    /// How long contact points may be reused (`physics.contact_recycling`).
+    pub recycling: Recycling,
 }
 
 /// A rotating body's state as rapier has it (in `f64`).
@@ -199,6 +204,14 @@ macro_rules! rapier_physics {
                     num_internal_pgs_iterations: settings.pgs_iterations as usize,
                     ..Default::default()
                 };
+                match settings.recycling {
+                    Recycling::Rapier => {}
+                    Recycling::Bounded => {
+                        p.normalized_contact_recycle_distance =
+                            0.5 * settings.prediction_distance as f32
+                    }
+                    Recycling::Off => p.contact_recycling = false,
+                }
                 p.contact_softness.natural_frequency = settings.contact_frequency as f32;
                 p.contact_softness.damping_ratio = settings.contact_damping as f32;
                 PhysicsWorld {
@@ -307,9 +320,16 @@ macro_rules! rapier_physics {
             fn set_step(world: &mut Self::World, h: f64) {
                 world.integration_parameters.dt = h as f32;
             }
-            fn set_prediction_distance(world: &mut Self::World, distance: f64) {
+            fn set_prediction_distance(
+                world: &mut Self::World,
+                distance: f64,
+                bounded_recycling: bool,
+            ) {
                 let p = &mut world.integration_parameters;
                 p.normalized_prediction_distance = distance as f32 / p.length_unit;
+                if bounded_recycling {
+                    p.normalized_contact_recycle_distance = 0.5 * p.normalized_prediction_distance;
+                }
             }
             fn contact_pairs(world: &Self::World, f: &mut impl FnMut(u32, u32, f64, f64)) {
                 for pair in world.narrow_phase.contact_pairs() {
