@@ -413,14 +413,23 @@ where
         };
         let robots = self.threads;
         let (q, v) = (self.backend.positions(), self.backend.velocities());
-        if let Some(external) = external {
-            let curve = self.scene.controller_kind().is_curve();
-            if curve {
-                // The estimates keep running (ranks, `b` and desired points stay measured).
-                let dt = self.scene.dt();
-                update_estimates_heard(&self.model, &mut self.state, comm, links, dt, &robots);
-                desired_points_with(&self.model, &self.state, &mut self.desired, &robots);
+        let curve = self.scene.controller_kind().is_curve();
+        if curve {
+            // The curve law's estimates (they run under an outside law too: ranks, `b` and
+            // desired points stay measured).
+            let dt = self.scene.dt();
+            update_estimates_heard(&self.model, &mut self.state, comm, links, dt, &robots);
+            desired_points_with(&self.model, &self.state, &mut self.desired, &robots);
+            if let Some(robot) = robots.first_non_finite(&self.desired) {
+                // The curve (a user expression) is not finite where this robot's `d_i` is.
+                return Err(SimError::CurveNotFinite {
+                    step,
+                    robot,
+                    d: self.state.distance_travelled(robot),
+                });
             }
+        }
+        if let Some(external) = external {
             let obs = Observation {
                 step,
                 time: self.step as f64 * self.scene.dt(),
@@ -447,23 +456,6 @@ where
                 santos2014::control(p, types, q, v, comm, heard, &Exact, u, &robots);
             }
         } else {
-            update_estimates_heard(
-                &self.model,
-                &mut self.state,
-                comm,
-                links,
-                self.scene.dt(),
-                &robots,
-            );
-            desired_points_with(&self.model, &self.state, &mut self.desired, &robots);
-            if let Some(robot) = robots.first_non_finite(&self.desired) {
-                // The curve (a user expression) is not finite where this robot's `d_i` is.
-                return Err(SimError::CurveNotFinite {
-                    step,
-                    robot,
-                    d: self.state.distance_travelled(robot),
-                });
-            }
             // The controller runs once per control step (docs/semantics.md §1), at the step's start.
             let (model, desired, u) = (&self.model, &self.desired, &mut self.command);
             if noisy {

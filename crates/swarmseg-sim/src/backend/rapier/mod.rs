@@ -117,7 +117,7 @@
 //! | N = 100, spiral | 8 × 10⁵ | 2.4 mm | 0.052 mm | — |
 //! | the worst run (N = 100, curve A) | 1 × 10⁵ | 3.6 mm, 5.0 s | 0.014 mm, 4.8 s | 0.010 mm, 5.4 s |
 //! | N = 1,000, curve A / spiral | 2 × 2·10⁴ | 3.3 / 3.6 mm (the study) | 0.26 / 0.22 mm | — |
-//! | N = 10,000, curve A / spiral | 1 × 2·10³ | 5.2 / — mm (the study) | 0.11 / 0.06 mm | — |
+//! | N = 10,000, curve A / spiral | 1 × 2·10³ | 5.2 / 4.1 mm (the study) | 0.11 / 0.06 mm | — |
 //!
 //! and its cost at 10⁴ robots (contact-scale, 1 N, 10³ steps, one run each): `rapier` 75.7 s,
 //! `bounded` 71.8 s (the same within this machine's noise; rapier's old defaults 17.8 s over
