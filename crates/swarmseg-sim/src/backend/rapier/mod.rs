@@ -121,8 +121,12 @@
 //!
 //! and its cost at 10⁴ robots (contact-scale, 1 N, 10³ steps, one run each): `rapier` 75.7 s,
 //! `bounded` 71.8 s (the same within this machine's noise; rapier's old defaults 17.8 s over
-//! these first, crowded 10³ steps). `bounded` is the fix; it becomes the default when the
-//! studies that quote rapier numbers are run again with it.
+//! these first, crowded 10³ steps). The whole contact-scale study with `bounded`
+//! (`scenes/sweeps/contact-scale-bounded.toml`, docs/contact-scale.md's last section, 42.9 min
+//! against the study's 58): every force-limited cell within the targets, the deepest overlaps
+//! 0.11 mm (N = 100), 0.63 mm (N = 1,000) and 2.3 mm (N = 10⁴), contacts and segregation as
+//! before. `bounded` is the fix; it becomes the default when the other studies that quote
+//! rapier numbers (robustness, baselines, robot-models) are run again with it.
 //!
 //! ## Unicycles and walls
 //!
