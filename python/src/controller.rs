@@ -2,7 +2,9 @@
 
 use numpy::{PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::IntoPyDict;
 use swarmseg_core::Vector;
+use swarmseg_sim::any::flat;
 use swarmseg_sim::{ControllerFailure, ExternalController, Observation};
 
 /// What a Python controller sees at the start of a control step. Every array is a read-only
@@ -54,10 +56,9 @@ pub(crate) fn readonly_array<'py, T: numpy::Element>(
     Ok(arr)
 }
 
-use pyo3::types::IntoPyDict;
-
-fn flat<const D: usize>(xs: &[Vector<D>]) -> Vec<f64> {
-    xs.iter().flat_map(|x| x.iter().copied()).collect()
+/// A read-only NumPy array of indices (`int64`, NumPy's index type) holding `xs`.
+pub(crate) fn index_array<'py>(py: Python<'py>, xs: &[u32]) -> PyResult<Bound<'py, PyAny>> {
+    readonly_array(py, xs.iter().map(|&x| i64::from(x)).collect(), None)
 }
 
 /// The callable, and the exception (if any) it raised at the failing step.
@@ -73,15 +74,14 @@ impl PyController<'_> {
     fn observation<const D: usize>(&self, obs: &Observation<'_, D>) -> PyResult<PyObservation> {
         let py = self.py;
         let (offsets, indices) = obs.neighbors.as_csr();
-        let ints = |xs: &[u32]| xs.iter().map(|&x| x as i64).collect::<Vec<i64>>();
         Ok(PyObservation {
             step: obs.step,
             time: obs.time,
             positions: readonly_array(py, flat(obs.positions), Some(D))?.unbind(),
             velocities: readonly_array(py, flat(obs.velocities), Some(D))?.unbind(),
-            groups: readonly_array(py, ints(obs.groups), None)?.unbind(),
-            indptr: readonly_array(py, ints(offsets), None)?.unbind(),
-            indices: readonly_array(py, ints(indices), None)?.unbind(),
+            groups: index_array(py, obs.groups)?.unbind(),
+            indptr: index_array(py, offsets)?.unbind(),
+            indices: index_array(py, indices)?.unbind(),
             headings: obs
                 .headings
                 .map(|h| readonly_array(py, h.to_vec(), None).map(Bound::unbind))

@@ -1,6 +1,6 @@
 //! `Simulation`: a run stepped from Python, its state read as NumPy arrays.
 
-use crate::controller::{readonly_array, PyController};
+use crate::controller::{index_array, readonly_array, PyController};
 use crate::scene::PyScene;
 use crate::{scene_error, ControllerError, SimulationError};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -209,21 +209,13 @@ impl PySimulation {
     /// Each robot's group index (hierarchy position), N.
     #[getter]
     fn groups<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let g: Vec<i64> = self
-            .scene
-            .scene
-            .robot_groups()
-            .into_iter()
-            .map(i64::from)
-            .collect();
-        readonly_array(py, g, None)
+        index_array(py, &self.scene.scene.robot_groups())
     }
 
     /// Each robot's rank estimate `r_i`, N.
     #[getter]
     fn ranks<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let r: Vec<i64> = self.sim.ranks().into_iter().map(i64::from).collect();
-        readonly_array(py, r, None)
+        index_array(py, &self.sim.ranks())
     }
 
     /// Each robot's segregation distance `b_i`, N, m.
@@ -236,11 +228,7 @@ impl PySimulation {
     /// are `indices[indptr[i]:indptr[i + 1]]`, sorted.
     fn neighbors<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let (o, i) = self.sim.neighbors();
-        let ints = |xs: Vec<u32>| xs.into_iter().map(i64::from).collect::<Vec<i64>>();
-        Ok((
-            readonly_array(py, ints(o), None)?,
-            readonly_array(py, ints(i), None)?,
-        ))
+        Ok((index_array(py, &o)?, index_array(py, &i)?))
     }
 
     /// Control steps done.

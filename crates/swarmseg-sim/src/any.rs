@@ -41,7 +41,8 @@ macro_rules! each {
     };
 }
 
-fn flat<const D: usize>(xs: &[Vector<D>]) -> Vec<f64> {
+/// `xs` row-major, `N × D` numbers.
+pub fn flat<const D: usize>(xs: &[Vector<D>]) -> Vec<f64> {
     xs.iter().flat_map(|x| x.iter().copied()).collect()
 }
 
