@@ -5,8 +5,7 @@
 //! * docs/robustness.md, docs/contact-scale.md, docs/baselines.md and docs/robot-models.md:
 //!   their tables are what
 //!   the code's report (`swarmseg_study::cell_stats` + `summary_table`) makes of the `runs.csv`
-//!   checked in beside them (docs/robustness/, docs/contact-scale/, docs/contact-scale-bounded/,
-//!   docs/baselines/,
+//!   checked in beside them (docs/robustness/, docs/contact-scale/, docs/baselines/,
 //!   docs/santos2014-paper/), and those files are what their sweep writes (byte-identical on
 //!   every run; the command is in each doc). The sweeps themselves take minutes to most of an
 //!   hour, too long for `cargo test`.
@@ -73,7 +72,6 @@ fn study_docs_quote_their_runs() {
     for (dir, doc) in [
         ("robustness", "robustness.md"),
         ("contact-scale", "contact-scale.md"),
-        ("contact-scale-bounded", "contact-scale.md"),
         ("baselines", "baselines.md"),
         ("baselines-failures", "baselines.md"),
         ("santos2014-paper", "baselines.md"),
@@ -158,7 +156,7 @@ fn shard_matches(sweep: &str, dir: &str, shard: &str) -> (usize, Vec<String>) {
 #[test]
 fn study_runs_are_what_the_code_makes_now() {
     // (sweep, its folder in docs/, the shard rerun, the backends it must hold)
-    let shards: [(&str, &str, &str, &[&str]); 8] = [
+    let shards: [(&str, &str, &str, &[&str]); 7] = [
         ("robustness", "robustness", "1/176", &["ideal", "rapier"]),
         ("baselines", "baselines", "1/176", &["ideal", "rapier"]),
         (
@@ -178,12 +176,6 @@ fn study_runs_are_what_the_code_makes_now() {
         (
             "contact-scale",
             "contact-scale",
-            CONTACT_SCALE_SHARD,
-            &["ideal", "rapier"],
-        ),
-        (
-            "contact-scale-bounded",
-            "contact-scale-bounded",
             CONTACT_SCALE_SHARD,
             &["ideal", "rapier"],
         ),

@@ -19,9 +19,9 @@ mod common;
 
 use serde_json::Value;
 
-/// The `[physics]` defaults of commit 83354b4 (rapier's own).
-const OLD_PHYSICS: &str =
-    "adaptive_prediction = false\ncontact_frequency = 30.0\nsolver_iterations = 4\n";
+/// The `[physics]` defaults of commit 83354b4 (rapier's own, its contact recycling included).
+const OLD_PHYSICS: &str = "adaptive_prediction = false\ncontact_frequency = 30.0\n\
+                           solver_iterations = 4\ncontact_recycling = \"rapier\"\n";
 
 /// `file` with [`OLD_PHYSICS`] in its `[physics]` table, written beside the test's other
 /// outputs; the path to run.

@@ -43,7 +43,8 @@ pub struct PhysicsSpec {
     /// rapier's inner PGS iterations per solver iteration (default: rapier's `1`).
     pub pgs_iterations: u32,
     /// How long rapier may reuse a contact pair's points instead of computing them again
-    /// (default: `rapier`, what the shipped studies ran; the rapier backend's module docs).
+    /// (default: `bounded`, where rapier's own window lets a few pairs meet unannounced; the
+    /// rapier backend's module docs).
     pub contact_recycling: Recycling,
 }
 
@@ -140,8 +141,8 @@ pub(super) fn resolve(raw: RawPhysics) -> Result<PhysicsSpec, SceneError> {
         adaptive_prediction: raw.adaptive_prediction.unwrap_or(true),
         max_parts: iterations("physics.max_parts", raw.max_parts, DEFAULT_MAX_PARTS)?,
         contact_recycling: match raw.contact_recycling.as_deref() {
-            None | Some("rapier") => Recycling::Rapier,
-            Some("bounded") => Recycling::Bounded,
+            Some("rapier") => Recycling::Rapier,
+            None | Some("bounded") => Recycling::Bounded,
             Some("off") => Recycling::Off,
             Some(other) => {
                 return Err(SceneError::at(

@@ -47,7 +47,10 @@
 //!   `h = 0.01 s` and `R_b = 5 cm`, relative speeds above 10 m/s; rapier's own 400 m/s limit
 //!   would need 240 parts for that);
 //! - **contacts of 240 Hz** (`contact_frequency`) solved in **8 iterations**
-//!   (`solver_iterations`); damping, stabilization and PGS iterations stay rapier's.
+//!   (`solver_iterations`); damping, stabilization and PGS iterations stay rapier's;
+//! - **bounded contact recycling** (`contact_recycling = "bounded"`): a pair's contact points
+//!   are reused only while it drifts less than half the prediction distance (below: "The rare
+//!   deep overlaps").
 //!
 //! Measured on `scenes/contact-scale.toml` (release, one run each, the same machine; `max
 //! penetration` the deepest overlap of two bodies after any sub-step, `time` the run's wall
@@ -56,7 +59,7 @@
 //! | setting (changes from rapier's defaults) | N, force limit, steps | max penetration | time |
 //! |---|---|---|---|
 //! | rapier's defaults (30 Hz, 4 iterations, prediction 0.02 m) | 100, 1 N, 2·10⁴ | 12.4 mm | — |
-//! | adaptive prediction, 240 Hz, 8 iterations (**the defaults**) | 100, 1 N, 2·10⁴ | < 0.01 mm | — |
+//! | adaptive prediction, 240 Hz, 8 iterations (the defaults but rapier's recycling) | 100, 1 N, 2·10⁴ | < 0.01 mm | — |
 //! | rapier's defaults | 1,000, 1 N, 2·10⁴ | 15.7 mm | 18.6 s |
 //! | `solver_iterations = 16` | 1,000, 1 N, 2·10⁴ | 17.1 mm | 1.1× |
 //! | `contact_frequency = 120` | 1,000, 1 N, 2·10⁴ | 18.5 mm | 1.2× |
@@ -67,20 +70,26 @@
 //! | adaptive, 120 Hz, 8 iterations | 10,000, 1 N, 2·10³ | 5.1 mm | — |
 //! | adaptive, 120 Hz, `stabilization_iterations = 4` | 10,000, 1 N, 2·10³ | 6.0 mm | — |
 //! | adaptive, 240 Hz, 4 iterations | 10,000, 1 N, 2·10³ | 3.1 mm | — |
-//! | adaptive, 240 Hz, 8 iterations (**the defaults**) | 10,000, 1 N, 2·10³ | 1.5 mm | — |
+//! | adaptive, 240 Hz, 8 iterations (the defaults but rapier's recycling) | 10,000, 1 N, 2·10³ | 1.5 mm | — |
 //! | rapier's defaults | 10,000, 1 N, 5·10³ | 73.5 mm | 209.5 s |
-//! | **the defaults** | 10,000, 1 N, 5·10³ | 1.7 mm (3.5% of `R_b`) | 435.6 s (2.08×) |
+//! | adaptive, 240 Hz, 8 iterations, rapier's recycling (the defaults before) | 10,000, 1 N, 5·10³ | 1.7 mm (3.5% of `R_b`) | 435.6 s (2.08×) |
+//! | rapier's defaults, again (a later session, the run before the next) | 10,000, 1 N, 5·10³ | 73.5 mm | 266.3 s |
+//! | **the defaults** (the above with bounded recycling) | 10,000, 1 N, 5·10³ | 1.6 mm (3.2% of `R_b`) | 525.3 s (1.97×) |
 //!
 //! Iterations alone, stiffness alone or stabilization do nothing for penetration (the
 //! contacts are not there to be solved); prediction does most, stiffness then halves what is
 //! left, and 8 iterations are what keeps a pushed column still (`tests/contact_physics.rs`: at
 //! 240 Hz with 4 it jitters by more than 1 mm/s; with 8, 20 robots pushed by 1 N into a wall
 //! are at rest with every gap within 0.002 mm and the wall taking 1.000 N). The cost at 10⁴
-//! robots, 2.08× rapier's defaults, is the 8 iterations' (the prediction adds contacts only
-//! where bodies are fast). The 2× budget is missed by 4%, within this machine's noise, one
-//! measurement each. Splitting costs only where bodies are fast: a force-limited crowd never
-//! splits (its bodies stay below 5 m/s), an unlimited one does at most steps (the collision
-//! potential launches bodies to rapier's 400 m/s). Two bodies fired head-on at 400 m/s each
+//! robots, about twice rapier's defaults, is the 8 iterations' (the prediction adds contacts
+//! only where bodies are fast). Against the 2× budget: 2.08× and 1.97× in two pairs of runs
+//! (each pair run back to back), while rapier's defaults alone took 209.5 s and 266.3 s in the
+//! two: the budget holds to within this machine's noise (±30%), not with room to spare.
+//! (Bounded recycling costs the same as rapier's over the first, crowded 10³ steps, below;
+//! over 5·10³ the two pairs cannot tell, their reference moved 27%.)
+//!
+//! Splitting costs only where bodies are fast: a force-limited crowd never splits (its bodies
+//! stay below 5 m/s), an unlimited one does at most steps (the collision potential launches bodies to rapier's 400 m/s). Two bodies fired head-on at 400 m/s each
 //! (`tests/contact_physics.rs`) pass through each other with no splitting, and from 50 m/s
 //! with 8 parts; with 32, 64, 128 and 256 parts they stay apart and sink at most 6.8, 4.8, 3.0
 //! and 1.9 mm. In a crowd whose force is unlimited splitting does not keep the bodies apart
@@ -105,10 +114,10 @@
 //! cap keeps such a pair from touching but not from arriving within a step's closing distance
 //! with no points: last seen just outside the prediction distance, it may close almost all of
 //! it recycled, and the step after passes into the other body with nothing to stop it.
-//! `physics.contact_recycling` chooses: `"rapier"` (rapier's window; the default, what the
-//! studies so far ran), `"bounded"` (the window is half the prediction distance and follows
-//! it: a pair without points is then at least half the prediction distance, 2.5 times what it
-//! can close in a step, from touching) or `"off"`. Measured side by side (release; the
+//! `physics.contact_recycling` chooses: `"bounded"` (the default: the window is half the
+//! prediction distance and follows it, so a pair without points is at least half the
+//! prediction distance, 2.5 times what it can close in a step, from touching), `"rapier"`
+//! (rapier's window, what the studies ran before) or `"off"`. Measured side by side (release; the
 //! study's cells that missed the 5% / 10% targets, their seeds; deepest overlap over the runs):
 //!
 //! | cell (0.1 N) | runs × steps | `rapier` | `bounded` | `off` |
@@ -121,12 +130,10 @@
 //!
 //! and its cost at 10⁴ robots (contact-scale, 1 N, 10³ steps, one run each): `rapier` 75.7 s,
 //! `bounded` 71.8 s (the same within this machine's noise; rapier's old defaults 17.8 s over
-//! these first, crowded 10³ steps). The whole contact-scale study with `bounded`
-//! (`scenes/sweeps/contact-scale-bounded.toml`, docs/contact-scale.md's last section, 42.9 min
-//! against the study's 58): every force-limited cell within the targets, the deepest overlaps
+//! these first, crowded 10³ steps). The whole contact-scale study with `bounded`, the default
+//! (docs/contact-scale.md): every force-limited cell within the targets, the deepest overlaps
 //! 0.11 mm (N = 100), 0.63 mm (N = 1,000) and 2.3 mm (N = 10⁴), contacts and segregation as
-//! before. `bounded` is the fix; it becomes the default when the other studies that quote
-//! rapier numbers (robustness, baselines, robot-models) are run again with it.
+//! with rapier's window.
 //!
 //! ## Unicycles and walls
 //!
