@@ -73,7 +73,7 @@
 //! | adaptive, 240 Hz, 8 iterations (the defaults but rapier's recycling) | 10,000, 1 N, 2·10³ | 1.5 mm | — |
 //! | rapier's defaults | 10,000, 1 N, 5·10³ | 73.5 mm | 209.5 s |
 //! | adaptive, 240 Hz, 8 iterations, rapier's recycling (the defaults before) | 10,000, 1 N, 5·10³ | 1.7 mm (3.5% of `R_b`) | 435.6 s (2.08×) |
-//! | rapier's defaults, again (a later session, the run before the next) | 10,000, 1 N, 5·10³ | 73.5 mm | 266.3 s |
+//! | rapier's defaults, again (a later session; it and the row below run back to back) | 10,000, 1 N, 5·10³ | 73.5 mm | 266.3 s |
 //! | **the defaults** (the above with bounded recycling) | 10,000, 1 N, 5·10³ | 1.6 mm (3.2% of `R_b`) | 525.3 s (1.97×) |
 //!
 //! Iterations alone, stiffness alone or stabilization do nothing for penetration (the
@@ -89,7 +89,8 @@
 //! over 5·10³ the two pairs cannot tell, their reference moved 27%.)
 //!
 //! Splitting costs only where bodies are fast: a force-limited crowd never splits (its bodies
-//! stay below 5 m/s), an unlimited one does at most steps (the collision potential launches bodies to rapier's 400 m/s). Two bodies fired head-on at 400 m/s each
+//! stay below 5 m/s), an unlimited one does at most steps (the collision potential launches
+//! bodies to rapier's 400 m/s). Two bodies fired head-on at 400 m/s each
 //! (`tests/contact_physics.rs`) pass through each other with no splitting, and from 50 m/s
 //! with 8 parts; with 32, 64, 128 and 256 parts they stay apart and sink at most 6.8, 4.8, 3.0
 //! and 1.9 mm. In a crowd whose force is unlimited splitting does not keep the bodies apart
@@ -117,8 +118,8 @@
 //! `physics.contact_recycling` chooses: `"bounded"` (the default: the window is half the
 //! prediction distance and follows it, so a pair without points is at least half the
 //! prediction distance, 2.5 times what it can close in a step, from touching), `"rapier"`
-//! (rapier's window, what the studies ran before) or `"off"`. Measured side by side (release; the
-//! study's cells that missed the 5% / 10% targets, their seeds; deepest overlap over the runs):
+//! (rapier's window, what the studies ran before) or `"off"`. Measured side by side (release;
+//! the study's cells that missed the 5% / 10% targets, their seeds; deepest overlap over the runs):
 //!
 //! | cell (0.1 N) | runs × steps | `rapier` | `bounded` | `off` |
 //! |---|---|---|---|---|
