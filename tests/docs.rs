@@ -81,6 +81,7 @@ fn study_docs_quote_their_runs() {
         ("santos2014-paper", "baselines.md"),
         ("robot-models", "robot-models.md"),
         ("robot-models-curve-a", "robot-models.md"),
+        ("robot-models-levers", "robot-models.md"),
     ] {
         assert_study_doc(dir, doc);
     }
@@ -160,8 +161,14 @@ fn shard_matches(sweep: &str, dir: &str, shard: &str) -> (usize, Vec<String>) {
 #[test]
 fn study_runs_are_what_the_code_makes_now() {
     // (sweep, its folder in docs/, the shard rerun, the backends it must hold)
-    let shards: [(&str, &str, &str, &[&str]); 7] = [
+    let shards: [(&str, &str, &str, &[&str]); 8] = [
         ("robustness", "robustness", "1/176", &["ideal", "rapier"]),
+        (
+            "robot-models-levers",
+            "robot-models-levers",
+            "1/45",
+            &["ideal"],
+        ),
         ("baselines", "baselines", "1/176", &["ideal", "rapier"]),
         (
             "baselines-failures",

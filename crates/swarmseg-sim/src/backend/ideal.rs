@@ -266,6 +266,7 @@ mod tests {
                 angular_gain: std::f64::consts::PI,
             },
             traction: 0.8,
+            scale_to_wheels: false,
         };
         let free = Actuator {
             mass: 1.0,

@@ -171,8 +171,11 @@ impl Steering for DiffDrive {
             Some([v, omega]) => (v, omega),
             None => self.map(a, self.velocity_command(a, speed, u, dt, max_speed)),
         };
+        // A program that scales its commands into the wheels' limits sends what the wheels
+        // would make of them: the motion is the same, and nothing sent is over the limit.
+        let over = !self.spec.scale_to_wheels && self.over_limit(v, omega);
         Motion {
-            over: self.over_limit(v, omega),
+            over,
             ..self.clamp_wheels(v, omega)
         }
     }
@@ -231,6 +234,7 @@ mod tests {
             max_wheel_speed: 12.5,
             mapping,
             traction,
+            scale_to_wheels: false,
         }
     }
 
@@ -330,6 +334,30 @@ mod tests {
         // Without the cap the wheels clamp at 0.2.
         let w = u.command([1.0, 0.0], 0.1, [100.0, 0.0], 0.033, None);
         assert!((w.v - 0.2).abs() < 1e-15 && w.saturated);
+    }
+
+    #[test]
+    fn scaling_to_the_wheels_changes_what_is_sent_not_the_motion() {
+        let sends = |scale| DiffDrive {
+            spec: Unicycle {
+                scale_to_wheels: scale,
+                ..spec(Mapping::Projection { distance: 0.02 }, 0.8)
+            },
+            wheel_force: 1.0,
+            diameter: 0.11,
+        };
+        // Sideways at 0.1 m/s through a 2 cm projection asks for ω = 5 rad/s: wheels beyond
+        // 12.5 rad/s, which the Robotarium counts unless the program scaled the command.
+        let (raw, scaled) = (sends(false), sends(true));
+        let drive = None;
+        let a = raw.steer([1.0, 0.0], 0.1, [0.0, 3.0], 0.033, None, drive);
+        let b = scaled.steer([1.0, 0.0], 0.1, [0.0, 3.0], 0.033, None, drive);
+        assert!(a.saturated && a.over, "{a:?}");
+        assert!(b.saturated && !b.over, "{b:?}");
+        assert_eq!((a.v, a.omega), (b.v, b.omega));
+        // Within the limits neither counts.
+        let c = scaled.steer([1.0, 0.0], 0.05, [0.0, 0.0], 0.033, None, drive);
+        assert!(!c.saturated && !c.over);
     }
 
     fn servo(max_force: Option<f64>, traction: f64) -> OnTyres<DiffDrive> {

@@ -291,6 +291,7 @@ pub const KEYS: &[Key] = &[
     k("robot.projection_distance", "m", Num(g::PROJECTION_DISTANCE), Positive, "`unicycle`, `mapping = \"projection\"`: the point ahead of the axle."),
     k("robot.angular_gain", "rad/s", Named(g::ANGULAR_GAIN, "π"), Positive, "`unicycle`, the Robotarium maps: turn rate for a command at a right angle."),
     k("robot.traction", "", Num(g::TRACTION), Positive, "`unicycle`, `bicycle` on rapier: tyre friction `μ`, grip `μ·m·g`."),
+    k("robot.scale_to_wheels", "", Bool(false), Switch, "`unicycle`: the program scales each command into the wheels' limits before sending it (the motion is the same; the Robotarium's actuator check then sees none over)."),
     k("robot.chassis", "m", Derived("the GRITSbot's scaled to `R_b` (`unicycle`), `[1.9·R_b, 1.2·R_b]` (`bicycle`)"), Text("`[length, width]`, > 0"), "The chassis drawn (contacts use the disc)."),
     k("robot.wheelbase", "m", Num(0.1), Positive, "`bicycle`: wheelbase `L_w`, rear axle to front axle."),
     k("robot.max_steer", "rad", Named(std::f64::consts::FRAC_PI_4, "π/4"), Positive, "`bicycle`: steering limit `δ_max` (`< π/2`)."),

@@ -12,7 +12,7 @@ use crate::spec::robot::{
 use swarmseg_core::{ControllerKind, ControllerParams};
 
 /// The unicycle-only keys of `[robot]`, by name.
-pub const UNICYCLE_KEYS: [&str; 8] = [
+pub const UNICYCLE_KEYS: [&str; 9] = [
     "wheel_radius",
     "axle_length",
     "max_wheel_speed",
@@ -20,6 +20,7 @@ pub const UNICYCLE_KEYS: [&str; 8] = [
     "projection_distance",
     "angular_gain",
     "traction",
+    "scale_to_wheels",
     "chassis",
 ];
 
@@ -47,6 +48,7 @@ impl RawRobot {
             "projection_distance" => self.projection_distance.is_some(),
             "angular_gain" => self.angular_gain.is_some(),
             "traction" => self.traction.is_some(),
+            "scale_to_wheels" => self.scale_to_wheels.is_some(),
             "chassis" => self.chassis.is_some(),
             "wheelbase" => self.wheelbase.is_some(),
             "max_steer" => self.max_steer.is_some(),
@@ -180,6 +182,7 @@ fn resolve_unicycle(raw: &RawRobot, radius: f64) -> Result<UnicycleSpec, SceneEr
             max_wheel_speed: key("robot.max_wheel_speed").num(raw.max_wheel_speed)?,
             mapping,
             traction: key("robot.traction").num(raw.traction)?,
+            scale_to_wheels: key("robot.scale_to_wheels").switch(raw.scale_to_wheels),
         },
         chassis,
     })
@@ -231,6 +234,7 @@ pub(super) fn to_raw(spec: &RobotSpec) -> RawRobot {
                 Mapping::Projection { distance } => raw.projection_distance = Some(distance),
             }
             raw.traction = Some(m.traction);
+            raw.scale_to_wheels = Some(m.scale_to_wheels);
             raw.chassis = Some(u.chassis.to_vec());
         }
         DriveSpec::Bicycle(b) => {

@@ -115,6 +115,12 @@ pub struct Unicycle {
     /// Tyre friction coefficient `μ` (rapier; default: `0.8`): grip `μ·m·g` sideways and for
     /// the wheels' traction.
     pub traction: f64,
+    /// Whether the program scales each command `(v, ω)` into the wheels' limits (keeping its
+    /// curvature) before sending it, as a Robotarium submission does to pass the testbed's
+    /// actuator check (default: `false`). The motion is the same either way (the wheels
+    /// scale a command the same way, docs/semantics.md §2.7 step 4); only what the
+    /// Robotarium's actuator check sees changes.
+    pub scale_to_wheels: bool,
 }
 
 /// A differential-drive robot: its kinematics and what it looks like.

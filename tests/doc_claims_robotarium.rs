@@ -1,0 +1,207 @@
+//! The Robotarium scene's reading in docs/robot-models.md, recomputed from the runs it reads
+//! (docs/robot-models/runs.csv, the traces of tools/robotarium-trace beside it, and
+//! docs/robot-models-levers/runs.csv); the way tests/doc_claims.rs checks the other readings.
+
+mod claims;
+mod common;
+
+use claims::*;
+use swarmseg::swarmseg_study::stats;
+
+#[test]
+fn robot_models_robotarium_reading_is_its_runs() {
+    let all = rows("robot-models", "runs.csv");
+    let cell = |case: &str, backend: &str| select(&all, &[("case", case), ("backend", backend)]);
+    let both = |case: &str| {
+        let (i, r) = (
+            fraction_ci(&cell(case, "ideal")),
+            fraction_ci(&cell(case, "rapier")),
+        );
+        assert_eq!(
+            i, r,
+            "the doc gives {case}'s fraction once for both backends"
+        );
+        i
+    };
+    let dt = 0.033;
+    let secs = |case: &str, backend: &str| {
+        let m = median_steps(&cell(case, backend)).expect("a median time");
+        d0(m * dt)
+    };
+    let by_78 = |rows: &[&Row]| {
+        let k = rows
+            .iter()
+            .filter(|r| {
+                r["steps_to_first_segregation"]
+                    .parse::<f64>()
+                    .is_ok_and(|s| s * dt <= 78.0)
+            })
+            .count();
+        let (lo, hi) = stats::wilson(k, rows.len());
+        format!("{:.2} [{lo:.2}, {hi:.2}]", k as f64 / rows.len() as f64)
+    };
+    let gathered: Vec<&Row> = select(&all, &[("case", "unicycle gathered")]);
+    let ok = |backend: &str| {
+        only(&gathered, "backend", backend)
+            .iter()
+            .filter(|r| r["robotarium_ok"] == "true")
+            .count()
+    };
+    let stuck: Vec<&Row> = gathered
+        .iter()
+        .copied()
+        .filter(|r| num(r, "safety_infeasible") > 0.0)
+        .collect();
+    assert_eq!(stuck.len(), 1, "the doc says one run had infeasible QPs");
+    assert_eq!(stuck[0]["backend"], "rapier");
+    let g_ideal = by_78(&only(&gathered, "backend", "ideal"));
+    assert_eq!(g_ideal, by_78(&only(&gathered, "backend", "rapier")));
+    // tools/robotarium-trace's rows: the same runs, from their seeds.
+    let traced = |file: &str, case: &str| {
+        let t = rows("robot-models", file);
+        for r in &t {
+            let run = select(
+                &all,
+                &[
+                    ("case", case),
+                    ("backend", &r["backend"]),
+                    ("seed", &r["seed"]),
+                ],
+            );
+            assert_eq!(
+                run.len(),
+                1,
+                "{file}: seed {} on {}",
+                r["seed"],
+                r["backend"]
+            );
+            assert_eq!(
+                segregated(run[0]),
+                r["segregated"] == "True",
+                "{file} and runs.csv disagree on seed {}: regenerate the trace",
+                r["seed"]
+            );
+        }
+        assert_eq!(t.len(), 40, "{file}: both backends' 20 runs");
+        t
+    };
+    let as_run = traced("trace-as-run.csv", "unicycle as run");
+    let fixed = traced("trace-gathered.csv", "unicycle gathered");
+    let split = |t: &[Row], seg: bool| -> Vec<Row> {
+        t.iter()
+            .filter(|r| (r["segregated"] == "True") == seg)
+            .cloned()
+            .collect()
+    };
+    let med = |t: &[Row], col: &str| median_of(t.iter().map(|r| num(r, col)).collect());
+    let most = |t: &[Row], col: &str| t.iter().map(|r| num(r, col)).fold(0.0, f64::max);
+    let outside = |t: &[Row]| t.iter().filter(|r| num(r, "places_outside") > 0.0).count();
+    let (failed, held) = (split(&as_run, false), split(&as_run, true));
+    let fixed_held = split(&fixed, true);
+    says(
+        "robot-models.md",
+        &[
+            format!(
+                "GRITSbots segregate in {} of the runs on the ideal backend and {} on rapier",
+                fraction_ci(&cell("unicycle as run", "ideal")),
+                fraction_ci(&cell("unicycle as run", "rapier"))
+            ),
+            format!(
+                "the failed runs of the experiment as run end with a median `b` of {}, the \
+                 segregated ones with {}",
+                d2(med(&failed, "b_mean")),
+                d2(med(&held, "b_mean"))
+            ),
+            format!(
+                "in {} of the {} failed runs (both backends) some robot's place lies outside the \
+                 box its centre can reach (by a median of {} m, at most {} m), against {} of the \
+                 {} segregated runs (at most {} m)",
+                outside(&failed),
+                failed.len(),
+                d2(med(&failed, "most_outside")),
+                d2(most(&failed, "most_outside")),
+                outside(&held),
+                held.len(),
+                d2(most(&held, "most_outside"))
+            ),
+            format!(
+                "The unicycles then segregate in {} of the runs on both backends",
+                both("unicycle gathered")
+            ),
+            format!(
+                "in a median of {} s / {} s",
+                secs("unicycle gathered", "ideal"),
+                secs("unicycle gathered", "rapier")
+            ),
+            format!(
+                "({} segregated runs of {}, {} of them with a place outside, at most {} m; `b` \
+                 ends at a median of {})",
+                fixed_held.len(),
+                fixed.len(),
+                outside(&fixed_held),
+                d2(most(&fixed_held, "most_outside")),
+                d2(med(&fixed_held, "b_mean"))
+            ),
+            format!(
+                "({} of 20 on both backends; one rapier run had {} steps in which",
+                ok("ideal").min(ok("rapier")),
+                d0(num(stuck[0], "safety_infeasible") / num(stuck[0], "robots"))
+            ),
+            format!("First segregated by 78 s, the paper's run's time: {g_ideal} on both backends"),
+        ],
+    );
+    assert_eq!(
+        ok("ideal"),
+        ok("rapier"),
+        "the doc gives one count for both"
+    );
+    assert_eq!(ok("ideal"), 20, "the README says every run passes");
+    says(
+        "../README.md",
+        &[
+            format!(
+                "the GRITSbots segregate in {} (ideal) and {} (rapier) of 20 runs",
+                fraction_ci(&cell("unicycle as run", "ideal")),
+                fraction_ci(&cell("unicycle as run", "rapier"))
+            ),
+            format!(
+                "{} on both backends, in a median of {} s / {} s, every run passing the \
+                 Robotarium's three checks",
+                both("unicycle gathered"),
+                secs("unicycle gathered", "ideal"),
+                secs("unicycle gathered", "rapier")
+            ),
+        ],
+    );
+    robotarium_levers_reading_is_their_runs();
+}
+
+/// The levers behind *unicycle gathered*, one at a time (docs/robot-models-levers/runs.csv).
+fn robotarium_levers_reading_is_their_runs() {
+    let all = rows("robot-models-levers", "runs.csv");
+    let case = |c: &str| select(&all, &[("case", c)]);
+    let f = |c: &str| d2(fraction(&case(c)));
+    says(
+        "robot-models.md",
+        &[
+            format!(
+                "projection at 2 / 4 / 5 cm segregates in {} / {} / {}, `δ_b` halved in {}, the \
+                 certificate's speed limit at 0.2 m/s in {}, no offsets (`delta_w = 0`) in {}, \
+                 none of them differing from the gathered settings' {}",
+                f("projection 2 cm"),
+                f("projection 4 cm"),
+                f("projection 5 cm"),
+                f("delta_b halved"),
+                f("magnitude 0.2"),
+                f("no offsets"),
+                fraction_ci(&case("gathered"))
+            ),
+            format!(
+                "the default barrier gain (100) gives {} and is slower, {} s against {} s",
+                fraction_ci(&case("barrier gain 100")),
+                median_secs_ci(&case("barrier gain 100"), 0.033),
+                median_secs_ci(&case("gathered"), 0.033)
+            ),
+        ],
+    );
+}
