@@ -134,8 +134,12 @@ fn robot_models_robotarium_reading_is_its_runs() {
                 secs("unicycle gathered", "rapier")
             ),
             format!(
-                "({} segregated runs of {}, {} of them with a place outside, at most {} m; `b` \
-                 ends at a median of {})",
+                "`b` ends lower (a median of {} over the {} runs, against {} as run) and the \
+                 formation fits where it did not ({} segregated runs of {}, {} of them with a \
+                 place outside, at most {} m; `b` ends at a median of {} in them)",
+                d2(med(&fixed, "b_mean")),
+                fixed.len(),
+                d2(med(&as_run, "b_mean")),
                 fixed_held.len(),
                 fixed.len(),
                 outside(&fixed_held),
