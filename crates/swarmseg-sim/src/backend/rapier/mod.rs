@@ -123,8 +123,16 @@
 //! configuration within it costs at least 1.71× (over the 1.25× target by 0.46× or more), and
 //! the cheapest within it, half the margin with 4 iterations, saves 11% over the defaults
 //! (about this machine's noise) but, with 4 iterations, lets a pushed column jitter (above).
-//! So the defaults stay. Untried: [`PREDICTION_CAP_RADII`] and a prediction distance per pair
-//! instead of rapier's one for the world (the crowd's fastest pair sets it for every body).
+//! So the defaults stay.
+//!
+//! A later session tried the prediction's cap, the same way (one run each, back to back):
+//! [`PREDICTION_CAP_RADII`] 1 in place of 2 (a build of its own, our defaults otherwise) ran
+//! the crowd in 569.0 s with 1.8 mm (3.7% of `R_b`), rapier's defaults in 223.1 s right after
+//! (233.0 s above): **2.55×**. A lower cap splits more sub-steps (the split starts where two
+//! bodies could close more than the cap in one), and the extra rapier steps cost more than the
+//! shorter prediction saves; a higher cap only lets the prediction grow. Untried: a prediction
+//! distance per pair instead of rapier's one for the world (the crowd's fastest pair sets it
+//! for every body).
 //!
 //! Splitting costs only where bodies are fast: a force-limited crowd never splits (its bodies
 //! stay below 5 m/s), an unlimited one does at most steps (the collision potential launches
