@@ -130,7 +130,8 @@
 //! the crowd in 569.0 s with 1.8 mm (3.7% of `R_b`), rapier's defaults in 223.1 s right after
 //! (233.0 s above): **2.55×**. A lower cap splits more sub-steps (the split starts where two
 //! bodies could close more than the cap in one), and the extra rapier steps cost more than the
-//! shorter prediction saves; a higher cap only lets the prediction grow. Untried: a prediction
+//! shorter prediction saves; a higher cap can only leave the prediction as it is or let it
+//! grow (not measured). Untried: a prediction
 //! distance per pair instead of rapier's one for the world (the crowd's fastest pair sets it
 //! for every body).
 //!
