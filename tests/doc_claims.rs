@@ -343,9 +343,34 @@ fn contact_scale_reading_is_its_runs() {
             sig2,
         )
     };
+    // The deepest overlap of any force-limited rapier cell without barriers, by N, in mm;
+    // within the targets the README states (5% of R_b = 5 cm at N = 100 and 1,000, 10% at 10⁴).
+    let most_mm = |n: &str| {
+        1e3 * cells(n, "rapier", "none")
+            .iter()
+            .map(|r| num(r, "max_penetration"))
+            .fold(0.0, f64::max)
+    };
+    let most = ["100", "1000", "10000"].map(most_mm);
+    assert!(
+        most[0] <= 2.5 && most[1] <= 2.5 && most[2] <= 5.0,
+        "{most:?} mm"
+    );
+    let most = most.map(sig2);
+    says(
+        "../README.md",
+        &[format!(
+            "the deepest overlap is {}, {} and {} mm (`docs/contact-scale/runs.csv`)",
+            most[0], most[1], most[2]
+        )],
+    );
     says(
         "contact-scale.md",
         &[
+            format!(
+                "growth (at most {}, {} and {} mm) with the force limit",
+                most[0], most[1], most[2]
+            ),
             format!(
                 "at N = 10,000, 0.1 N leaves {} mm where 1 N leaves {} mm. At N = 100 it does \
                  not ({:.3} mm on the line at 1 N, {} mm at 0.3 N)",
