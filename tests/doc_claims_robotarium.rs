@@ -160,6 +160,14 @@ fn robot_models_robotarium_reading_is_its_runs() {
         "the doc gives one count for both"
     );
     assert_eq!(ok("ideal"), 20, "the README says every run passes");
+    let as_run_rows = select(&all, &[("case", "unicycle as run")]);
+    assert!(
+        as_run_rows
+            .iter()
+            .all(|r| num(r, "robotarium_actuator") > 0.0),
+        "the README says every run as run exceeds a wheel's limit somewhere"
+    );
+    let holonomic = ["ideal", "rapier"].map(|b| fraction(&cell("holonomic", b)));
     says(
         "../README.md",
         &[
@@ -167,6 +175,11 @@ fn robot_models_robotarium_reading_is_its_runs() {
                 "the GRITSbots segregate in {} (ideal) and {} (rapier) of 20 runs",
                 fraction_ci(&cell("unicycle as run", "ideal")),
                 fraction_ci(&cell("unicycle as run", "rapier"))
+            ),
+            format!(
+                "every run exceeds a wheel's limit somewhere, where holonomic robots segregate \
+                 in {}.",
+                span(holonomic, d2)
             ),
             format!(
                 "{} on both backends, in a median of {} s / {} s, every run passing the \
