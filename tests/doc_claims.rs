@@ -396,6 +396,40 @@ fn contact_scale_reading_is_its_runs() {
     );
 }
 
+/// `median [lo, hi]` of the runs' steps to segregation, with thousands separators ("never"
+/// where the tables write it).
+fn median_steps_ci(rows: &[&Row]) -> String {
+    let mut v: Vec<Option<f64>> = rows
+        .iter()
+        .map(|r| r["steps_to_segregation"].parse().ok())
+        .collect();
+    v.sort_by(|a, b| match (a, b) {
+        (Some(a), Some(b)) => a.total_cmp(b),
+        (Some(_), None) => std::cmp::Ordering::Less,
+        (None, Some(_)) => std::cmp::Ordering::Greater,
+        (None, None) => std::cmp::Ordering::Equal,
+    });
+    let w = |x: Option<f64>| x.map_or("never".to_string(), thousands);
+    let (lo, hi) = stats::median_interval(&v).expect("enough runs for an interval");
+    format!("{} [{}, {}]", w(stats::median(&v)), w(lo), w(hi))
+}
+
+#[test]
+fn fig2_reading_is_its_runs() {
+    let all = rows("fig2", "runs.csv");
+    let curve = |c: &str| median_steps_ci(&select(&all, &[("curve.kind", c)]));
+    says(
+        "fig2.md",
+        &[format!(
+            "(median {} vs {}: the intervals overlap, so no difference is shown; the spiral's {} \
+             overlaps both too)",
+            curve("lissajous"),
+            curve("line"),
+            curve("sqrt-spiral")
+        )],
+    );
+}
+
 /// tools/python-bench's timings (docs/benchmarks/python-<backend>.csv, its `--csv`): each
 /// variant's wall times over the repeats, and the NumPy callback's time inside the callable.
 struct PythonBench {
