@@ -193,6 +193,137 @@ fn robot_models_robotarium_reading_is_its_runs() {
     robotarium_levers_reading_is_their_runs();
 }
 
+/// Whether two cells' Wilson intervals are apart (the docs' "differs").
+fn differ(a: &[&Row], b: &[&Row]) -> bool {
+    let k = |rows: &[&Row]| rows.iter().filter(|r| segregated(r)).count();
+    let (alo, ahi) = stats::wilson(k(a), a.len());
+    let (blo, bhi) = stats::wilson(k(b), b.len());
+    ahi < blo || bhi < alo
+}
+
+#[test]
+fn robot_models_robotarium_cases_are_their_runs() {
+    let all = rows("robot-models", "runs.csv");
+    let cell = |case: &str, backend: &str| select(&all, &[("case", case), ("backend", backend)]);
+    let pair = |case: &str| {
+        format!(
+            "{} / {}",
+            d2(fraction(&cell(case, "ideal"))),
+            d2(fraction(&cell(case, "rapier")))
+        )
+    };
+    let cases: Vec<String> = {
+        let mut c: Vec<String> = all.iter().map(|r| r["case"].clone()).collect();
+        c.dedup();
+        c.sort();
+        c.dedup();
+        c
+    };
+    // "On no case do the two backends differ".
+    for c in &cases {
+        assert!(
+            !differ(&cell(c, "ideal"), &cell(c, "rapier")),
+            "the doc says no case's backends differ; {c}'s do"
+        );
+    }
+    // As run: every failed run has no segregation error and is not cohesive; most have no mixed
+    // pair; every run fails the actuator check.
+    let as_run = select(&all, &[("case", "unicycle as run")]);
+    let failed: Vec<&Row> = as_run.iter().copied().filter(|r| !segregated(r)).collect();
+    assert!(failed
+        .iter()
+        .all(|r| num(r, "segregation_error") == 0.0 && r["cohesive"] == "false"));
+    let unmixed = failed
+        .iter()
+        .filter(|r| num(r, "mixed_pairs") == 0.0)
+        .count();
+    assert!(2 * unmixed > failed.len(), "{unmixed} of {}", failed.len());
+    let by_78 = |rows: &[&Row]| {
+        rows.iter()
+            .filter(|r| {
+                r["steps_to_first_segregation"]
+                    .parse::<f64>()
+                    .is_ok_and(|s| s * 0.033 <= 78.0)
+            })
+            .count() as f64
+            / rows.len() as f64
+    };
+    let holo = |b: &str| cell("holonomic", b);
+    for b in ["ideal", "rapier"] {
+        assert!(differ(&cell("unicycle as run", b), &holo(b)));
+        assert!(differ(&cell("bicycle", b), &holo(b)));
+        assert!(differ(&cell("bicycle", b), &cell("unicycle gathered", b)));
+    }
+    let walls = |case: &str| {
+        ["ideal", "rapier"].map(|b| mean(cell(case, b).iter().map(|r| num(r, "wall_contacts"))))
+    };
+    let steering = ["bicycle", "bicycle+barrier"]
+        .iter()
+        .flat_map(|c| {
+            ["ideal", "rapier"]
+                .map(|b| 100.0 * mean(cell(c, b).iter().map(|r| num(r, "steering_saturation"))))
+        })
+        .collect::<Vec<f64>>();
+    assert!(differ(
+        &cell("holonomic+barrier", "rapier"),
+        &holo("rapier")
+    ));
+    assert!(!differ(&cell("holonomic+barrier", "ideal"), &holo("ideal")));
+    says(
+        "robot-models.md",
+        &[
+            format!(
+                "and only {} were first segregated by 78 s",
+                span(
+                    ["ideal", "rapier"].map(|b| by_78(&cell("unicycle as run", b))),
+                    d2
+                )
+            ),
+            format!(
+                "Holonomic discs in the same arena segregate in {} / {} (ideal / rapier), in a \
+                 median of {} s / {} s",
+                fraction_ci(&holo("ideal")),
+                fraction_ci(&holo("rapier")),
+                d0(median_steps(&holo("ideal")).unwrap() * 0.033),
+                d0(median_steps(&holo("rapier")).unwrap() * 0.033)
+            ),
+            format!(
+                "Without the certificate the unicycles segregate as often on the ideal backend \
+                 ({}) and less on rapier ({})",
+                d2(fraction(&cell("unicycle unfiltered", "ideal"))),
+                fraction_ci(&cell("unicycle unfiltered", "rapier"))
+            ),
+            format!(
+                "({} wall contacts a run against {})",
+                span(walls("unicycle unfiltered"), d0),
+                span(walls("unicycle as run"), d1)
+            ),
+            format!(
+                "Our barrier filter in its place gives {}.",
+                pair("unicycle+barrier")
+            ),
+            format!(
+                "Kinematic bicycles segregate in {} of the runs ({} behind the barrier filter)",
+                pair("bicycle"),
+                pair("bicycle+barrier")
+            ),
+            format!(
+                "they saturate their steering in {}% of robot-steps and touch the walls {} times \
+                 a run unfiltered",
+                span(steering, d0),
+                span(walls("bicycle"), d0)
+            ),
+            format!(
+                "The barrier filter costs holonomic discs on rapier ({} → {}, differs) but not on \
+                 the ideal backend ({})",
+                d2(fraction(&holo("rapier"))),
+                fraction_ci(&cell("holonomic+barrier", "rapier")),
+                d2(fraction(&cell("holonomic+barrier", "ideal")))
+            ),
+        ],
+    );
+}
+
 /// The levers behind *unicycle gathered*, one at a time (docs/robot-models-levers/runs.csv).
 fn robotarium_levers_reading_is_their_runs() {
     let all = rows("robot-models-levers", "runs.csv");
