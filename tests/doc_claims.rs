@@ -156,6 +156,153 @@ fn robot_models_curve_a_reading_is_its_runs() {
 }
 
 #[test]
+fn robot_models_curve_a_cars_and_walls_are_their_runs() {
+    let all = rows("robot-models-curve-a", "runs.csv");
+    let dt = 0.01;
+    let drive = |d: &str| select(&all, &[("robot.drive", d)]);
+    let unlimited = |d: &str| only(&drive(d), "robot.max_force", "1000000000.0");
+    let limited = |d: &str| -> Vec<&Row> {
+        drive(d)
+            .into_iter()
+            .filter(|r| r["robot.max_force"] != "1000000000.0")
+            .collect()
+    };
+    let first = |rows: &[&Row]| -> f64 {
+        let mut v: Vec<Option<f64>> = rows
+            .iter()
+            .map(|r| r["steps_to_first_segregation"].parse().ok())
+            .collect();
+        v.sort_by(|a, b| {
+            a.unwrap_or(f64::INFINITY)
+                .total_cmp(&b.unwrap_or(f64::INFINITY))
+        });
+        stats::median(&v).expect("a median") * dt
+    };
+    let open_cars: Vec<&Row> = only(&unlimited("bicycle"), "arena.kind", "none");
+    let open = per_cell(&open_cars, fraction);
+    assert_eq!(
+        open[0], open[1],
+        "the doc gives one open-plane fraction for both backends"
+    );
+    let k = (open[0] * 20.0).round() as usize;
+    let (lo, hi) = stats::wilson(k, 20);
+    let skid = |rows: &[&Row]| {
+        rows.iter()
+            .map(|r| num(r, "max_skid_speed"))
+            .fold(0.0, f64::max)
+    };
+    fn rapier<'a>(rows: Vec<&'a Row>) -> Vec<&'a Row> {
+        only(&rows, "backend", "rapier")
+    }
+    fn boxed<'a>(rows: Vec<&'a Row>) -> Vec<&'a Row> {
+        only(&rows, "arena.kind", "box")
+    }
+    let walls = |rows: Vec<&Row>| {
+        per_cell(&boxed(rows), |c| {
+            mean(c.iter().map(|r| num(r, "wall_contacts")))
+        })
+    };
+    assert!(walls(drive("holonomic")).iter().all(|&w| w == 0.0));
+    says(
+        "robot-models.md",
+        &[
+            format!(
+                "{} of the runs segregate ({:.2} [{lo:.2}, {hi:.2}] on both backends in the open \
+                 plane), differing from the unicycles' {}",
+                span(per_cell(&unlimited("bicycle"), fraction), d2),
+                open[0],
+                span(per_cell(&unlimited("unicycle"), fraction), d2)
+            ),
+            format!(
+                "only its steering saturates ({}% of robot-steps)",
+                span(
+                    per_cell(&unlimited("bicycle"), |c| 100.0
+                        * mean(c.iter().map(|r| num(r, "steering_saturation")))),
+                    d0
+                )
+            ),
+            format!(
+                "they segregate in {} of the runs, first in a median of {} s (for good in {} s)",
+                span(per_cell(&limited("bicycle"), fraction), d2),
+                span(per_cell(&limited("bicycle"), first), d0),
+                span(
+                    per_cell(&limited("bicycle"), |c| median_steps(c).expect("a median")
+                        * dt),
+                    d0
+                )
+            ),
+            format!(
+                "skid at up to {} m/s ({} m/s under a limit)",
+                d1(skid(&rapier(unlimited("bicycle")))),
+                d2(skid(&rapier(limited("bicycle"))))
+            ),
+            format!(
+                "touched {} times a run by unicycles",
+                span(walls(drive("unicycle")), |x| if x < 10.0 {
+                    d1(x)
+                } else {
+                    d0(x)
+                })
+            ),
+            format!(
+                "skids (up to {} cm/s)",
+                d1(100.0 * skid(&rapier(drive("unicycle"))))
+            ),
+        ],
+    );
+    // The first paragraph's times: limited unicycles against holonomic robots.
+    let secs = |d: &str, f: &str| -> Vec<f64> {
+        per_cell(&only(&drive(d), "robot.max_force", f), |c| {
+            median_steps(c).expect("a median") * dt
+        })
+    };
+    let limited_secs = |d: &str| [secs(d, "1.0"), secs(d, "0.3")].concat();
+    let open_03 = |d: &str, b: &str| {
+        let rows = select(
+            &all,
+            &[
+                ("robot.drive", d),
+                ("robot.max_force", "0.3"),
+                ("arena.kind", "none"),
+                ("backend", b),
+            ],
+        );
+        median_secs_ci(&rows, dt)
+    };
+    let asked = unlimited("unicycle")
+        .iter()
+        .map(|r| num(r, "max_applied"))
+        .fold(0.0, f64::max);
+    says(
+        "robot-models.md",
+        &[
+            format!(
+                "the controller asks for up to ~{} N (`max_applied`)",
+                d0(asked)
+            ),
+            format!(
+                "the velocity command `v + dt·u` jumps by up to {} m/s a step",
+                d1(asked * dt)
+            ),
+            format!(
+                "in a median of {} s against {} s",
+                span(limited_secs("unicycle"), d0),
+                span(limited_secs("holonomic"), d0)
+            ),
+            format!(
+                "({} against {} s ideal, {} against {} s rapier, open plane",
+                open_03("unicycle", "ideal")
+                    .replace(" [", " s [")
+                    .replacen(" s [", " [", 1),
+                open_03("holonomic", "ideal"),
+                open_03("unicycle", "rapier"),
+                open_03("holonomic", "rapier")
+            ),
+        ],
+    );
+}
+
+#[test]
 fn baselines_reading_is_its_runs() {
     let paper = rows("santos2014-paper", "runs.csv");
     let ten = select(&paper, &[("cell", "10 types")]);
