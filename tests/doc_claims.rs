@@ -191,10 +191,10 @@ fn robot_models_curve_a_cars_and_walls_are_their_runs() {
             .map(|r| num(r, "max_skid_speed"))
             .fold(0.0, f64::max)
     };
-    fn rapier<'a>(rows: Vec<&'a Row>) -> Vec<&'a Row> {
+    fn rapier(rows: Vec<&Row>) -> Vec<&Row> {
         only(&rows, "backend", "rapier")
     }
-    fn boxed<'a>(rows: Vec<&'a Row>) -> Vec<&'a Row> {
+    fn boxed(rows: Vec<&Row>) -> Vec<&Row> {
         only(&rows, "arena.kind", "box")
     }
     let walls = |rows: Vec<&Row>| {
