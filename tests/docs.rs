@@ -161,8 +161,9 @@ fn shard_matches(sweep: &str, dir: &str, shard: &str) -> (usize, Vec<String>) {
 #[test]
 fn study_runs_are_what_the_code_makes_now() {
     // (sweep, its folder in docs/, the shard rerun, the backends it must hold)
-    let shards: [(&str, &str, &str, &[&str]); 8] = [
+    let shards: [(&str, &str, &str, &[&str]); 9] = [
         ("robustness", "robustness", "1/176", &["ideal", "rapier"]),
+        ("santos2014-fit", "santos2014-fit", "1/300", &["ideal"]),
         (
             "robot-models-levers",
             "robot-models-levers",
@@ -331,6 +332,73 @@ fn iteration_table(dir: &std::path::Path) -> String {
         }
     }
     md
+}
+
+/// The fit of `α` (docs/baselines.md, "One fitted parameter"): for each `α` of
+/// `docs/santos2014-fit/steps.csv`, the largest error of the 5-type mean M (the figure's
+/// convention) over the paper's iterations from 5 on, each a fraction of its target (25% of
+/// the paper's value or 15, whichever is larger), in the sweep's order; the best in bold.
+fn fit_scores(dir: &std::path::Path) -> String {
+    let text = std::fs::read_to_string(dir.join("steps.csv")).unwrap();
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header = reader.headers().unwrap().clone();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (cell, step, mean) = (col("cell"), col("step"), col("segregation_error_mean"));
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    let paper = PAPER[0].1;
+    let mut cells: Vec<String> = Vec::new();
+    for r in &rows {
+        if !cells.iter().any(|c| c == &r[cell]) {
+            cells.push(r[cell].to_string());
+        }
+    }
+    let scores: Vec<f64> = cells
+        .iter()
+        .map(|name| {
+            paper
+                .iter()
+                .filter(|(it, _)| *it >= 5)
+                .filter_map(|(it, value)| value.map(|p| (*it, p)))
+                .map(|(it, p)| {
+                    let r = rows
+                        .iter()
+                        .find(|r| &r[cell] == name && r[step].parse::<u64>().unwrap() == it - 1)
+                        .unwrap_or_else(|| panic!("{name}: no recorded step {}", it - 1));
+                    let ours = r[mean].parse::<f64>().unwrap() / 2.0;
+                    (ours - p).abs() / (0.25 * p).max(15.0)
+                })
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    let best = scores
+        .iter()
+        .copied()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap()
+        .0;
+    scores
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            if k == best {
+                format!("**{s:.2}**")
+            } else {
+                format!("{s:.2}")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+#[test]
+fn baselines_doc_quotes_the_fit_of_alpha() {
+    let scores = fit_scores(&common::root().join("docs/santos2014-fit"));
+    let doc = std::fs::read_to_string(common::root().join("docs/baselines.md")).unwrap();
+    assert!(
+        doc.contains(&format!("whichever is larger): {scores}.")),
+        "docs/baselines.md's fit scores are not what docs/santos2014-fit/steps.csv gives: {scores}"
+    );
 }
 
 #[test]
