@@ -73,6 +73,122 @@ fn robustness_reading_is_its_runs() {
     );
 }
 
+/// The lower median of the runs' steps to segregation ("never" ranked last), as the tables
+/// read before issue 45.
+fn lower_median(rows: &[&Row]) -> Option<f64> {
+    let mut v: Vec<Option<f64>> = rows
+        .iter()
+        .map(|r| r["steps_to_segregation"].parse().ok())
+        .collect();
+    v.sort_by(|a, b| {
+        a.unwrap_or(f64::INFINITY)
+            .total_cmp(&b.unwrap_or(f64::INFINITY))
+    });
+    v[(v.len() - 1) / 2]
+}
+
+/// The median of the runs' steps to segregation and its 95% interval, "never" as `None`.
+fn median_ci(rows: &[&Row]) -> (Option<f64>, Option<f64>, Option<f64>) {
+    let mut v: Vec<Option<f64>> = rows
+        .iter()
+        .map(|r| r["steps_to_segregation"].parse().ok())
+        .collect();
+    v.sort_by(|a, b| {
+        a.unwrap_or(f64::INFINITY)
+            .total_cmp(&b.unwrap_or(f64::INFINITY))
+    });
+    let (lo, hi) = stats::median_interval(&v).expect("enough runs for an interval");
+    (stats::median(&v), lo, hi)
+}
+
+#[test]
+fn robustness_medians_are_its_runs() {
+    let all = rows("robustness", "runs.csv");
+    let on = |backend: &str, axis: &str, value: &str| {
+        select(&all, &[("backend", backend), ("axis", axis), (axis, value)])
+    };
+    let free = |b: &str| {
+        [
+            ("faults.message_loss", "0.0"),
+            ("faults.position_noise", "0.0"),
+            ("faults.random_failures", "0"),
+        ]
+        .map(|(axis, v)| median_ci(&on(b, axis, v)))
+    };
+    let forces = ["5.0", "1.0", "0.5", "0.2", "0.1", "0.05"];
+    let saturated = |b: &str| forces.map(|f| median_ci(&on(b, "robot.max_force", f)));
+    let w = |x: Option<f64>| x.map_or("never".to_string(), thousands);
+    let full = |(m, lo, hi): (Option<f64>, Option<f64>, Option<f64>)| {
+        format!("{} [{}, {}]", w(m), w(lo), w(hi))
+    };
+    let ideal_free = free("ideal");
+    let inf = |x: Option<f64>| x.unwrap_or(f64::INFINITY);
+    // Pairs of a saturated and a fault-free cell of one backend whose intervals overlap, and
+    // by how much at most.
+    let (mut pairs, mut overlapping, mut most) = (0, 0, 0.0f64);
+    for b in ["ideal", "rapier"] {
+        for s in saturated(b) {
+            for f in free(b) {
+                pairs += 1;
+                let overlap = inf(s.2).min(inf(f.2)) - inf(s.1).max(inf(f.1));
+                if overlap >= 0.0 {
+                    overlapping += 1;
+                    most = most.max(overlap);
+                }
+            }
+        }
+    }
+    let meds = |v: &[(Option<f64>, Option<f64>, Option<f64>)]| {
+        span(v.iter().map(|m| m.0.expect("a median")), thousands)
+    };
+    let sat_all: Vec<_> = [saturated("ideal"), saturated("rapier")].concat();
+    let within = (
+        sat_all
+            .iter()
+            .map(|m| inf(m.1))
+            .fold(f64::INFINITY, f64::min),
+        sat_all.iter().map(|m| inf(m.2)).fold(0.0, f64::max),
+    );
+    assert!(most < 1_100.0, "the doc says under 1,100 steps; {most}");
+    let loss =
+        ["0.1", "0.3", "0.5", "0.7"].map(|v| median_ci(&on("ideal", "faults.message_loss", v)));
+    says(
+        "robustness.md",
+        &[
+            format!(
+                "the usual median (the mean of the 10th and 11th of 20 runs) in place of the \
+                 lower median the tables used before. The unsaturated medians moved most (ideal \
+                 without message loss: {} → {} steps)",
+                w(lower_median(&on("ideal", "faults.message_loss", "0.0"))),
+                w(ideal_free[0].0)
+            ),
+            format!(
+                "seeds, read {}, {} and {} on `ideal`",
+                full(ideal_free[0]),
+                full(ideal_free[1]),
+                full(ideal_free[2])
+            ),
+            format!(
+                "(medians {} steps, intervals within [{}, {}], against {} on `ideal` and {} on \
+                 `rapier` for the fault-free cells: of the {pairs} pairs of a saturated and a \
+                 fault-free cell of one backend, {} differ",
+                meds(&sat_all),
+                thousands(within.0),
+                thousands(within.1),
+                meds(&free("ideal")),
+                meds(&free("rapier")),
+                pairs - overlapping
+            ),
+            "the four that overlap do so by under 1,100 steps".to_string(),
+            format!(
+                "nor do the medians ({} steps on `ideal` from 10% to 70%",
+                meds(&loss)
+            ),
+        ],
+    );
+    assert_eq!(overlapping, 4, "the doc says four pairs overlap");
+}
+
 #[test]
 fn robot_models_curve_a_reading_is_its_runs() {
     let all = rows("robot-models-curve-a", "runs.csv");
