@@ -232,6 +232,7 @@ pub struct RawRobot {
     pub angular_gain: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub traction: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub scale_to_wheels: Option<bool>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub chassis: Option<Vec<f64>>,
