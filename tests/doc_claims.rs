@@ -76,29 +76,8 @@ fn robustness_reading_is_its_runs() {
 /// The lower median of the runs' steps to segregation ("never" ranked last), as the tables
 /// read before issue 45.
 fn lower_median(rows: &[&Row]) -> Option<f64> {
-    let mut v: Vec<Option<f64>> = rows
-        .iter()
-        .map(|r| r["steps_to_segregation"].parse().ok())
-        .collect();
-    v.sort_by(|a, b| {
-        a.unwrap_or(f64::INFINITY)
-            .total_cmp(&b.unwrap_or(f64::INFINITY))
-    });
+    let v = ranked(rows, "steps_to_segregation");
     v[(v.len() - 1) / 2]
-}
-
-/// The median of the runs' steps to segregation and its 95% interval, "never" as `None`.
-fn median_ci(rows: &[&Row]) -> (Option<f64>, Option<f64>, Option<f64>) {
-    let mut v: Vec<Option<f64>> = rows
-        .iter()
-        .map(|r| r["steps_to_segregation"].parse().ok())
-        .collect();
-    v.sort_by(|a, b| {
-        a.unwrap_or(f64::INFINITY)
-            .total_cmp(&b.unwrap_or(f64::INFINITY))
-    });
-    let (lo, hi) = stats::median_interval(&v).expect("enough runs for an interval");
-    (stats::median(&v), lo, hi)
 }
 
 #[test]
@@ -284,15 +263,7 @@ fn robot_models_curve_a_cars_and_walls_are_their_runs() {
             .collect()
     };
     let first = |rows: &[&Row]| -> f64 {
-        let mut v: Vec<Option<f64>> = rows
-            .iter()
-            .map(|r| r["steps_to_first_segregation"].parse().ok())
-            .collect();
-        v.sort_by(|a, b| {
-            a.unwrap_or(f64::INFINITY)
-                .total_cmp(&b.unwrap_or(f64::INFINITY))
-        });
-        stats::median(&v).expect("a median") * dt
+        stats::median(&ranked(rows, "steps_to_first_segregation")).expect("a median") * dt
     };
     let open_cars: Vec<&Row> = only(&unlimited("bicycle"), "arena.kind", "none");
     let open = per_cell(&open_cars, fraction);
@@ -657,24 +628,6 @@ fn contact_scale_reading_is_its_runs() {
             ),
         ],
     );
-}
-
-/// `median [lo, hi]` of the runs' steps to segregation, with thousands separators ("never"
-/// where the tables write it).
-fn median_steps_ci(rows: &[&Row]) -> String {
-    let mut v: Vec<Option<f64>> = rows
-        .iter()
-        .map(|r| r["steps_to_segregation"].parse().ok())
-        .collect();
-    v.sort_by(|a, b| match (a, b) {
-        (Some(a), Some(b)) => a.total_cmp(b),
-        (Some(_), None) => std::cmp::Ordering::Less,
-        (None, Some(_)) => std::cmp::Ordering::Greater,
-        (None, None) => std::cmp::Ordering::Equal,
-    });
-    let w = |x: Option<f64>| x.map_or("never".to_string(), thousands);
-    let (lo, hi) = stats::median_interval(&v).expect("enough runs for an interval");
-    format!("{} [{}, {}]", w(stats::median(&v)), w(lo), w(hi))
 }
 
 #[test]

@@ -118,38 +118,46 @@ pub fn thousands(x: f64) -> String {
     out
 }
 
-/// The usual median of the runs' `steps_to_segregation`, "never" ranked last (the tables'
-/// median, docs/semantics.md §6 "Study tables"); `None` for "never".
-pub fn median_steps(rows: &[&Row]) -> Option<f64> {
-    let mut v: Vec<Option<f64>> = rows
-        .iter()
-        .map(|r| r["steps_to_segregation"].parse().ok())
-        .collect();
-    v.sort_by(|a, b| match (a, b) {
-        (Some(a), Some(b)) => a.total_cmp(b),
-        (Some(_), None) => std::cmp::Ordering::Less,
-        (None, Some(_)) => std::cmp::Ordering::Greater,
-        (None, None) => std::cmp::Ordering::Equal,
+/// The runs' `column` (a step, or empty for "never"), sorted with "never" last: the order in
+/// which the tables take their medians (docs/semantics.md §6 "Study tables").
+pub fn ranked(rows: &[&Row], column: &str) -> Vec<Option<f64>> {
+    let mut v: Vec<Option<f64>> = rows.iter().map(|r| r[column].parse().ok()).collect();
+    v.sort_by(|a, b| {
+        a.unwrap_or(f64::INFINITY)
+            .total_cmp(&b.unwrap_or(f64::INFINITY))
     });
-    stats::median(&v)
+    v
+}
+
+/// The usual median of the runs' `steps_to_segregation`, "never" ranked last (the tables'
+/// median); `None` for "never".
+pub fn median_steps(rows: &[&Row]) -> Option<f64> {
+    stats::median(&ranked(rows, "steps_to_segregation"))
+}
+
+/// The median of the runs' steps to segregation and its 95% interval, "never" as `None`.
+pub fn median_ci(rows: &[&Row]) -> (Option<f64>, Option<f64>, Option<f64>) {
+    let v = ranked(rows, "steps_to_segregation");
+    let (lo, hi) = stats::median_interval(&v).expect("enough runs for an interval");
+    (stats::median(&v), lo, hi)
+}
+
+/// `median [lo, hi]` of the runs' steps to segregation, each written by `w`.
+pub fn median_ci_with(rows: &[&Row], w: impl Fn(Option<f64>) -> String) -> String {
+    let (m, lo, hi) = median_ci(rows);
+    format!("{} [{}, {}]", w(m), w(lo), w(hi))
 }
 
 /// `median [lo, hi]` of the runs' time to segregation in whole seconds (`dt` a step), "never"
 /// where the tables write it.
 pub fn median_secs_ci(rows: &[&Row], dt: f64) -> String {
-    let mut v: Vec<Option<f64>> = rows
-        .iter()
-        .map(|r| r["steps_to_segregation"].parse().ok())
-        .collect();
-    v.sort_by(|a, b| match (a, b) {
-        (Some(a), Some(b)) => a.total_cmp(b),
-        (Some(_), None) => std::cmp::Ordering::Less,
-        (None, Some(_)) => std::cmp::Ordering::Greater,
-        (None, None) => std::cmp::Ordering::Equal,
-    });
-    let secs = |x: Option<f64>| x.map_or("never".to_string(), |x| d0(x * dt));
-    let (lo, hi) = stats::median_interval(&v).expect("enough runs for an interval");
-    format!("{} [{}, {}]", secs(stats::median(&v)), secs(lo), secs(hi))
+    median_ci_with(rows, |x| x.map_or("never".to_string(), |x| d0(x * dt)))
+}
+
+/// `median [lo, hi]` of the runs' steps to segregation, with thousands separators ("never"
+/// where the tables write it).
+pub fn median_steps_ci(rows: &[&Row]) -> String {
+    median_ci_with(rows, |x| x.map_or("never".to_string(), thousands))
 }
 
 /// `f` of the rows of each cell (by the `cell` column) among `rows`, in the cells' order.
