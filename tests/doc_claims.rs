@@ -271,8 +271,7 @@ fn robot_models_curve_a_cars_and_walls_are_their_runs() {
         open[0], open[1],
         "the doc gives one open-plane fraction for both backends"
     );
-    let k = (open[0] * 20.0).round() as usize;
-    let (lo, hi) = stats::wilson(k, 20);
+    let open_ci = fraction_ci(&only(&open_cars, "backend", "ideal"));
     let skid = |rows: &[&Row]| {
         rows.iter()
             .map(|r| num(r, "max_skid_speed"))
@@ -294,10 +293,9 @@ fn robot_models_curve_a_cars_and_walls_are_their_runs() {
         "robot-models.md",
         &[
             format!(
-                "{} of the runs segregate ({:.2} [{lo:.2}, {hi:.2}] on both backends in the open \
-                 plane), differing from the unicycles' {}",
+                "{} of the runs segregate ({open_ci} on both backends in the open plane), \
+                 differing from the unicycles' {}",
                 span(per_cell(&unlimited("bicycle"), fraction), d2),
-                open[0],
                 span(per_cell(&unlimited("unicycle"), fraction), d2)
             ),
             format!(
@@ -378,9 +376,7 @@ fn robot_models_curve_a_cars_and_walls_are_their_runs() {
             ),
             format!(
                 "({} against {} s ideal, {} against {} s rapier, open plane",
-                open_03("unicycle", "ideal")
-                    .replace(" [", " s [")
-                    .replacen(" s [", " [", 1),
+                open_03("unicycle", "ideal"),
                 open_03("holonomic", "ideal"),
                 open_03("unicycle", "rapier"),
                 open_03("holonomic", "rapier")

@@ -6,7 +6,22 @@ mod claims;
 mod common;
 
 use claims::*;
+use std::collections::BTreeSet;
 use swarmseg::swarmseg_study::stats;
+
+/// The Robotarium scene's control period, s.
+const DT: f64 = 0.033;
+
+/// How many of `rows` were first segregated by 78 s, the paper's run's time.
+fn first_by_78(rows: &[&Row]) -> usize {
+    rows.iter()
+        .filter(|r| {
+            r["steps_to_first_segregation"]
+                .parse::<f64>()
+                .is_ok_and(|s| s * DT <= 78.0)
+        })
+        .count()
+}
 
 #[test]
 fn robot_models_robotarium_reading_is_its_runs() {
@@ -23,23 +38,11 @@ fn robot_models_robotarium_reading_is_its_runs() {
         );
         i
     };
-    let dt = 0.033;
     let secs = |case: &str, backend: &str| {
         let m = median_steps(&cell(case, backend)).expect("a median time");
-        d0(m * dt)
+        d0(m * DT)
     };
-    let by_78 = |rows: &[&Row]| {
-        let k = rows
-            .iter()
-            .filter(|r| {
-                r["steps_to_first_segregation"]
-                    .parse::<f64>()
-                    .is_ok_and(|s| s * dt <= 78.0)
-            })
-            .count();
-        let (lo, hi) = stats::wilson(k, rows.len());
-        format!("{:.2} [{lo:.2}, {hi:.2}]", k as f64 / rows.len() as f64)
-    };
+    let by_78 = |rows: &[&Row]| share_ci(first_by_78(rows), rows.len());
     let gathered: Vec<&Row> = select(&all, &[("case", "unicycle gathered")]);
     let ok = |backend: &str| {
         only(&gathered, "backend", backend)
@@ -212,13 +215,7 @@ fn robot_models_robotarium_cases_are_their_runs() {
             d2(fraction(&cell(case, "rapier")))
         )
     };
-    let cases: Vec<String> = {
-        let mut c: Vec<String> = all.iter().map(|r| r["case"].clone()).collect();
-        c.dedup();
-        c.sort();
-        c.dedup();
-        c
-    };
+    let cases: BTreeSet<&str> = all.iter().map(|r| r["case"].as_str()).collect();
     // "On no case do the two backends differ".
     for c in &cases {
         assert!(
@@ -238,16 +235,7 @@ fn robot_models_robotarium_cases_are_their_runs() {
         .filter(|r| num(r, "mixed_pairs") == 0.0)
         .count();
     assert!(2 * unmixed > failed.len(), "{unmixed} of {}", failed.len());
-    let by_78 = |rows: &[&Row]| {
-        rows.iter()
-            .filter(|r| {
-                r["steps_to_first_segregation"]
-                    .parse::<f64>()
-                    .is_ok_and(|s| s * 0.033 <= 78.0)
-            })
-            .count() as f64
-            / rows.len() as f64
-    };
+    let by_78 = |rows: &[&Row]| first_by_78(rows) as f64 / rows.len() as f64;
     let holo = |b: &str| cell("holonomic", b);
     for b in ["ideal", "rapier"] {
         assert!(differ(&cell("unicycle as run", b), &holo(b)));
@@ -284,8 +272,8 @@ fn robot_models_robotarium_cases_are_their_runs() {
                  median of {} s / {} s",
                 fraction_ci(&holo("ideal")),
                 fraction_ci(&holo("rapier")),
-                d0(median_steps(&holo("ideal")).unwrap() * 0.033),
-                d0(median_steps(&holo("rapier")).unwrap() * 0.033)
+                d0(median_steps(&holo("ideal")).unwrap() * DT),
+                d0(median_steps(&holo("rapier")).unwrap() * DT)
             ),
             format!(
                 "Without the certificate the unicycles segregate as often on the ideal backend \
@@ -347,8 +335,8 @@ fn robotarium_levers_reading_is_their_runs() {
             format!(
                 "the default barrier gain (100) gives {} and is slower, {} s against {} s",
                 fraction_ci(&case("barrier gain 100")),
-                median_secs_ci(&case("barrier gain 100"), 0.033),
-                median_secs_ci(&case("gathered"), 0.033)
+                median_secs_ci(&case("barrier gain 100"), DT),
+                median_secs_ci(&case("gathered"), DT)
             ),
         ],
     );

@@ -193,11 +193,15 @@ pub fn says(name: &str, phrases: &[String]) {
     );
 }
 
-/// `k of n [lo, hi]`-style fraction of `rows` segregated, as the tables write it.
+/// `k` of `n` as the tables write a fraction: `0.40 [0.22, 0.61]`, with its Wilson interval.
+pub fn share_ci(k: usize, n: usize) -> String {
+    let (lo, hi) = stats::wilson(k, n);
+    format!("{:.2} [{lo:.2}, {hi:.2}]", k as f64 / n as f64)
+}
+
+/// The fraction of `rows` segregated, as the tables write it ([`share_ci`]).
 pub fn fraction_ci(rows: &[&Row]) -> String {
-    let k = rows.iter().filter(|r| segregated(r)).count();
-    let (lo, hi) = stats::wilson(k, rows.len());
-    format!("{:.2} [{lo:.2}, {hi:.2}]", fraction(rows))
+    share_ci(rows.iter().filter(|r| segregated(r)).count(), rows.len())
 }
 
 /// The median of `v` (the mean of the two middle values for an even count), as Python's
