@@ -245,6 +245,92 @@ fn bench_neighbors_prints_a_table_with_ratios() {
 }
 
 #[test]
+fn bench_csv_keeps_the_rows_and_bench_table_remakes_the_doc_table() {
+    let dir = std::env::temp_dir().join(format!("swarmseg-bench-csv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("rows.csv");
+    let (code, out, err) = common::cli(&[
+        "bench",
+        "step",
+        "--n",
+        "200",
+        "--budget",
+        "0.05",
+        "--only",
+        "rapier-step,rapier-physics,rapier-crowd-step",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("wrote "), "{out}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("bench,dim,n,workload,method,"), "{text}");
+    assert_eq!(text.lines().count(), 4, "a header and three rows:\n{text}");
+    let (code, table, err) = common::cli(&["bench", "table", csv.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    for row in [
+        "| | 2D, 200 |",
+        "| `rapier-step` (mean) | ",
+        "| `rapier-physics` (mean) | ",
+        "| **ours / rapier's**, (step − own) / own | **",
+        "| contacts a robot, crowd | ",
+        "| deepest overlap, crowd (% of R) | ",
+    ] {
+        assert!(table.contains(row), "{row:?} missing from\n{table}");
+    }
+    // The share the table shows is the one the bench printed.
+    let printed = out
+        .lines()
+        .find_map(|l| {
+            l.strip_prefix("ours / rapier's, (rapier-step − rapier-physics) / rapier-physics: ")
+        })
+        .and_then(|rest| rest.split(',').next())
+        .unwrap_or_else(|| panic!("no share line in\n{out}"));
+    assert!(
+        table.contains(&format!("**{printed}**")),
+        "{printed}\n{table}"
+    );
+
+    // Bad input: exit 2, nothing timed, nothing written.
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "bench,dim\nstep,two\n").unwrap();
+    let missing_dir = dir.join("no-such-folder").join("rows.csv");
+    for args in [
+        vec![
+            "bench",
+            "step",
+            "--n",
+            "200",
+            "--csv",
+            missing_dir.to_str().unwrap(),
+        ],
+        vec![
+            "bench",
+            "neighbors",
+            "--n",
+            "200",
+            "--csv",
+            dir.to_str().unwrap(),
+        ],
+        vec!["bench", "table"],
+        vec!["bench", "table", bad.to_str().unwrap()],
+        vec!["bench", "table", dir.join("absent.csv").to_str().unwrap()],
+    ] {
+        let (code, out, err) = common::cli(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(out.is_empty(), "{args:?}: {out}");
+        assert!(
+            err.contains("csv") || err.contains("files"),
+            "{args:?}: {err}"
+        );
+    }
+    assert!(!missing_dir.exists());
+    let (_, _, err) = common::cli(&["bench", "table", bad.to_str().unwrap()]);
+    assert!(err.contains("bad.csv") && err.contains("line 2"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn bench_rejects_bad_arguments_with_exit_2() {
     let cases: [&[&str]; 9] = [
         &["bench", "neighbors", "--n", "1"],

@@ -43,7 +43,7 @@ pub enum StepKind {
     /// [`StepKind::Rapier`] behind the barrier-certificate safety layer.
     RapierBarrier,
     /// A jammed crowd on rapier with a user's own controller: discs of 5 cm and 1 kg, from a
-    /// dense start (40% of the plane covered), each pushed toward the origin at the force
+    /// dense start (40% of the plane covered, 30% of space), each pushed toward the origin at the force
     /// limit, 1 N ([`crowd_scene`]). The backend's step alone is timed (the push is computed
     /// outside it): rapier and our bookkeeping around it, the number to set beside another
     /// engine's. Its [`Crowd`] says how jammed the steps were.
@@ -426,9 +426,21 @@ pub const RAPIER_THREADS: bool = cfg!(feature = "parallel");
 /// The crowd's discs' radius, m.
 pub const CROWD_RADIUS: f64 = 0.05;
 
+/// The share of the crowd's box its robots cover at the start: 40% of the plane, 30% of space.
+/// Placing balls one at a time at random, no two overlapping, fills at most about 55% of a
+/// plane and 38% of space (random sequential adsorption's jamming limits), so 40% in space
+/// cannot be placed at 10⁴ robots.
+pub fn crowd_fill(dim: usize) -> f64 {
+    if dim == 2 {
+        0.4
+    } else {
+        0.3
+    }
+}
+
 /// [`StepKind::RapierCrowd`]'s scene: `n` discs of [`CROWD_RADIUS`] and 1 kg, limited to
 /// 1 N, on rapier with the default contact settings, placed uniformly at random (no two
-/// overlapping) in a box they cover 40% of; `dt` = 0.01 s.
+/// overlapping) in a box they cover [`crowd_fill`] of; `dt` = 0.01 s.
 pub fn crowd_scene(n: usize, dim: usize) -> Scene {
     let sizes = ten_groups(n);
     let r = CROWD_RADIUS;
@@ -441,7 +453,7 @@ pub fn crowd_scene(n: usize, dim: usize) -> Scene {
             "[0.0, 0.0, 0.0]",
         )
     };
-    let half = 0.5 * (n as f64 * ball / 0.4).powf(1.0 / dim as f64);
+    let half = 0.5 * (n as f64 * ball / crowd_fill(dim)).powf(1.0 / dim as f64);
     let extent = format!("[{}]", vec![half.to_string(); dim].join(", "));
     let text = format!(
         r#"name = "crowd-{n}-{dim}d"
@@ -472,6 +484,16 @@ max_force = 1.0
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_crowd_can_be_placed_at_every_size_the_bench_times() {
+        for dim in [2, 3] {
+            for n in [1_000, 10_000] {
+                let scene = crowd_scene(n, dim);
+                assert_eq!(scene.robot_count(), n, "{dim}D, {n}");
+            }
+        }
+    }
 
     #[test]
     fn the_crowd_jams_under_its_force_limit() {

@@ -1,6 +1,7 @@
 //! `swarmseg bench neighbors|step|report`: quick, criterion-free tables of means and ratios,
 //! and the report (tables, fitted scaling exponents, log-log plot) of a criterion run.
 
+use crate::bench_csv::{self, Record};
 use crate::plot;
 use crate::Failure;
 use anyhow::Context;
@@ -29,6 +30,16 @@ enum BenchCommand {
     Step(QuickArgs),
     /// Tables, fitted exponents and a log-log plot from a criterion run's results.
     Report(ReportArgs),
+    /// The Markdown table of files `neighbors --csv` or `step --csv` wrote (docs/benchmarks.md's
+    /// tables are remade from its checked-in files in a test).
+    Table(TableArgs),
+}
+
+#[derive(Args, Debug)]
+struct TableArgs {
+    /// Files `--csv` wrote; their rows make one table, a column per dimension, size, swarm and
+    /// rapier thread count.
+    files: Vec<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -65,6 +76,10 @@ struct QuickArgs {
     /// threads`; above 1 only in a build with `--features parallel`).
     #[arg(long, default_value_t = 1)]
     rapier_threads: u32,
+    /// Also write every row of the tables (and the share and crowd lines) to this CSV file, at
+    /// the end, whole (`swarmseg bench table` makes the doc's Markdown table of it).
+    #[arg(long)]
+    csv: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -93,6 +108,7 @@ pub fn bench(args: BenchArgs, out: &mut dyn Write) -> Result<(), Failure> {
         BenchCommand::Neighbors(q) => neighbors(q, out),
         BenchCommand::Step(q) => step(q, out),
         BenchCommand::Report(r) => report(&r, out),
+        BenchCommand::Table(t) => bench_csv::table(&t.files, out),
     }
 }
 
@@ -131,7 +147,19 @@ fn check_quick(q: &QuickArgs) -> Result<Duration, Failure> {
             q.warmup
         )));
     }
+    if let Some(path) = &q.csv {
+        bench_csv::check_target(path)?;
+    }
     Ok(Duration::from_secs_f64(q.budget))
+}
+
+/// Writes the records to `--csv`'s file, when one was asked for.
+fn save(q: &QuickArgs, records: &[Record], out: &mut dyn Write) -> Result<(), Failure> {
+    if let Some(path) = &q.csv {
+        bench_csv::write(path, records)?;
+        writeln!(out, "wrote {}", path.display()).map_err(table_unwritten)?;
+    }
+    Ok(())
 }
 
 /// The most untimed calls `--warmup` takes.
@@ -225,6 +253,7 @@ fn neighbors(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let methods = pick(&q.only, &Method::ALL, Method::name, "method")?;
     let shapes = pick(&q.workload, &Shape::ALL, Shape::name, "workload")?;
     let bar = spinner();
+    let mut records = Vec::new();
     for &n in &q.sizes {
         for &shape in &shapes {
             let mut tell =
@@ -241,10 +270,11 @@ fn neighbors(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
                 error: anyhow::anyhow!("pair sets differ: {e}"),
             })?;
             bar.suspend(|| table(out, &rows, "auto", Some(shape.name())))?;
+            records.extend(Record::of_neighbors(shape.name(), &rows));
         }
     }
     bar.finish_and_clear();
-    Ok(())
+    save(&q, &records, out)
 }
 
 /// The timing `--budget`, `--warmup` and `--interleave` ask for, with at least `min_samples`
@@ -377,6 +407,7 @@ fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
     }
     kinds.retain(|k| k.runs_in(q.dim as usize));
     let bar = spinner();
+    let mut records = Vec::new();
     for &n in &q.sizes {
         let mut tell = |k: &str| bar.set_message(format!("{}D, N = {n}: {k}", q.dim));
         let task = Steps {
@@ -394,20 +425,14 @@ fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
             crowd_line(out, rows, steps.crowd.as_ref())?;
             unicycle_cost(out, rows)
         })?;
+        records.extend(Record::of_steps(&steps, q.rapier_threads));
     }
     bar.finish_and_clear();
-    Ok(())
+    save(&q, &records, out)
 }
 
 fn human(d: Duration) -> String {
-    let s = d.as_secs_f64();
-    if s >= 1.0 {
-        format!("{s:.3} s")
-    } else if s >= 1e-3 {
-        format!("{:.3} ms", s * 1e3)
-    } else {
-        format!("{:.1} µs", s * 1e6)
-    }
+    bench_csv::human(d.as_secs_f64())
 }
 
 /// Prints one size's rows with each mean's ratio to the row named `base`.

@@ -12,6 +12,7 @@
 //! drawn here (`plot.rs`, plotters).
 
 mod bench_cmd;
+mod bench_csv;
 mod plot;
 mod progress;
 mod sweep_cmd;
@@ -103,6 +104,7 @@ fn parse_backend(s: &str) -> Result<BackendKind, String> {
 }
 
 /// An error with the exit code it should produce.
+#[derive(Debug)]
 pub(crate) struct Failure {
     code: i32,
     error: anyhow::Error,

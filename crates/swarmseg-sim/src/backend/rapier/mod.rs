@@ -135,6 +135,19 @@
 //! distance per pair instead of rapier's one for the world (the crowd's fastest pair sets it
 //! for every body).
 //!
+//! The defaults' cost with its data (2026-12-23, `tools/contact-defaults-cost`, which runs the
+//! same crowd with the defaults and then with rapier's, one after the other, the machine
+//! otherwise idle, and writes docs/contact-scale/defaults-cost.csv):
+//!
+//! | setting | max penetration | time | × rapier's |
+//! |---|---|---|---|
+//! | the defaults | 1.6 mm (3.21% of `R_b`) | 543.7 s | 1.90 |
+//! | rapier's defaults | 73.5 mm (146.97% of `R_b`) | 285.8 s | 1 |
+//!
+//! The overlaps are those of the table above to the digit (a run does not depend on the
+//! machine); the times are 20% above its, this machine's noise between sessions, and the ratio
+//! is within the 1.86–1.97× the earlier pairs read.
+//!
 //! Splitting costs only where bodies are fast: a force-limited crowd never splits (its bodies
 //! stay below 5 m/s), an unlimited one does at most steps (the collision potential launches
 //! bodies to rapier's 400 m/s). Two bodies fired head-on at 400 m/s each
