@@ -6,6 +6,8 @@
 //!   recomputed from those files.
 //! * The contact defaults' cost against rapier's (README, the rapier module docs) is
 //!   docs/contact-scale/defaults-cost.csv's, which `tools/contact-defaults-cost` wrote.
+//! * The set-up times (README, docs/python.md) are docs/setup-times.csv's, which
+//!   `tools/setup-times` wrote.
 //! * The doc keeps, beside its tables, the verbatim output of quick benches run at earlier
 //!   commits (the ```text blocks, each after the command that printed it). They cannot be
 //!   re-run here (the builds and machines are gone), but they can be checked for what a hand
@@ -313,4 +315,51 @@ fn contact_defaults_cost_is_its_run() {
             "the rapier module docs should read {line:?}"
         );
     }
+}
+
+/// `14 min 44 s`, `4 min 19 s`, `38 s`: seconds as the README writes a wait.
+fn wait(seconds: f64) -> String {
+    let s = seconds.round() as u64;
+    if s < 60 {
+        format!("{s} s")
+    } else {
+        format!("{} min {} s", s / 60, s % 60)
+    }
+}
+
+#[test]
+fn set_up_times_are_their_measurement() {
+    let runs = rows(".", "setup-times.csv");
+    let step = |s: &str| *select(&runs, &[("step", s)]).first().expect(s);
+    let first = num(step("first command"), "seconds");
+    let second = num(step("second command's build"), "seconds");
+    let tests = num(step("second command's tests"), "seconds");
+    let pip = num(step("pip install"), "seconds");
+    let commit = &step("first command")["commit"];
+    says(
+        "../README.md",
+        &[
+            format!(
+                "The first build takes a while: **{}** on 2 cores from a fresh clone",
+                wait(first)
+            ),
+            format!("**{}** more before the first test runs", wait(second)),
+            format!("the tests then took {}", wait(tests)),
+            format!(
+                "`pip install ./python` after those two takes **{}** into a fresh virtual",
+                wait(pip)
+            ),
+            format!("on a fresh clone (commit {commit})"),
+        ],
+    );
+    says(
+        "python.md",
+        &[format!(
+            "./python` into a fresh virtual environment took {} after the README's two commands \
+             ({} and {} of build",
+            wait(pip),
+            wait(first),
+            wait(second)
+        )],
+    );
 }

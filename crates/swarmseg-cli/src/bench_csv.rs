@@ -16,7 +16,7 @@ use swarmseg_bench::StepKind;
 
 /// One row of a quick bench, as `--csv` writes it. The share columns are filled on the
 /// `rapier-step` row (they are of its steps), the crowd columns on `rapier-crowd-step`'s.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Record {
     /// `neighbors` or `step`.
     pub bench: String,
@@ -68,12 +68,7 @@ impl Record {
             median_s: r.median.as_secs_f64(),
             samples: r.samples,
             pairs: r.pairs,
-            share: None,
-            share_steps: None,
-            rebuilds: None,
-            crowd_robot_steps_per_s: None,
-            crowd_contacts_per_robot: None,
-            crowd_deepest_pct_r: None,
+            ..Record::default()
         }
     }
 
@@ -361,13 +356,7 @@ mod tests {
             mean_s,
             median_s: mean_s,
             samples: 10,
-            pairs: None,
-            share: None,
-            share_steps: None,
-            rebuilds: None,
-            crowd_robot_steps_per_s: None,
-            crowd_contacts_per_robot: None,
-            crowd_deepest_pct_r: None,
+            ..Record::default()
         }
     }
 
