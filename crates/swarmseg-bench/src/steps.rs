@@ -43,8 +43,8 @@ pub enum StepKind {
     /// [`StepKind::Rapier`] behind the barrier-certificate safety layer.
     RapierBarrier,
     /// A jammed crowd on rapier with a user's own controller: discs of 5 cm and 1 kg, from a
-    /// dense start (40% of the plane covered, 30% of space), each pushed toward the origin at the force
-    /// limit, 1 N ([`crowd_scene`]). The backend's step alone is timed (the push is computed
+    /// dense start (40% of the plane covered, 30% of space), each pushed toward the origin at
+    /// the force limit, 1 N ([`crowd_scene`]). The backend's step alone is timed (the push is computed
     /// outside it): rapier and our bookkeeping around it, the number to set beside another
     /// engine's. Its [`Crowd`] says how jammed the steps were.
     RapierCrowd,
