@@ -56,11 +56,9 @@ fn ratios(rows: &[Row], a: &str, b: &str) -> Vec<f64> {
     found
 }
 
-/// The smallest and largest of `values`.
-fn extremes(values: &[f64]) -> (f64, f64) {
-    let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    (lo, hi)
+/// Two decimals with a minus sign (`−0.01`), as the README writes a signed ratio.
+fn signed(x: f64) -> String {
+    d2(x).replace('-', "−")
 }
 
 /// The shares a file holds (on its `rapier-step` rows), by size in the file's order.
@@ -101,8 +99,7 @@ fn benchmarks_doc_quotes_its_quick_runs() {
     // Our share, in the README and the doc: the default build's range over 2D and 3D, 10³, 10⁴.
     let all: Vec<f64> = QUICK_TABLES[0].iter().flat_map(|f| shares(f)).collect();
     assert_eq!(all.len(), 4, "a share for each of 2D and 3D at 10³ and 10⁴");
-    let (lo, hi) = extremes(&all);
-    let share = format!("**{}–{}× rapier's own time**", d2(lo), d2(hi));
+    let share = format!("**{}× rapier's own time**", span(all, d2));
     says("../README.md", std::slice::from_ref(&share));
     says("benchmarks.md", &[share]);
 
@@ -112,21 +109,15 @@ fn benchmarks_doc_quotes_its_quick_runs() {
         .flat_map(|f| ratios(&quick(f), "rapier-step", "rapier-bare-step"))
         .map(|r| r - 1.0)
         .collect();
-    let (lo, hi) = extremes(&bare);
-    let signed = |x: f64| d2(x).replace('-', "−");
     // What the barrier certificates cost.
     let safety = quick("safety-2d.csv");
-    let range = |a: &str, b: &str| {
-        let (lo, hi) = extremes(&ratios(&safety, a, b));
-        format!("{}–{}×", d1(lo), d1(hi))
-    };
+    let range = |a: &str, b: &str| format!("{}×", span(ratios(&safety, a, b), d1));
     says(
         "../README.md",
         &[
             format!(
-                "against the bare rapier step it reads {} to {}",
-                signed(lo),
-                signed(hi)
+                "against the bare rapier step it reads {}",
+                span(bare, signed).replace('–', " to ")
             ),
             format!(
                 "The barrier certificates cost {} a rapier step and {} an ideal one",

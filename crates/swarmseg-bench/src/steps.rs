@@ -180,6 +180,11 @@ impl Crowd {
     pub fn contacts_per_robot(&self) -> f64 {
         2.0 * self.contacts as f64 / (self.steps as f64 * self.robots as f64)
     }
+
+    /// Robot-steps a second at a mean step of `mean_s` seconds.
+    pub fn robot_steps_per_s(&self, mean_s: f64) -> f64 {
+        self.robots as f64 / mean_s
+    }
 }
 
 /// A workload of `n` robots in `D` dimensions: each [`Workload::sample`] call does one unit

@@ -96,13 +96,6 @@ struct ReportArgs {
     out: PathBuf,
 }
 
-fn bad(message: String) -> Failure {
-    Failure {
-        code: 2,
-        error: anyhow::anyhow!(message),
-    }
-}
-
 pub fn bench(args: BenchArgs, out: &mut dyn Write) -> Result<(), Failure> {
     match args.what {
         BenchCommand::Neighbors(q) => neighbors(q, out),
@@ -114,35 +107,35 @@ pub fn bench(args: BenchArgs, out: &mut dyn Write) -> Result<(), Failure> {
 
 fn check_quick(q: &QuickArgs) -> Result<Duration, Failure> {
     if let Some(n) = q.sizes.iter().find(|&&n| n < 2) {
-        return Err(bad(format!(
+        return Err(Failure::bad(format!(
             "--n: a swarm needs at least 2 robots, got {n}"
         )));
     }
     let max = swarmseg_sim::scene::MAX_ROBOTS;
     if let Some(n) = q.sizes.iter().find(|&&n| n > max) {
-        return Err(bad(format!("--n: at most {max} robots, got {n}")));
+        return Err(Failure::bad(format!("--n: at most {max} robots, got {n}")));
     }
     if !(q.budget.is_finite() && q.budget > 0.0 && q.budget <= 3600.0) {
-        return Err(bad(format!(
+        return Err(Failure::bad(format!(
             "--budget: expected seconds in (0, 3600], got {}",
             q.budget
         )));
     }
     if q.rapier_threads == 0 || q.rapier_threads > 256 {
-        return Err(bad(format!(
+        return Err(Failure::bad(format!(
             "--rapier-threads: expected 1 to 256, got {}",
             q.rapier_threads
         )));
     }
     if q.rapier_threads > 1 && !swarmseg_bench::RAPIER_THREADS {
-        return Err(bad(format!(
+        return Err(Failure::bad(format!(
             "--rapier-threads {}: this build runs rapier on one thread; build with \
              `--features parallel`",
             q.rapier_threads
         )));
     }
     if q.warmup > MAX_WARMUP {
-        return Err(bad(format!(
+        return Err(Failure::bad(format!(
             "--warmup: at most {MAX_WARMUP} untimed calls, got {}",
             q.warmup
         )));
@@ -183,7 +176,7 @@ fn pick<T: Copy>(
                 .find(|&x| name(x) == wanted)
                 .ok_or_else(|| {
                     let known: Vec<_> = all.iter().map(|&x| name(x)).collect();
-                    bad(format!(
+                    Failure::bad(format!(
                         "--only: unknown {what} {wanted:?}; the {what}s are {}",
                         known.join(", ")
                     ))
@@ -201,7 +194,8 @@ fn spinner() -> ProgressBar {
 }
 
 fn dimension(q: &QuickArgs) -> Result<Dimension, Failure> {
-    Dimension::new(q.dim as usize).ok_or_else(|| bad(format!("--dim: 2 or 3, got {}", q.dim)))
+    Dimension::new(q.dim as usize)
+        .ok_or_else(|| Failure::bad(format!("--dim: 2 or 3, got {}", q.dim)))
 }
 
 /// The neighbour query of every method at one size and workload, in a dimension.
@@ -349,7 +343,7 @@ fn crowd_line(
             "rapier-crowd-step: {:.3e} robot-steps/s (mean step {}), {:.2} contacts a robot, \
              deepest overlap {:.2}% of R over its {} steps (robots of radius {} m pushed to the \
              origin at 1 N)",
-            c.robots as f64 / row.mean.as_secs_f64(),
+            c.robot_steps_per_s(row.mean.as_secs_f64()),
             human(row.mean),
             c.contacts_per_robot(),
             100.0 * c.deepest,
@@ -391,7 +385,7 @@ fn unicycle_cost(out: &mut dyn Write, rows: &[Row]) -> Result<(), Failure> {
 fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let budget = check_quick(&q)?;
     if !q.workload.is_empty() {
-        return Err(bad(
+        return Err(Failure::bad(
             "--workload: only `bench neighbors` takes it (`bench step` picks with --only)"
                 .to_string(),
         ));
@@ -399,7 +393,7 @@ fn step(q: QuickArgs, out: &mut dyn Write) -> Result<(), Failure> {
     let mut kinds = pick(&q.only, &StepKind::ALL, StepKind::name, "workload")?;
     if let Some(k) = kinds.iter().find(|k| !k.runs_in(q.dim as usize)) {
         if !q.only.is_empty() {
-            return Err(bad(format!(
+            return Err(Failure::bad(format!(
                 "--only {}: unicycles are planar, a workload of --dim 2 only",
                 k.name()
             )));
@@ -489,7 +483,7 @@ type Results = BTreeMap<String, BTreeMap<String, BTreeMap<usize, f64>>>;
 fn read_criterion(dir: &Path) -> Result<Results, Failure> {
     let mut results = Results::new();
     let groups = std::fs::read_dir(dir).map_err(|e| {
-        bad(format!(
+        Failure::bad(format!(
             "--criterion: cannot read {}: {e} (run `cargo bench` first)",
             dir.display()
         ))
@@ -518,10 +512,10 @@ fn read_criterion(dir: &Path) -> Result<Results, Failure> {
                     continue;
                 };
                 let v: serde_json::Value = serde_json::from_str(&text)
-                    .map_err(|e| bad(format!("{}: {e}", file.display())))?;
-                let mean_ns = v["mean"]["point_estimate"]
-                    .as_f64()
-                    .ok_or_else(|| bad(format!("{}: no mean.point_estimate", file.display())))?;
+                    .map_err(|e| Failure::bad(format!("{}: {e}", file.display())))?;
+                let mean_ns = v["mean"]["point_estimate"].as_f64().ok_or_else(|| {
+                    Failure::bad(format!("{}: no mean.point_estimate", file.display()))
+                })?;
                 results
                     .entry(gname.clone())
                     .or_default()
@@ -532,7 +526,7 @@ fn read_criterion(dir: &Path) -> Result<Results, Failure> {
         }
     }
     if results.is_empty() {
-        return Err(bad(format!(
+        return Err(Failure::bad(format!(
             "--criterion: no neighbors-*/step-* results under {}",
             dir.display()
         )));
@@ -584,19 +578,20 @@ fn results_csv(results: &Results) -> String {
 
 /// Reads a `results.csv` ([`results_csv`]); a bad line is an error naming the file and line.
 fn read_results(path: &Path) -> Result<Results, Failure> {
-    let at =
-        |line: usize, what: String| bad(format!("--results {}:{line}: {what}", path.display()));
+    let at = |line: usize, what: String| {
+        Failure::bad(format!("--results {}:{line}: {what}", path.display()))
+    };
     let size = std::fs::metadata(path)
-        .map_err(|e| bad(format!("--results: cannot read {}: {e}", path.display())))?
+        .map_err(|e| Failure::bad(format!("--results: cannot read {}: {e}", path.display())))?
         .len();
     if size > RESULTS_MAX_BYTES {
-        return Err(bad(format!(
+        return Err(Failure::bad(format!(
             "--results: {} is {size} bytes, more than a report writes ({RESULTS_MAX_BYTES})",
             path.display()
         )));
     }
     let text = std::fs::read_to_string(path)
-        .map_err(|e| bad(format!("--results: cannot read {}: {e}", path.display())))?;
+        .map_err(|e| Failure::bad(format!("--results: cannot read {}: {e}", path.display())))?;
     let mut lines = text.lines();
     if lines.next().map(str::trim) != Some(RESULTS_HEADER) {
         return Err(at(1, format!("expected the header {RESULTS_HEADER:?}")));
@@ -643,7 +638,7 @@ fn read_results(path: &Path) -> Result<Results, Failure> {
         }
     }
     if results.is_empty() {
-        return Err(bad(format!(
+        return Err(Failure::bad(format!(
             "--results: {} holds no results",
             path.display()
         )));
@@ -657,7 +652,7 @@ fn report(args: &ReportArgs, out: &mut dyn Write) -> Result<(), Failure> {
         None => read_criterion(&args.criterion)?,
     };
     std::fs::create_dir_all(&args.out)
-        .map_err(|e| bad(format!("--out: cannot create {}: {e}", args.out.display())))?;
+        .map_err(|e| Failure::bad(format!("--out: cannot create {}: {e}", args.out.display())))?;
     let csv = args.out.join("results.csv");
     std::fs::write(&csv, results_csv(&results))
         .with_context(|| format!("writing {}", csv.display()))?;

@@ -96,7 +96,7 @@ impl Record {
             }
             if rec.method == StepKind::RapierCrowd.name() {
                 if let Some(c) = &table.crowd {
-                    rec.crowd_robot_steps_per_s = Some(c.robots as f64 / rec.mean_s);
+                    rec.crowd_robot_steps_per_s = Some(c.robot_steps_per_s(rec.mean_s));
                     rec.crowd_contacts_per_robot = Some(c.contacts_per_robot());
                     rec.crowd_deepest_pct_r = Some(100.0 * c.deepest);
                 }
@@ -106,18 +106,11 @@ impl Record {
     }
 }
 
-fn bad(message: String) -> Failure {
-    Failure {
-        code: 2,
-        error: anyhow::anyhow!(message),
-    }
-}
-
 /// Refuses, before anything is timed, a `--csv` path that could not be written at the end: a
 /// folder, or a file in a folder that does not exist.
 pub fn check_target(path: &Path) -> Result<(), Failure> {
     if path.is_dir() {
-        return Err(bad(format!(
+        return Err(Failure::bad(format!(
             "--csv {}: is a folder; give a file name",
             path.display()
         )));
@@ -127,7 +120,7 @@ pub fn check_target(path: &Path) -> Result<(), Failure> {
         _ => Path::new("."),
     };
     if !parent.is_dir() {
-        return Err(bad(format!(
+        return Err(Failure::bad(format!(
             "--csv {}: the folder {} does not exist",
             path.display(),
             parent.display()
@@ -160,12 +153,13 @@ pub fn write(path: &Path, records: &[Record]) -> Result<(), Failure> {
 /// naming the file and the line (exit 2).
 pub fn read(path: &Path) -> Result<Vec<Record>, Failure> {
     let mut reader = csv::Reader::from_path(path)
-        .map_err(|e| bad(format!("{}: cannot be read: {e}", path.display())))?;
+        .map_err(|e| Failure::bad(format!("{}: cannot be read: {e}", path.display())))?;
     let mut records = Vec::new();
     for (i, rec) in reader.deserialize::<Record>().enumerate() {
-        let rec = rec.map_err(|e| bad(format!("{}: line {}: {e}", path.display(), i + 2)))?;
+        let rec =
+            rec.map_err(|e| Failure::bad(format!("{}: line {}: {e}", path.display(), i + 2)))?;
         if !(rec.mean_s.is_finite() && rec.mean_s > 0.0) {
-            return Err(bad(format!(
+            return Err(Failure::bad(format!(
                 "{}: line {}: mean_s must be a positive number of seconds, got {}",
                 path.display(),
                 i + 2,
@@ -175,7 +169,7 @@ pub fn read(path: &Path) -> Result<Vec<Record>, Failure> {
         records.push(rec);
     }
     if records.is_empty() {
-        return Err(bad(format!("{}: no rows", path.display())));
+        return Err(Failure::bad(format!("{}: no rows", path.display())));
     }
     Ok(records)
 }
@@ -189,17 +183,23 @@ fn column(r: &Record) -> Column {
 
 /// `10³` for a power of ten, else the number with thousands separators.
 fn size(n: usize) -> String {
-    const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
     let digits = n.to_string();
     if n >= 10 && digits[1..].bytes().all(|b| b == b'0') && digits.starts_with('1') {
-        let exp: String = (digits.len() - 1)
-            .to_string()
-            .bytes()
-            .map(|b| SUP[(b - b'0') as usize])
-            .collect();
-        return format!("10{exp}");
+        return format!("10{}", superscript(&(digits.len() - 1).to_string()));
     }
     thousands(n as u64)
+}
+
+/// An exponent's digits (and sign) as superscripts: `-5` → `⁻⁵`.
+fn superscript(exp: &str) -> String {
+    const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    exp.chars()
+        .map(|c| match c.to_digit(10) {
+            Some(d) => SUP[d as usize],
+            None if c == '-' => '⁻',
+            None => c,
+        })
+        .collect()
 }
 
 fn thousands(n: u64) -> String {
@@ -218,15 +218,7 @@ fn thousands(n: u64) -> String {
 fn scientific(x: f64) -> String {
     let text = format!("{x:.2e}");
     let (mantissa, exp) = text.split_once('e').unwrap_or((&text, "0"));
-    let sup: String = exp
-        .chars()
-        .map(|c| match c {
-            '-' => '⁻',
-            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹']
-                [d.to_digit(10).unwrap_or(0) as usize],
-        })
-        .collect();
-    format!("{mantissa}·10{sup}")
+    format!("{mantissa}·10{}", superscript(exp))
 }
 
 /// The Markdown table of `records` (from one or more files): a column per dimension, size,
@@ -327,8 +319,8 @@ pub fn human(s: f64) -> String {
 /// `swarmseg bench table FILE…`: the Markdown table of the files' rows.
 pub fn table(files: &[PathBuf], out: &mut dyn std::io::Write) -> Result<(), Failure> {
     if files.is_empty() {
-        return Err(bad(
-            "bench table: give one or more files `--csv` wrote".to_string()
+        return Err(Failure::bad(
+            "bench table: give one or more files `--csv` wrote".to_string(),
         ));
     }
     let mut records = Vec::new();

@@ -110,6 +110,16 @@ pub(crate) struct Failure {
     error: anyhow::Error,
 }
 
+impl Failure {
+    /// Bad input named by `message`: exit code 2.
+    pub(crate) fn bad(message: String) -> Failure {
+        Failure {
+            code: 2,
+            error: anyhow::anyhow!(message),
+        }
+    }
+}
+
 impl From<SceneError> for Failure {
     fn from(e: SceneError) -> Self {
         Failure {
