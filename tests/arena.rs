@@ -3,8 +3,6 @@
 //! every control step; and a robot at the largest speed the shipped scenes reach does not go
 //! through a wall.
 
-mod common;
-
 use swarmseg::swarmseg_core::Vector;
 use swarmseg::swarmseg_sim::backend::Commands;
 use swarmseg::swarmseg_sim::run::backend as build;

@@ -2,7 +2,7 @@
 //! (issue 15): sweep files, `sweep-merge` inputs, huge scenes, `check`'s memory estimate. Each
 //! case must end in exit 2 with the file, key or line named, no panic and nothing written.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;

@@ -4,7 +4,7 @@
 //! kinematics alone (ideal) are the unit tests of `crates/swarmseg-sim/src/models/bicycle.rs`;
 //! here the rapier body on its tyres is held to the same paths.
 
-mod common;
+use crate::common;
 
 use swarmseg::swarmseg_core::Vector;
 use swarmseg::swarmseg_sim::backend::Commands;

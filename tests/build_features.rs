@@ -4,7 +4,7 @@
 //! `cargo tree` resolves them without compiling anything; a difference names the crate to add
 //! to `crates/swarmseg-workspace-hack/Cargo.toml`.
 
-mod common;
+use crate::common;
 
 use std::collections::{BTreeMap, BTreeSet};
 

@@ -3,7 +3,7 @@
 //! head-on impact at the largest speed a shipped scene reaches neither tunnels nor sinks.
 //! The target is the rapier backend's: at most 5% of `R_b` of penetration.
 
-mod common;
+use crate::common;
 
 use swarmseg::swarmseg_core::Vector;
 use swarmseg::swarmseg_sim::backend::Commands;

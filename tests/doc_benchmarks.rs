@@ -14,8 +14,8 @@
 //!   edit would break: every ratio column and every ratio line below a table must be what the
 //!   block's own means and medians give.
 
-mod claims;
-mod common;
+use crate::claims;
+use crate::common;
 
 use claims::*;
 

@@ -10,8 +10,7 @@
 //! Phrases are compared with runs of whitespace collapsed (a doc's line breaks fall anywhere).
 //! A claim is listed here with the doc's words around it; to change a reading, change both.
 
-mod claims;
-mod common;
+use crate::claims;
 
 use std::collections::BTreeMap;
 

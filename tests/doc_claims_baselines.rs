@@ -1,8 +1,7 @@
 //! The baselines reading's medians with their intervals (docs/baselines.md, "Speed"),
 //! recomputed from docs/baselines/runs.csv; the way tests/doc_claims.rs checks the rest.
 
-mod claims;
-mod common;
+use crate::claims;
 
 use claims::*;
 

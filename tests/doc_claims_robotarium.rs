@@ -2,8 +2,7 @@
 //! (docs/robot-models/runs.csv, the traces of tools/robotarium-trace beside it, and
 //! docs/robot-models-levers/runs.csv); the way tests/doc_claims.rs checks the other readings.
 
-mod claims;
-mod common;
+use crate::claims;
 
 use claims::*;
 use std::collections::BTreeSet;

@@ -22,7 +22,7 @@
 //! * docs/baselines.md's table of the 2014 reproduction over iterations is made here from the
 //!   `steps.csv` and `runs.csv` of docs/santos2014-paper/ (the test prints it when it differs).
 
-mod common;
+use crate::common;
 
 use swarmseg::swarmseg_study::report::read_manifest;
 use swarmseg::swarmseg_study::{cell_stats, robot_table, summary_table};

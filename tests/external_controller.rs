@@ -2,7 +2,7 @@
 //! built-in law ([`ExternalController`]), the run-time-dimension handle ([`AnySimulation`]),
 //! and scene edits by a sweep's dotted keys ([`Scene::with_values`]).
 
-mod common;
+use crate::common;
 
 use swarmseg::swarmseg_core::Vector;
 use swarmseg::swarmseg_sim::{

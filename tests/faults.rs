@@ -1,7 +1,7 @@
 //! The `[faults]` table: off by default (the paper's controller, bit for bit), seeded and
 //! repeatable when on, and each fault doing what it says.
 
-mod common;
+use crate::common;
 
 use swarmseg::swarmseg_sim::{run_scene, Scene, Simulation, Summary};
 

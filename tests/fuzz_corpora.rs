@@ -3,7 +3,7 @@
 //! targets run them ([`swarmseg_study::replay`]): no input panics, and the known bad inputs
 //! are refused with an error.
 
-mod common;
+use crate::common;
 
 use std::path::PathBuf;
 use swarmseg::swarmseg_study::replay;

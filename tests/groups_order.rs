@@ -1,8 +1,6 @@
 //! `groups.order` lists groups out of hierarchy order: the controller only compares keys, so the
 //! run equals the one of the sorted scene, number for number.
 
-mod common;
-
 use swarmseg::swarmseg_sim::{run_scene, Scene};
 
 fn summary_without_wall(scene: &Scene) -> serde_json::Value {

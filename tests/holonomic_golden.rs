@@ -15,7 +15,7 @@
 //! entries run with the old settings written out in the scene's `[physics]` table
 //! ([`OLD_PHYSICS`]): what must not have changed is everything else.
 
-mod common;
+use crate::common;
 
 use serde_json::Value;
 

@@ -1,7 +1,7 @@
 //! A checked-in corpus of malformed scenes (`tests/corpus/malformed-scenes/`): each is
 //! rejected with an error, through the library and the CLI (exit 2), and none panics.
 
-mod common;
+use crate::common;
 
 #[test]
 fn every_malformed_scene_is_rejected_without_panic() {

@@ -10,7 +10,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-mod common;
+use crate::common;
 
 /// A module path, `["scene", "robot"]` for `crate::scene::robot` (empty: the crate root).
 type ModPath = Vec<String>;

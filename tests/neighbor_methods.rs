@@ -5,7 +5,7 @@
 //! re-tested), and on lattices whose neighbours sit exactly at the radius (ties: a pair at
 //! exactly `r` is not a neighbour).
 
-mod common;
+use crate::common;
 
 use swarmseg::swarmseg_bench::{canonical, cloud, lattice, motion, moved, Method, Shape};
 use swarmseg::swarmseg_core::{Dim, Vector};

@@ -1,6 +1,6 @@
 //! The rapier backend: rigid bodies with real contacts, force actuation and saturation.
 
-mod common;
+use crate::common;
 
 use swarmseg::swarmseg_sim::observer::{Frame, Observer, ObserverError};
 use swarmseg::swarmseg_sim::{run_scene, BackendKind, Scene, Simulation};

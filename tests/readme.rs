@@ -1,7 +1,7 @@
 //! The README's two set-up commands are the ones the project runs: the test command is the one
 //! `.ci/run` runs, and the main command names a scene that exists and a subcommand that works.
 
-mod common;
+use crate::common;
 
 /// The commands of the README's "The two commands" block: (main job, test command).
 fn readme_commands() -> (String, String) {

@@ -3,7 +3,7 @@
 //! real Rerun CLI (`rerun rrd verify`, `rerun rrd print`) and carries the blueprint the viewer
 //! opens on; logging does not change the run.
 
-mod common;
+use crate::common;
 
 use swarmseg::swarmseg_core::Dim;
 use swarmseg::swarmseg_sim::SimDim;

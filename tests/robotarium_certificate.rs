@@ -10,7 +10,7 @@
 //!   feasibility 10⁻², 50 iterations): its points' velocities within 0.02 m/s of ours, so the
 //!   unicycle speed within 0.02 m/s and the turn rate within 0.02 / ℓ = 0.4 rad/s.
 
-mod common;
+use crate::common;
 
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};

@@ -3,7 +3,7 @@
 //! from the logged positions with scipy + shapely on every logged step. A recording whose
 //! logged `M` is wrong must make it fail, so the check can tell.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -3,7 +3,7 @@
 //! certificates do, for holonomic robots and for unicycles in an arena; the summary reports
 //! what the filter did; and without the layer nothing changes.
 
-mod common;
+use crate::common;
 
 use serde_json::Value;
 use swarmseg::swarmseg_sim::{Scene, Simulation, Summary};

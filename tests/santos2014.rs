@@ -3,7 +3,7 @@
 //! a sweep over `controller.kind` runs both controllers on one base scene, and mixed or bad
 //! parameters are refused by key.
 
-mod common;
+use crate::common;
 
 use swarmseg::swarmseg_core::{ControllerKind, Neighbourhood};
 use swarmseg::swarmseg_sim::scene::MAX_GLOBAL_ROBOTS;

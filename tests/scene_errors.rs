@@ -1,7 +1,7 @@
 //! Every rejection of docs/semantics.md §5: the CLI exits with code 2, the message names the key (or the
 //! line), nothing is written to stdout, and nothing panics. Plus the assumption-(v) warning.
 
-mod common;
+use crate::common;
 
 use std::path::PathBuf;
 use swarmseg::swarmseg_sim::Scene;

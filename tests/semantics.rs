@@ -2,7 +2,7 @@
 //! `docs/semantics.md §N` (or `§N.M`) in the repository names a section the document has, and
 //! nothing cites the contract it was written from, which a user's clone does not have.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

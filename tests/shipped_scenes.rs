@@ -1,7 +1,7 @@
 //! Every shipped scene segregates within its steps, with correct ranks, no collisions and the
 //! segregation distances in agreement (issue: foundation, "Tests that must exist").
 
-mod common;
+use crate::common;
 
 use swarmseg::swarmseg_sim::run_scene;
 

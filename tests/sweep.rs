@@ -1,7 +1,7 @@
 //! `swarmseg sweep`: reproducible outputs, shards that merge into the unsharded output, the
 //! paper's setting segregates every run, and bad sweep files are rejected with the path named.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

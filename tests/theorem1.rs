@@ -3,8 +3,6 @@
 //! keeps `r = 0`, `W ≤ W_max`, `w ∈ [−W, W]^D`); at the end the swarm is segregated, ranks equal
 //! hierarchy positions and `b` agrees across robots.
 
-mod common;
-
 use swarmseg::swarmseg_core::Dim;
 use swarmseg::swarmseg_sim::SimDim;
 

@@ -5,8 +5,6 @@
 //! `v/ω`, turn in place, wheel clamping that keeps the curvature — are the unit tests of
 //! `crates/swarmseg-sim/src/models/unicycle.rs` and `models/planar.rs`.)
 
-mod common;
-
 use swarmseg::swarmseg_core::{Dim, Vector};
 use swarmseg::swarmseg_sim::backend::rapier::{Ball, Physics, WorldSettings};
 use swarmseg::swarmseg_sim::backend::{Backend, Commands};

@@ -2,7 +2,7 @@
 //! *and* every group one cluster. A swarm that flew apart has disjoint hulls and no mixed
 //! pairs too; it is not segregated.
 
-mod common;
+use crate::common;
 
 use swarmseg::swarmseg_sim::{run_scene, BackendKind, Scene, Simulation};
 

@@ -4,7 +4,7 @@
 //! positions 0.2 m away, so the skin stays on and this call's list is new) and the pass without
 //! a skin (`fresh`). Medians of 15 calls.
 //!
-//! `cargo run --release -p swarmseg-bench --example rebuild [N]`
+//! `cargo run --release -p swarmseg-bench --bin rebuild [N]`
 
 use std::time::Instant;
 use swarmseg_bench::workload::{cloud, clumped};

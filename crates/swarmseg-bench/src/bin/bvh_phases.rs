@@ -1,6 +1,6 @@
 //! Where the time of swarmseg's BVH query goes: tree update (refit), traversal, exact test.
 //!
-//! `cargo run --release -p swarmseg-bench --example bvh_phases -- N DIM`
+//! `cargo run --release -p swarmseg-bench --bin bvh_phases -- N DIM`
 use std::time::{Duration, Instant};
 use swarmseg_bench::{cloud, moved};
 use swarmseg_geometry::{BvhMode, NeighborSearch, SearchMethod};

@@ -1,7 +1,7 @@
 //! Where the time of the run loop's neighbour pass goes along the first steps of the step
 //! bench's run: rebuilds of the Verlet list against re-tests, per step.
 //!
-//! `cargo run --release -p swarmseg-bench --example pass_profile -- N DIM SKIN`
+//! `cargo run --release -p swarmseg-bench --bin pass_profile -- N DIM SKIN`
 use std::time::Instant;
 use swarmseg_bench::step_scene;
 use swarmseg_core::Dim;
