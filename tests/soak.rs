@@ -4,7 +4,7 @@
 //! does not grow past its start-up; a repeat gives the same summary. One test in its own binary,
 //! so the memory it samples is its own.
 
-use crate::common;
+mod common;
 
 use swarmseg::swarmseg_core::Dim;
 use swarmseg::swarmseg_sim::{

@@ -1,4 +1,4 @@
-//! Every integration test of the root package but two, as one test binary (`cargo test
+//! Every integration test of the root package but three, as one test binary (`cargo test
 //! --release --test suite`; one file's tests: `cargo test --release --test suite theorem1::`).
 //!
 //! The files stay where they were, `tests/<name>.rs`, each a module here. One binary, not one
@@ -6,8 +6,9 @@
 //! (the run loop, the backends and the robot models are generic over the dimension, and a
 //! release build shares no instantiations between crates): in 35 binaries that was most of the
 //! test build's five minutes after the README's first command (issue 45; README "The two
-//! commands"). `tests/cli.rs` and `tests/threads.rs` stay binaries of their own: `.ci/run`
-//! runs them alone in a build without Rerun.
+//! commands"). `tests/cli.rs` and `tests/threads.rs` stay binaries of their own (`.ci/run`
+//! runs them alone in a build without Rerun), and so does `tests/soak.rs`, which samples the
+//! process's resident memory and needs the process to itself.
 
 #[path = "../common/mod.rs"]
 mod common;
@@ -105,9 +106,6 @@ mod semantics;
 
 #[path = "../shipped_scenes.rs"]
 mod shipped_scenes;
-
-#[path = "../soak.rs"]
-mod soak;
 
 #[path = "../sweep.rs"]
 mod sweep;
