@@ -62,9 +62,22 @@ fn same_sweep_twice_is_byte_identical_and_shards_merge_to_it() {
     }
     let runs = String::from_utf8(read(&a, "runs.csv")).unwrap();
     assert_eq!(runs.lines().count(), 1 + 6, "header + 2 cells × 3 runs");
+    // The one file that differs from run to run: the sweep's wall time, with what it timed.
+    let time = String::from_utf8(read(&a, "time.csv")).unwrap();
+    let lines: Vec<&str> = time.lines().collect();
+    assert_eq!(lines[0], "runs,sweep_runs,shard,seconds,threads", "{time}");
+    let row: Vec<&str> = lines[1].split(',').collect();
+    assert_eq!((row[0], row[1], row[2]), ("6", "6", "all"), "{time}");
+    let seconds: f64 = row[3].parse().unwrap();
+    assert!(seconds > 0.0 && seconds < 600.0, "{time}");
+    assert!(row[4].parse::<usize>().unwrap() >= 1, "{time}");
+    assert_eq!(lines.len(), 2, "{time}");
     let shards: Vec<PathBuf> = (1..=3).map(|k| dir.join(format!("shard{k}"))).collect();
     for (k, s) in shards.iter().enumerate() {
         sweep(&spec, s, &["--shard", &format!("{}/3", k + 1)]);
+        let time = String::from_utf8(read(s, "time.csv")).unwrap();
+        let shard = format!("2,6,{}/3,", k + 1);
+        assert!(time.lines().nth(1).unwrap().starts_with(&shard), "{time}");
     }
     let merged = dir.join("merged");
     let mut args = vec!["sweep-merge"];
@@ -84,6 +97,10 @@ fn same_sweep_twice_is_byte_identical_and_shards_merge_to_it() {
             "merged {f} differs from the unsharded one"
         );
     }
+    assert!(
+        !merged.join("time.csv").exists(),
+        "the merge ran nothing to time"
+    );
     // An incomplete merge is refused.
     let (code, _, err) = common::cli(&[
         "sweep-merge",

@@ -149,7 +149,7 @@ fn check_quick(q: &QuickArgs) -> Result<Duration, Failure> {
 /// Writes the records to `--csv`'s file, when one was asked for.
 fn save(q: &QuickArgs, records: &[Record], out: &mut dyn Write) -> Result<(), Failure> {
     if let Some(path) = &q.csv {
-        bench_csv::write(path, records)?;
+        crate::write_csv(path, records)?;
         writeln!(out, "wrote {}", path.display()).map_err(table_unwritten)?;
     }
     Ok(())

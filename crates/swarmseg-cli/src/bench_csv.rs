@@ -129,26 +129,6 @@ pub fn check_target(path: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Writes `records` to `path` whole: a temporary file beside it, renamed into place.
-pub fn write(path: &Path, records: &[Record]) -> Result<(), Failure> {
-    let mut name = path.file_name().unwrap_or_default().to_os_string();
-    name.push(".partial");
-    let partial: PathBuf = path.with_file_name(name);
-    let result = (|| -> anyhow::Result<()> {
-        let mut w = csv::Writer::from_path(&partial)?;
-        for r in records {
-            w.serialize(r)?;
-        }
-        w.flush()?;
-        std::fs::rename(&partial, path)?;
-        Ok(())
-    })();
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&partial);
-        Failure::from(e.context(format!("writing {}", path.display())))
-    })
-}
-
 /// Reads a file `--csv` wrote; a missing column, a bad value or an empty file is an error
 /// naming the file and the line (exit 2).
 pub fn read(path: &Path) -> Result<Vec<Record>, Failure> {
@@ -398,7 +378,7 @@ mod tests {
         crowd.crowd_contacts_per_robot = Some(1.28);
         crowd.crowd_deepest_pct_r = Some(5.27);
         let records = vec![rec(1000, "ideal-step", 1.2e-4), crowd];
-        write(&path, &records).unwrap();
+        crate::write_csv(&path, &records).unwrap();
         assert_eq!(read(&path).unwrap(), records);
         assert!(!dir.join("rows.csv.partial").exists());
         std::fs::remove_dir_all(&dir).unwrap();

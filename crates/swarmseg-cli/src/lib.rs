@@ -120,6 +120,30 @@ impl Failure {
     }
 }
 
+/// Writes `rows` to the CSV file `path` whole: a temporary file beside it, renamed into place,
+/// so a command that fails or is interrupted leaves no half-written file.
+pub(crate) fn write_csv<T: serde::Serialize>(
+    path: &std::path::Path,
+    rows: &[T],
+) -> Result<(), Failure> {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".partial");
+    let partial = path.with_file_name(name);
+    let result = (|| -> anyhow::Result<()> {
+        let mut w = csv::Writer::from_path(&partial)?;
+        for r in rows {
+            w.serialize(r)?;
+        }
+        w.flush()?;
+        std::fs::rename(&partial, path)?;
+        Ok(())
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&partial);
+        Failure::from(e.context(format!("writing {}", path.display())))
+    })
+}
+
 impl From<SceneError> for Failure {
     fn from(e: SceneError) -> Self {
         Failure {

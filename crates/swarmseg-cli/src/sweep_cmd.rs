@@ -102,21 +102,50 @@ pub(crate) fn sweep(
         .file_stem()
         .map_or("sweep".into(), |s| s.to_string_lossy().to_string());
     finish(&args.out, &title)?;
+    let time = SweepTime {
+        runs: mine,
+        sweep_runs: sweep.runs.len(),
+        shard: if shard == Shard::ALL {
+            "all".to_string()
+        } else {
+            format!("{}/{}", shard.index, shard.count)
+        },
+        seconds: (start.elapsed().as_secs_f64() * 10.0).round() / 10.0,
+        threads: rayon::current_num_threads(),
+    };
+    crate::write_csv(&args.out.join("time.csv"), std::slice::from_ref(&time))?;
     let _ = writeln!(
         err,
         "{mine} runs ({} of the sweep's {}) in {:.1} s on {} threads",
         if shard == Shard::ALL {
             "all".to_string()
         } else {
-            format!("shard {}/{}", shard.index, shard.count)
+            format!("shard {}", time.shard)
         },
-        sweep.runs.len(),
-        start.elapsed().as_secs_f64(),
-        rayon::current_num_threads()
+        time.sweep_runs,
+        time.seconds,
+        time.threads
     );
     let md = std::fs::read_to_string(args.out.join("summary.md")).unwrap_or_default();
     let _ = write!(out, "{md}");
     Ok(())
+}
+
+/// How long a sweep took, written to its folder as `time.csv` (one row) so that a study's
+/// "N runs in T s" has its data beside its `runs.csv`. The one file of a sweep's folder that
+/// differs from run to run; `sweep-merge` writes none (the shards' own are the record).
+#[derive(serde::Serialize)]
+struct SweepTime {
+    /// Runs this invocation ran (its shard's).
+    runs: usize,
+    /// Runs in the whole sweep.
+    sweep_runs: usize,
+    /// `all`, or the shard as `K/N`.
+    shard: String,
+    /// Wall time from the first run's start to the folder written, figures drawn.
+    seconds: f64,
+    /// Threads the runs shared (rayon's pool).
+    threads: usize,
 }
 
 pub(crate) fn merge(args: MergeArgs, out: &mut dyn Write) -> Result<(), Failure> {
