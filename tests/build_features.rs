@@ -75,3 +75,37 @@ fn the_cli_the_tests_and_the_python_module_share_every_compiled_crate() {
         differ.join("\n")
     );
 }
+
+/// With `autotests = false` cargo builds only the test targets the root `Cargo.toml` lists, so
+/// a new file in `tests/` that is neither one of them nor a module of `tests/suite/main.rs`
+/// would never run: every file is exactly one of the two.
+#[test]
+fn every_test_file_is_built_once() {
+    let root = common::root();
+    let manifest = std::fs::read_to_string(root.join("Cargo.toml")).unwrap();
+    let suite = std::fs::read_to_string(root.join("tests/suite/main.rs")).unwrap();
+    let quoted = |text: &str, before: &str| -> Vec<String> {
+        text.split(before)
+            .skip(1)
+            .map(|rest| rest.split('"').next().unwrap().to_string())
+            .collect()
+    };
+    let mut built: Vec<String> = quoted(&manifest, "path = \"tests/")
+        .into_iter()
+        .filter(|p| p != "suite/main.rs")
+        .chain(
+            quoted(&suite, "#[path = \"../")
+                .into_iter()
+                .filter(|p| !p.ends_with("/mod.rs")),
+        )
+        .collect();
+    built.sort();
+    let mut files: Vec<String> = std::fs::read_dir(root.join("tests"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|name| name.ends_with(".rs"))
+        .collect();
+    files.sort();
+    assert!(built.len() > 30, "{built:?}");
+    assert_eq!(built, files, "the built test files against tests/*.rs");
+}

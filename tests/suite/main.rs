@@ -4,7 +4,7 @@
 //! The files stay where they were, `tests/<name>.rs`, each a module here. One binary, not one
 //! a file, because each test binary compiles its own copy of every generic function it reaches
 //! (the run loop, the backends and the robot models are generic over the dimension, and a
-//! release build shares no instantiations between crates): in 35 binaries that was most of the
+//! release build shares no instantiations between crates): in 37 binaries that was most of the
 //! test build's five minutes after the README's first command (issue 45; README "The two
 //! commands"). `tests/cli.rs` and `tests/threads.rs` stay binaries of their own (`.ci/run`
 //! runs them alone in a build without Rerun), and so does `tests/soak.rs`, which samples the

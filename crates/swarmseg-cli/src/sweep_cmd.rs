@@ -110,13 +110,13 @@ pub(crate) fn sweep(
         } else {
             format!("{}/{}", shard.index, shard.count)
         },
-        seconds: (start.elapsed().as_secs_f64() * 10.0).round() / 10.0,
+        seconds: (start.elapsed().as_secs_f64() * 1000.0).round() / 1000.0,
         threads: rayon::current_num_threads(),
     };
     crate::write_csv(&args.out.join("time.csv"), std::slice::from_ref(&time))?;
     let _ = writeln!(
         err,
-        "{mine} runs ({} of the sweep's {}) in {:.1} s on {} threads",
+        "{mine} runs ({} of the sweep's {}) in {:.3} s on {} threads",
         if shard == Shard::ALL {
             "all".to_string()
         } else {
@@ -142,7 +142,8 @@ struct SweepTime {
     sweep_runs: usize,
     /// `all`, or the shard as `K/N`.
     shard: String,
-    /// Wall time from the first run's start to the folder written, figures drawn.
+    /// Wall time from the first run's start to the folder written, figures drawn, to the
+    /// millisecond.
     seconds: f64,
     /// Threads the runs shared (rayon's pool).
     threads: usize,
