@@ -8,6 +8,8 @@
 //!   docs/contact-scale/defaults-cost.csv's, which `tools/contact-defaults-cost` wrote.
 //! * The set-up times (README, docs/python.md) are docs/setup-times.csv's, which
 //!   `tools/setup-times` wrote.
+//! * Each study's "N runs in T s" is the `time.csv` its sweep wrote, checked in beside its
+//!   `runs.csv` (docs/<study>/).
 //! * The doc keeps, beside its tables, the verbatim output of quick benches run at earlier
 //!   commits (the ```text blocks, each after the command that printed it). They cannot be
 //!   re-run here (the builds and machines are gone), but they can be checked for what a hand
@@ -353,4 +355,42 @@ fn set_up_times_are_their_measurement() {
             wait(second)
         )],
     );
+}
+
+/// The studies whose docs say how long their sweep took, and the doc that says it.
+const STUDY_TIMES: [(&str, &str); 9] = [
+    ("fig2.md", "fig2"),
+    ("baselines.md", "santos2014-fit"),
+    ("baselines.md", "santos2014-paper"),
+    ("baselines.md", "baselines"),
+    ("baselines.md", "baselines-failures"),
+    ("robot-models.md", "robot-models"),
+    ("robot-models.md", "robot-models-curve-a"),
+    ("robot-models.md", "robot-models-levers"),
+    ("robustness.md", "robustness"),
+];
+
+#[test]
+fn study_times_are_their_sweeps_time_csv() {
+    for (doc, dir) in STUDY_TIMES {
+        let time = rows(dir, "time.csv");
+        assert_eq!(time.len(), 1, "docs/{dir}/time.csv: one sweep, one row");
+        let t = &time[0];
+        let runs = rows(dir, "runs.csv").len();
+        assert_eq!(t["shard"], "all", "docs/{dir}/time.csv is of a whole sweep");
+        assert_eq!(
+            (num(t, "runs"), num(t, "sweep_runs")),
+            (runs as f64, runs as f64),
+            "docs/{dir}/time.csv times the sweep of its runs.csv"
+        );
+        says(
+            doc,
+            &[format!(
+                "{} runs in {} s on {} threads (`docs/{dir}/time.csv`",
+                thousands(runs as f64),
+                thousands(num(t, "seconds").round()),
+                t["threads"]
+            )],
+        );
+    }
 }
