@@ -118,7 +118,7 @@ pub(crate) fn sweep(
         err,
         "{mine} runs ({} of the sweep's {}) in {:.3} s on {} threads",
         if shard == Shard::ALL {
-            "all".to_string()
+            time.shard.clone()
         } else {
             format!("shard {}", time.shard)
         },
