@@ -10,11 +10,10 @@
 //!   `tools/setup-times` wrote.
 //! * Each study's "N runs in T s" is the `time.csv` its sweep wrote, checked in beside its
 //!   `runs.csv` (docs/<study>/).
-//! * The doc keeps, beside its tables, the verbatim output of quick benches run at earlier
-//!   commits (the ```text blocks, each after the command that printed it). They cannot be
-//!   re-run here (the builds and machines are gone), but they can be checked for what a hand
-//!   edit would break: every ratio column and every ratio line below a table must be what the
-//!   block's own means and medians give.
+//! * Every table of docs/benchmarks.md is made from a data file beside it (the criterion
+//!   report of docs/benchmarks/results.csv, or a quick bench's `--csv` file), or describes
+//!   rather than measures; the page quotes no transcript. Its readings of the criterion tables
+//!   are recomputed from results.csv.
 
 use crate::claims;
 use crate::common;
@@ -22,9 +21,9 @@ use crate::common;
 use claims::*;
 
 /// The quick-bench files the doc's tables are made of, one table a list: the default build
-/// (our share and the crowd, the safety layer, the unicycle), then the `parallel` build on 1
-/// and 2 rapier threads.
-const QUICK_TABLES: [&[&str]; 4] = [
+/// (our share and the crowd, the safety layer, the unicycle), the `parallel` build on 1 and 2
+/// rapier threads, then the 10⁶ runs (the all-pairs query in 2D, in 3D; a step).
+const QUICK_TABLES: [&[&str]; 7] = [
     &["step-2d.csv", "step-3d.csv"],
     &["safety-2d.csv"],
     &["unicycle-2d.csv"],
@@ -34,6 +33,9 @@ const QUICK_TABLES: [&[&str]; 4] = [
         "step-3d-parallel-1.csv",
         "step-3d-parallel-2.csv",
     ],
+    &["neighbors-1m-2d.csv"],
+    &["neighbors-1m-3d.csv"],
+    &["step-1m-2d.csv", "step-1m-3d.csv"],
 ];
 
 /// The rows of docs/benchmarks/quick/`file`.
@@ -81,21 +83,28 @@ fn share_at_10k(file: &str) -> String {
     ))
 }
 
+/// What `swarmseg bench table` makes of each list of [`QUICK_TABLES`].
+fn quick_tables() -> Vec<String> {
+    let dir = common::root().join("docs/benchmarks/quick");
+    QUICK_TABLES
+        .iter()
+        .map(|files| {
+            let paths: Vec<String> = files
+                .iter()
+                .map(|f| dir.join(f).to_str().unwrap().to_string())
+                .collect();
+            let mut args = vec!["bench", "table"];
+            args.extend(paths.iter().map(String::as_str));
+            let (code, table, err) = common::cli(&args);
+            assert_eq!(code, 0, "{err}");
+            table
+        })
+        .collect()
+}
+
 #[test]
 fn benchmarks_doc_quotes_its_quick_runs() {
-    let dir = common::root().join("docs/benchmarks/quick");
-    let mut tables = Vec::new();
-    for files in QUICK_TABLES {
-        let paths: Vec<String> = files
-            .iter()
-            .map(|f| dir.join(f).to_str().unwrap().to_string())
-            .collect();
-        let mut args = vec!["bench", "table"];
-        args.extend(paths.iter().map(String::as_str));
-        let (code, table, err) = common::cli(&args);
-        assert_eq!(code, 0, "{err}");
-        tables.push(table);
-    }
+    let tables = quick_tables();
     says("benchmarks.md", &tables);
 
     // Our share, in the README and the doc: the default build's range over 2D and 3D, 10³, 10⁴.
@@ -146,130 +155,234 @@ fn benchmarks_doc_quotes_its_quick_runs() {
     );
 }
 
-/// Seconds from a printed time: `189.349 ms`, `1.198 s`, `574.6 µs`.
-fn seconds(value: &str, unit: &str) -> Option<f64> {
-    let v: f64 = value.parse().ok()?;
-    Some(match unit {
-        "s" => v,
-        "ms" => v * 1e-3,
-        "µs" => v * 1e-6,
-        _ => return None,
-    })
-}
-
-/// One row of a transcript: name, mean and median seconds, and the ratio column (`None` for `—`).
-struct Printed {
-    name: String,
-    mean: f64,
-    median: f64,
-    ratio: Option<f64>,
-}
-
-fn printed(line: &str) -> Option<Printed> {
-    let f: Vec<&str> = line.split_whitespace().collect();
-    if f.len() != 8 {
-        return None;
+/// The Markdown tables of `text`: each run of lines that start with `|`.
+fn tables_of(text: &str) -> Vec<String> {
+    let mut tables = Vec::new();
+    let mut current: Vec<&str> = Vec::new();
+    for line in text.lines().chain([""]) {
+        if line.starts_with('|') {
+            current.push(line);
+        } else if !current.is_empty() {
+            tables.push(current.join("\n"));
+            current.clear();
+        }
     }
-    Some(Printed {
-        name: f[0].to_string(),
-        mean: seconds(f[2], f[3])?,
-        median: seconds(f[4], f[5])?,
-        ratio: if f[6] == "—" {
-            None
-        } else {
-            Some(f[6].parse().ok()?)
-        },
-    })
+    tables
 }
 
-/// The ```text blocks of a Markdown file.
-fn text_blocks(text: &str) -> Vec<String> {
-    text.split("```text\n")
-        .skip(1)
-        .filter_map(|b| b.split("\n```").next().map(str::to_string))
-        .collect()
+/// Tables that describe rather than measure (the workloads and methods), and the Python
+/// timings, whose every row tests/doc_claims.rs remakes from docs/benchmarks/python-*.csv.
+const DESCRIBED: [&str; 4] = [
+    "| workload | the swarm |",
+    "| name | what one call does |",
+    "| name | what one sample times |",
+    "| 10⁴ robots | CLI |",
+];
+
+#[test]
+fn every_table_of_the_benchmarks_doc_is_made_from_its_data() {
+    let text = std::fs::read_to_string(common::root().join("docs/benchmarks.md")).unwrap();
+    assert!(
+        !text.contains("```text"),
+        "docs/benchmarks.md quotes a transcript: a bench's numbers go in with `--csv` and \
+         `swarmseg bench table`"
+    );
+    // What the data makes: the criterion report (tests/docs.rs checks it is results.csv's)
+    // and every quick table.
+    let mut made =
+        std::fs::read_to_string(common::root().join("docs/benchmarks/benchmarks-tables.md"))
+            .unwrap();
+    for table in quick_tables() {
+        made.push_str(&table);
+    }
+    let (mut measured, mut described) = (0, 0);
+    for table in tables_of(&text) {
+        if DESCRIBED.iter().any(|d| table.starts_with(d)) {
+            described += 1;
+            continue;
+        }
+        assert!(
+            made.contains(&table),
+            "docs/benchmarks.md has a table that no data file beside it makes:\n{table}"
+        );
+        measured += 1;
+    }
+    assert_eq!(described, DESCRIBED.len(), "the described tables moved");
+    assert!(measured >= 10, "{measured} measured tables found");
 }
 
-/// Two printed ratios agree when they differ by no more than the rounding of the times they
-/// come from (four significant digits each) and of the ratio itself (two decimals).
-fn agrees(printed: f64, computed: f64) -> bool {
-    (printed - computed).abs() <= 0.005 + 1e-3 * computed.abs() + 1e-9
+/// docs/benchmarks/results.csv's mean of `method` at `n` robots in `group`.
+fn criterion(all: &[Row], group: &str, method: &str, n: &str) -> f64 {
+    let found = select(all, &[("group", group), ("method", method), ("n", n)]);
+    num(
+        found
+            .first()
+            .unwrap_or_else(|| panic!("results.csv: no {group} {method} at {n}")),
+        "mean_s",
+    )
 }
 
 #[test]
-fn benchmark_transcripts_are_consistent_with_their_own_times() {
-    let path = common::root().join("docs/benchmarks.md");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let (mut tables, mut ratios, mut lines_checked) = (0, 0, 0);
-    for block in text_blocks(&text) {
-        let mut rows: Vec<Printed> = Vec::new();
-        let mut base: Option<String> = None;
-        let check_table = |rows: &[Printed], base: &Option<String>, ratios: &mut usize| {
-            let Some(b) = base
-                .as_ref()
-                .and_then(|b| rows.iter().find(|r| &r.name == b))
-            else {
-                return;
+fn benchmarks_doc_reads_its_criterion_tables() {
+    let all = rows("benchmarks", "results.csv");
+    let m = |d: usize, method: &str, n: &str| criterion(&all, &format!("step-{d}d"), method, n);
+    let ms = |x: f64| d1(1e3 * x);
+    let (e5, e4, e3) = ("100000", "10000", "1000");
+    let both = |f: &dyn Fn(usize) -> f64, fmt: fn(f64) -> String| (fmt(f(2)), fmt(f(3)));
+    let ideal = |d| m(d, "ideal-step", e5);
+    let (i2, i3) = both(&|d| ideal(d), ms);
+    let (q2, q3) = both(&|d| m(d, "bvh-rebuild-query", e5), ms);
+    let (r2, r3) = both(&|d| ideal(d) / m(d, "bvh-rebuild-query", e5), d2);
+    let one = |d, n| m(d, "ideal-step-1t", n) / m(d, "bvh-rebuild-query", n);
+    let (o2, o3) = both(&|d| one(d, e5), d2);
+    let (t2, t3) = both(&|d| one(d, e4), d2);
+    let (p2, p3) = both(&|d| ideal(d) / m(d, "neighbour-pass", e5), d1);
+    let (w2, w3) = both(&|d| m(d, "ideal-step-1t", e5) / ideal(d), d2);
+    let migration: Vec<f64> = [2, 3]
+        .iter()
+        .flat_map(|&d| [e3, e4].map(|n| m(d, "ideal-step-1t", n) / m(d, "ideal-step", n)))
+        .collect();
+    let ours = |d: usize, n: &str| m(d, "rapier-step", n) / m(d, "rapier-physics", n) - 1.0;
+    let bare = |d: usize, n: &str| m(d, "rapier-step", n) / m(d, "rapier-bare-step", n) - 1.0;
+    // At 10⁴ and 10⁵, 2D then 3D.
+    let four = |f: &dyn Fn(usize, &str) -> f64| {
+        [(2, e4), (2, e5), (3, e4), (3, e5)].map(|(d, n)| d2(f(d, n)))
+    };
+    let [s1, s2, s3, s4] = four(&ours);
+    let [b1, b2, b3, b4] = four(&bare);
+    let slow: Vec<f64> = select(&all, &[("n", e5)])
+        .iter()
+        .filter(|r| r["group"].starts_with("neighbors"))
+        .filter(|r| ["rapier", "kiddo", "rstar"].contains(&r["method"].split('-').next().unwrap()))
+        .map(|r| num(r, "mean_s") / criterion(&all, &r["group"], "auto", e5))
+        .collect();
+    let lo = slow.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = slow.iter().copied().fold(0.0, f64::max);
+    says(
+        "benchmarks.md",
+        &[
+            format!("**Ideal backend, 10⁵ robots: {i2} ms per step in 2D, {i3} ms in 3D**"),
+            format!("**{r2}× and {r3}×** a parry BVH query built from scratch at the same positions ({q2} and {q3} ms;"),
+            format!("the step is **{o2}× (2D) and {o3}× (3D)** the query at 10⁵, {t2}× and {t3}× at 10⁴"),
+            format!("A step is {p2}× (2D) and {p3}× (3D) the neighbour pass alone"),
+            format!("**Two threads against one: {w2}× (2D) and {w3}× (3D) at 10⁵**"),
+            format!("at 10³–10⁴ ({}× here)", span(migration, d2)),
+            format!(
+                "At 10³ robots in 3D a step is {}× the pass",
+                d2(m(3, "ideal-step", e3) / m(3, "neighbour-pass", e3))
+            ),
+            format!(
+                "at 10⁴ robots in 2D a step is {} ms, of which {} ms inside rapier's own `step` \
+                 (`rapier-physics`); at 10⁵ {} ms, {} ms inside rapier",
+                ms(m(2, "rapier-step", e4)),
+                ms(m(2, "rapier-physics", e4)),
+                ms(m(2, "rapier-step", e5)),
+                ms(m(2, "rapier-physics", e5)),
+            ),
+            format!("is {s1}× and {s2}× rapier's own time in 2D, {s3}× and {s4}× in 3D"),
+            format!("the whole step is {b1}× and {b2}× above it in 2D, {b3}× and {b4}× in 3D"),
+            format!("rapier, kiddo and rstar are {}× to {}× slower than `auto` at 10⁵", d1(lo), d0(hi)),
+        ],
+    );
+
+    // Where `auto` stands at 10⁵: the cell list's time over `auto`'s (one thread) and
+    // `grid-mt`'s over `auto-mt`'s (two), by workload in 2D and 3D.
+    let over = |a: &str, b: &str, w: &str, fmt: fn(f64) -> String| {
+        span(
+            [2, 3].map(|d| {
+                let g = format!("neighbors-{d}d-{w}");
+                criterion(&all, &g, a, e5) / criterion(&all, &g, b, e5)
+            }),
+            fmt,
+        )
+    };
+    let at = |a: &str, b: &str, d: usize, w: &str| {
+        let g = format!("neighbors-{d}d-{w}");
+        d2(criterion(&all, &g, a, e5) / criterion(&all, &g, b, e5))
+    };
+    let one = |w: &str| over("grid", "auto", w, d1);
+    let two = |w: &str| over("grid-mt", "auto-mt", w, d1);
+    let threads: Vec<f64> = [2, 3]
+        .iter()
+        .flat_map(|d| {
+            ["uniform", "clumped", "run-start", "run-mid", "run-end"].map(|w| {
+                let g = format!("neighbors-{d}d-{w}");
+                criterion(&all, &g, "auto-mt", e5) / criterion(&all, &g, "auto", e5)
+            })
+        })
+        .collect();
+    says(
+        "benchmarks.md",
+        &[
+            format!(
+                "takes {}× its time on the uniform clouds, {}× on the crowded start",
+                one("uniform"),
+                one("run-start")
+            ),
+            format!(
+                "{}× at the segregated end (slow: rarely), {}× on the clumped clouds and {}× in \
+                 the middle of the 3D run; in the middle of the 2D run the two are level ({}×)",
+                one("run-end"),
+                one("clumped"),
+                d1(criterion(&all, "neighbors-3d-run-mid", "grid", e5)
+                    / criterion(&all, "neighbors-3d-run-mid", "auto", e5)),
+                at("grid", "auto", 2, "run-mid")
+            ),
+            format!(
+                "`grid-mt` takes {}× its time on the uniform clouds, {}× on the crowded start, \
+                 {}× at the end, {}× on the clumped clouds, and {}× and {}× in the middle of the \
+                 2D and 3D runs",
+                two("uniform"),
+                two("run-start"),
+                two("run-end"),
+                two("clumped"),
+                at("grid-mt", "auto-mt", 2, "run-mid"),
+                at("grid-mt", "auto-mt", 3, "run-mid")
+            ),
+            format!(
+                "`auto-mt` reads {}× `auto`'s time (slower on the uniform 2D cloud, {}×, and at \
+                 the 2D end, {}×)",
+                span(threads, d2),
+                at("auto-mt", "auto", 2, "uniform"),
+                at("auto-mt", "auto", 2, "run-end")
+            ),
+        ],
+    );
+}
+
+#[test]
+fn benchmarks_doc_reads_its_quick_tables() {
+    // The unicycle against the holonomic robot.
+    let uni = quick("unicycle-2d.csv");
+    let ratio = |a, b| d2(ratios(&uni, a, b)[0]);
+    // One code, two builds: the default build's share against the `parallel` build's on one
+    // rapier thread, at 10⁴.
+    let apart = ["2d", "3d"]
+        .iter()
+        .map(|d| {
+            let share = |f: String| {
+                let rows = quick(&f);
+                num(
+                    select(&rows, &[("method", "rapier-step"), ("n", "10000")])[0],
+                    "share",
+                )
             };
-            for r in rows {
-                if let Some(printed) = r.ratio {
-                    let computed = r.mean / b.mean;
-                    assert!(
-                        agrees(printed, computed),
-                        "docs/benchmarks.md: {}'s × {} reads {printed}, its means give \
-                         {computed:.3}:\n{block}",
-                        r.name,
-                        b.name
-                    );
-                    *ratios += 1;
-                }
-            }
-        };
-        for line in block.lines() {
-            if line.starts_with("method ") {
-                check_table(&rows, &base, &mut ratios);
-                rows.clear();
-                base = line
-                    .split('×')
-                    .nth(1)
-                    .and_then(|s| s.split_whitespace().next())
-                    .map(str::to_string);
-                tables += 1;
-            } else if let Some(r) = printed(line) {
-                rows.push(r);
-            } else if let Some((pair, rest)) = line.split_once(": ") {
-                // `a / b: 1.43 (means), 1.53 (medians)`
-                let Some((a, b)) = pair.split_once(" / ") else {
-                    continue;
-                };
-                let (Some(ra), Some(rb)) = (
-                    rows.iter().find(|r| r.name == a),
-                    rows.iter().find(|r| r.name == b),
-                ) else {
-                    continue;
-                };
-                let v: Vec<f64> = rest
-                    .split(", ")
-                    .filter_map(|p| p.split_whitespace().next()?.parse().ok())
-                    .collect();
-                assert_eq!(v.len(), 2, "{line}");
-                assert!(
-                    agrees(v[0], ra.mean / rb.mean) && agrees(v[1], ra.median / rb.median),
-                    "docs/benchmarks.md: {line:?} is not what the rows above it give \
-                     ({:.3}, {:.3})",
-                    ra.mean / rb.mean,
-                    ra.median / rb.median
-                );
-                lines_checked += 1;
-            }
-        }
-        check_table(&rows, &base, &mut ratios);
-    }
-    // The doc holds 34 such tables with 168 ratios (the 10⁶ blocks, 2D and 3D, the 10⁶ step and
-    // the unicycle runs among them) and four ratio lines.
-    assert!(
-        tables >= 30 && ratios >= 160 && lines_checked >= 4,
-        "{tables} tables, {ratios} ratios, {lines_checked} ratio lines checked"
+            (share(format!("step-{d}.csv")) - share(format!("step-{d}-parallel-1.csv"))).abs()
+        })
+        .fold(0.0, f64::max);
+    says(
+        "benchmarks.md",
+        &[
+            format!(
+                "**rapier: {}×** (means)",
+                ratio("rapier-unicycle-step", "rapier-step")
+            ),
+            format!(
+                "**ideal: {}×** (means)",
+                ratio("ideal-unicycle-step", "ideal-step")
+            ),
+            format!("differ by up to {} at 10⁴ on the same code", d2(apart)),
+        ],
     );
 }
 
@@ -358,8 +471,9 @@ fn set_up_times_are_their_measurement() {
 }
 
 /// The studies whose docs say how long their sweep took, and the doc that says it.
-const STUDY_TIMES: [(&str, &str); 9] = [
+const STUDY_TIMES: [(&str, &str); 10] = [
     ("fig2.md", "fig2"),
+    ("contact-scale.md", "contact-scale"),
     ("baselines.md", "santos2014-fit"),
     ("baselines.md", "santos2014-paper"),
     ("baselines.md", "baselines"),
@@ -393,4 +507,106 @@ fn study_times_are_their_sweeps_time_csv() {
             )],
         );
     }
+}
+
+/// Peak resident memory, GiB, in a `/usr/bin/time -v` report beside the quick files.
+fn peak_gib(file: &str) -> String {
+    let path = common::root().join("docs/benchmarks/quick").join(file);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let kib: f64 = text
+        .lines()
+        .find_map(|l| {
+            l.trim()
+                .strip_prefix("Maximum resident set size (kbytes): ")
+        })
+        .unwrap_or_else(|| panic!("{file}: no peak memory"))
+        .parse()
+        .unwrap();
+    d1(kib / 1048576.0)
+}
+
+#[test]
+fn benchmarks_doc_reads_its_million_robot_runs() {
+    // The all-pairs query: the cell list alone against `auto`, by thread count and swarm.
+    let both: Vec<(usize, Vec<Row>)> = [2, 3]
+        .map(|d| (d, quick(&format!("neighbors-1m-{d}d.csv"))))
+        .into();
+    let mean = |rows: &[Row], w: &str, method: &str| {
+        num(
+            select(rows, &[("workload", w), ("method", method)])[0],
+            "mean_s",
+        )
+    };
+    let over = |a: &str, b: &str, d: usize, w: &str| {
+        let rows = &both.iter().find(|(e, _)| *e == d).unwrap().1;
+        mean(rows, w, a) / mean(rows, w, b)
+    };
+    let snapshots = |a: &str, b: &str| {
+        let v: Vec<f64> = [2, 3]
+            .iter()
+            .flat_map(|&d| ["run-start", "run-mid", "run-end"].map(|w| over(a, b, d, w)))
+            .collect();
+        span(v, d2)
+    };
+    let one = |d, w| d2(over("grid", "auto", d, w));
+    let two = |d, w| d2(over("grid-mt", "auto-mt", d, w));
+    let threads: Vec<f64> = [2, 3]
+        .iter()
+        .flat_map(|&d| {
+            ["uniform", "clumped", "run-start", "run-mid", "run-end"]
+                .map(|w| over("auto-mt", "auto", d, w))
+        })
+        .collect();
+    says(
+        "benchmarks.md",
+        &[
+            format!(
+                "On one thread `grid` takes {}× `auto`'s time on the three snapshots of a run \
+                 (2D and 3D), {}× on the 3D uniform cloud, and {}× on the 2D uniform cloud, {}× \
+                 on the 2D clumped one and {}× on the 3D clumped one; on two threads `grid-mt` \
+                 takes {}× `auto-mt`'s time on the snapshots, {}× on the 3D uniform cloud, and \
+                 {}×, {}× and {}× on the 2D uniform and the 2D and 3D clumped clouds.",
+                snapshots("grid", "auto"),
+                one(3, "uniform"),
+                one(2, "uniform"),
+                one(2, "clumped"),
+                one(3, "clumped"),
+                snapshots("grid-mt", "auto-mt"),
+                two(3, "uniform"),
+                two(2, "uniform"),
+                two(2, "clumped"),
+                two(3, "clumped"),
+            ),
+            format!(
+                "Two threads take {}× one thread's time (`auto-mt` against `auto`). The bench \
+                 process peaked at {} GiB (2D) and {} GiB (3D) of resident memory",
+                span(threads, d2),
+                peak_gib("neighbors-1m-2d.time"),
+                peak_gib("neighbors-1m-3d.time")
+            ),
+        ],
+    );
+
+    // A step at 10⁶.
+    let step = |d: usize| quick(&format!("step-1m-{d}d.csv"));
+    let at = |d: usize, m: &str| mean_at(&step(d), "1000000", m).unwrap_or_else(|| panic!("{m}"));
+    let ms = |x: f64| d0(1e3 * x);
+    says(
+        "benchmarks.md",
+        &[format!(
+            "At 10⁶ robots an ideal step takes {} ms in 2D and {} ms in 3D on two threads: {}× and {}× the BVH \
+             rebuild query, {}× and {}× faster than on one thread, {}× and {}× the neighbour \
+             pass alone. The bench process peaked at {} GiB (2D) and {} GiB (3D)",
+            ms(at(2, "ideal-step")),
+            ms(at(3, "ideal-step")),
+            d2(at(2, "ideal-step") / at(2, "bvh-rebuild-query")),
+            d2(at(3, "ideal-step") / at(3, "bvh-rebuild-query")),
+            d2(at(2, "ideal-step-1t") / at(2, "ideal-step")),
+            d2(at(3, "ideal-step-1t") / at(3, "ideal-step")),
+            d1(at(2, "ideal-step") / at(2, "neighbour-pass")),
+            d1(at(3, "ideal-step") / at(3, "neighbour-pass")),
+            peak_gib("step-1m-2d.time"),
+            peak_gib("step-1m-3d.time")
+        )],
+    );
 }

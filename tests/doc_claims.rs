@@ -48,6 +48,11 @@ fn robustness_reading_is_its_runs() {
                 noise("rapier", "0.1")
             ),
             format!(
+                "at σ = 0.02 m {} (ideal) and {} (rapier)",
+                noise("ideal", "0.02"),
+                noise("rapier", "0.02")
+            ),
+            format!(
                 "only rapier rows with contacts move, {touching} of {}",
                 rapier.len()
             ),

@@ -17,7 +17,7 @@
 //! * docs/benchmarks.md: the tables it quotes are what `swarmseg bench report` makes of the
 //!   criterion means checked in beside it (docs/benchmarks/results.csv), and
 //!   docs/benchmarks/benchmarks-tables.md is that report. Timings cannot be rerun in a test;
-//!   the report from them can. (Its quick benches' tables and transcripts:
+//!   the report from them can. (Its quick benches' tables, and that every table has its data:
 //!   tests/doc_benchmarks.rs.)
 //! * docs/baselines.md's table of the 2014 reproduction over iterations is made here from the
 //!   `steps.csv` and `runs.csv` of docs/santos2014-paper/ (the test prints it when it differs).

@@ -76,9 +76,8 @@ pub struct Timing {
     /// Time per method (interleaved: the methods' budgets added up, for all of them).
     pub budget: Duration,
     /// Calls made after the pair-set check and before the timed ones, untimed. With `auto`
-    /// these hold its first measurements of each choice (the first list's epoch lasts ~20
-    /// queries at 10⁶ robots), which a run of thousands of steps spreads over all of them and
-    /// a handful of timed calls cannot.
+    /// these hold the Verlet list's first build, which a run of thousands of steps spreads over
+    /// all of them and a handful of timed calls cannot.
     pub warmup: usize,
     /// In turn or interleaved.
     pub order: Order,

@@ -68,8 +68,8 @@ struct QuickArgs {
     /// that slows for a while slows them all alike.
     #[arg(long)]
     interleave: bool,
-    /// Calls made before the timed ones, untimed (neighbors: after the pair-set check; with
-    /// `auto`, its first measurements of each choice, which a long run spreads thin).
+    /// Calls made before the timed ones, untimed (neighbors: after the pair-set check; they hold
+    /// a Verlet list's first build, which a long run spreads thin).
     #[arg(long, default_value_t = 0)]
     warmup: usize,
     /// step: the threads rapier's own step runs on in the rapier workloads (`[physics]
