@@ -75,12 +75,17 @@ fn shares(file: &str) -> Vec<f64> {
 
 /// The share at 10⁴, as the doc writes it.
 fn share_at_10k(file: &str) -> String {
+    d2(share_10k(file))
+}
+
+/// The share at 10⁴ in `file`.
+fn share_10k(file: &str) -> f64 {
     let rows = quick(file);
     let row = select(&rows, &[("method", "rapier-step"), ("n", "10000")]);
-    d2(num(
+    num(
         row.first().unwrap_or_else(|| panic!("{file}: no 10⁴ row")),
         "share",
-    ))
+    )
 }
 
 /// What `swarmseg bench table` makes of each list of [`QUICK_TABLES`].
@@ -230,7 +235,7 @@ fn benchmarks_doc_reads_its_criterion_tables() {
     let (e5, e4, e3) = ("100000", "10000", "1000");
     let both = |f: &dyn Fn(usize) -> f64, fmt: fn(f64) -> String| (fmt(f(2)), fmt(f(3)));
     let ideal = |d| m(d, "ideal-step", e5);
-    let (i2, i3) = both(&|d| ideal(d), ms);
+    let (i2, i3) = both(&ideal, ms);
     let (q2, q3) = both(&|d| m(d, "bvh-rebuild-query", e5), ms);
     let (r2, r3) = both(&|d| ideal(d) / m(d, "bvh-rebuild-query", e5), d2);
     let one = |d, n| m(d, "ideal-step-1t", n) / m(d, "bvh-rebuild-query", n);
@@ -287,28 +292,21 @@ fn benchmarks_doc_reads_its_criterion_tables() {
 
     // Where `auto` stands at 10⁵: the cell list's time over `auto`'s (one thread) and
     // `grid-mt`'s over `auto-mt`'s (two), by workload in 2D and 3D.
-    let over = |a: &str, b: &str, w: &str, fmt: fn(f64) -> String| {
-        span(
-            [2, 3].map(|d| {
-                let g = format!("neighbors-{d}d-{w}");
-                criterion(&all, &g, a, e5) / criterion(&all, &g, b, e5)
-            }),
-            fmt,
-        )
-    };
-    let at = |a: &str, b: &str, d: usize, w: &str| {
+    let ratio = |a: &str, b: &str, d: usize, w: &str| {
         let g = format!("neighbors-{d}d-{w}");
-        d2(criterion(&all, &g, a, e5) / criterion(&all, &g, b, e5))
+        criterion(&all, &g, a, e5) / criterion(&all, &g, b, e5)
     };
+    let over = |a: &str, b: &str, w: &str, fmt: fn(f64) -> String| {
+        span([2, 3].map(|d| ratio(a, b, d, w)), fmt)
+    };
+    let at = |a: &str, b: &str, d: usize, w: &str| d2(ratio(a, b, d, w));
     let one = |w: &str| over("grid", "auto", w, d1);
     let two = |w: &str| over("grid-mt", "auto-mt", w, d1);
     let threads: Vec<f64> = [2, 3]
         .iter()
         .flat_map(|d| {
-            ["uniform", "clumped", "run-start", "run-mid", "run-end"].map(|w| {
-                let g = format!("neighbors-{d}d-{w}");
-                criterion(&all, &g, "auto-mt", e5) / criterion(&all, &g, "auto", e5)
-            })
+            ["uniform", "clumped", "run-start", "run-mid", "run-end"]
+                .map(|w| ratio("auto-mt", "auto", *d, w))
         })
         .collect();
     says(
@@ -324,8 +322,7 @@ fn benchmarks_doc_reads_its_criterion_tables() {
                  the middle of the 3D run; in the middle of the 2D run the two are level ({}×)",
                 one("run-end"),
                 one("clumped"),
-                d1(criterion(&all, "neighbors-3d-run-mid", "grid", e5)
-                    / criterion(&all, "neighbors-3d-run-mid", "auto", e5)),
+                d1(ratio("grid", "auto", 3, "run-mid")),
                 at("grid", "auto", 2, "run-mid")
             ),
             format!(
@@ -360,14 +357,8 @@ fn benchmarks_doc_reads_its_quick_tables() {
     let apart = ["2d", "3d"]
         .iter()
         .map(|d| {
-            let share = |f: String| {
-                let rows = quick(&f);
-                num(
-                    select(&rows, &[("method", "rapier-step"), ("n", "10000")])[0],
-                    "share",
-                )
-            };
-            (share(format!("step-{d}.csv")) - share(format!("step-{d}-parallel-1.csv"))).abs()
+            (share_10k(&format!("step-{d}.csv")) - share_10k(&format!("step-{d}-parallel-1.csv")))
+                .abs()
         })
         .fold(0.0, f64::max);
     says(
@@ -528,19 +519,15 @@ fn peak_gib(file: &str) -> String {
 #[test]
 fn benchmarks_doc_reads_its_million_robot_runs() {
     // The all-pairs query: the cell list alone against `auto`, by thread count and swarm.
-    let both: Vec<(usize, Vec<Row>)> = [2, 3]
-        .map(|d| (d, quick(&format!("neighbors-1m-{d}d.csv"))))
-        .into();
+    let both = [2, 3].map(|d| quick(&format!("neighbors-1m-{d}d.csv")));
     let mean = |rows: &[Row], w: &str, method: &str| {
         num(
             select(rows, &[("workload", w), ("method", method)])[0],
             "mean_s",
         )
     };
-    let over = |a: &str, b: &str, d: usize, w: &str| {
-        let rows = &both.iter().find(|(e, _)| *e == d).unwrap().1;
-        mean(rows, w, a) / mean(rows, w, b)
-    };
+    let over =
+        |a: &str, b: &str, d: usize, w: &str| mean(&both[d - 2], w, a) / mean(&both[d - 2], w, b);
     let snapshots = |a: &str, b: &str| {
         let v: Vec<f64> = [2, 3]
             .iter()
@@ -588,8 +575,9 @@ fn benchmarks_doc_reads_its_million_robot_runs() {
     );
 
     // A step at 10⁶.
-    let step = |d: usize| quick(&format!("step-1m-{d}d.csv"));
-    let at = |d: usize, m: &str| mean_at(&step(d), "1000000", m).unwrap_or_else(|| panic!("{m}"));
+    let steps = [2, 3].map(|d| quick(&format!("step-1m-{d}d.csv")));
+    let at =
+        |d: usize, m: &str| mean_at(&steps[d - 2], "1000000", m).unwrap_or_else(|| panic!("{m}"));
     let ms = |x: f64| d0(1e3 * x);
     says(
         "benchmarks.md",
