@@ -107,7 +107,15 @@ fn a_pushed_column_carries_the_push_to_the_wall_and_holds() {
 /// `[physics]` lines): the deepest they sink into each other, and whether they end on their
 /// own sides.
 fn head_on(speed: f64, physics: &str) -> (f64, bool) {
-    let start = vec![Vector::<2>::new(1.0, 0.5), Vector::<2>::new(2.0, 0.5)];
+    let start = [Vector::<2>::new(1.0, 0.5), Vector::<2>::new(2.0, 0.5)];
+    let (deepest, q, _) = fire(start, [speed, -speed], physics);
+    (deepest, q[0].x < q[1].x)
+}
+
+/// Two robots from `start`, fired along `x` at `speeds` (one step of the acceleration that
+/// reaches them, m = 1 kg, then coasting for 100 steps), with `physics`: the deepest they sank
+/// into each other, where they end and how many sub-steps were split.
+fn fire(start: [Vector<2>; 2], speeds: [f64; 2], physics: &str) -> (f64, Vec<Vector<2>>, usize) {
     let scene = Scene::from_toml_str(&format!(
         r#"
         dim = 2
@@ -119,7 +127,7 @@ fn head_on(speed: f64, physics: &str) -> (f64, bool) {
         sizes = [2]
         [init]
         kind = "explicit"
-        positions = [[1.0, 0.5], [2.0, 0.5]]
+        positions = [[{}, {}], [{}, {}]]
         [robot]
         radius = {RADIUS}
         [arena]
@@ -128,34 +136,37 @@ fn head_on(speed: f64, physics: &str) -> (f64, bool) {
         max = [1000.0, 1000.0]
         [physics]
         {physics}
-        "#
+        "#,
+        start[0].x, start[0].y, start[1].x, start[1].y
     ))
     .unwrap();
     let mut b = backend::<2>(&scene, &start, None);
-    // One step of the acceleration that reaches `speed` (m = 1 kg), then coasting.
-    let kick = speed / scene.dt();
-    let mut deepest = 0.0f64;
+    let kick = speeds.map(|s| Vector::<2>::new(s / scene.dt(), 0.0));
+    let (mut deepest, mut split) = (0.0f64, 0);
     for step in 0..100 {
         let u = Commands::of(if step == 0 {
-            vec![Vector::<2>::new(kick, 0.0), Vector::<2>::new(-kick, 0.0)]
+            kick.to_vec()
         } else {
             vec![Vector::<2>::zeros(); 2]
         });
-        b.step(&u, &mut |_, q| {
-            deepest = deepest.max(2.0 * RADIUS - (q[1] - q[0]).norm());
-        });
+        split += b
+            .step(&u, &mut |_, q| {
+                deepest = deepest.max(2.0 * RADIUS - (q[1] - q[0]).norm());
+            })
+            .split_steps;
     }
-    let q = b.positions();
-    (deepest, q[0].x < q[1].x)
+    (deepest, b.positions().to_vec(), split)
 }
 
 #[test]
 fn a_head_on_impact_at_the_fastest_speed_neither_tunnels_nor_sinks() {
     // 400 m/s: rapier's own speed limit, which the unsaturated collision potential drives
     // bodies to in `scenes/contact-scale.toml` on rapier (403 m/s measured, the largest of any
-    // shipped scene); and speeds a force-limited crowd reaches (≤ 5 m/s) and beyond.
+    // shipped scene); and the speeds below it (a force-limited crowd's fastest bodies pass
+    // 5 m/s, where the default starts to split).
     let default = "";
     let fine = "max_parts = 256";
+    let pairs = "split = \"pairs\"";
     for (speed, physics, target) in [
         (1.0, default, TARGET),
         (5.0, default, TARGET),
@@ -165,6 +176,10 @@ fn a_head_on_impact_at_the_fastest_speed_neither_tunnels_nor_sinks() {
         (400.0, default, 3.0 * TARGET),
         // 256 parts (the module docs' table) hold even 400 m/s within 5%.
         (400.0, fine, TARGET),
+        // A pair closing head-on splits as much under the pair rule as under the fastest
+        // body's.
+        (50.0, pairs, TARGET),
+        (400.0, pairs, 3.0 * TARGET),
     ] {
         let (deepest, apart) = head_on(speed, physics);
         println!(
@@ -216,5 +231,34 @@ fn bounded_contact_recycling_removes_the_studys_deepest_overlap() {
         bounded.max_penetration < TARGET,
         "bounded recycling: within 5% of R_b over the run, got {} m",
         bounded.max_penetration
+    );
+}
+
+/// The pair rule splits for a pair that can meet closing fast, not for bodies that are fast
+/// together: two robots side by side, 0.3 m apart, fired the same way at 50 m/s (each moving
+/// 10 `R_b` a step) split every step under the fastest body's rule and never under the pairs';
+/// fired at each other they split under both, no more under the pairs'.
+#[test]
+fn the_pair_rule_splits_only_for_pairs_that_meet() {
+    let abreast = [Vector::<2>::new(0.0, 0.5), Vector::<2>::new(0.0, 0.8)];
+    let (_, q_fastest, fastest) = fire(abreast, [50.0, 50.0], "");
+    let (_, q_pairs, pairs) = fire(abreast, [50.0, 50.0], "split = \"pairs\"");
+    assert_eq!(fastest, 100, "every step splits for a body at 50 m/s");
+    assert_eq!(pairs, 0, "two bodies abreast never meet");
+    // The same flight, to within the kick step (integrated in parts when it splits): 0.1% of
+    // the 50 m flown.
+    for (a, b) in q_fastest.iter().zip(&q_pairs) {
+        assert!(
+            (a - b).norm() < 0.05,
+            "the same flight either way: {a} vs {b}"
+        );
+    }
+    let facing = [Vector::<2>::new(1.0, 0.5), Vector::<2>::new(2.0, 0.5)];
+    let (_, _, fastest) = fire(facing, [50.0, -50.0], "");
+    let (_, _, pairs) = fire(facing, [50.0, -50.0], "split = \"pairs\"");
+    assert!(pairs > 0, "a head-on pair splits under the pair rule");
+    assert!(
+        pairs <= fastest,
+        "{pairs} split sub-steps (pairs) vs {fastest} (fastest)"
     );
 }

@@ -5,7 +5,9 @@
 //!   share of a rapier step, against the bare step, on two threads; the barrier's cost) are
 //!   recomputed from those files.
 //! * The contact defaults' cost against rapier's (README, the rapier module docs) is
-//!   docs/contact-scale/defaults-cost.csv's, which `tools/contact-defaults-cost` wrote.
+//!   docs/contact-scale/defaults-cost.csv's, which `tools/contact-defaults-cost` wrote; the
+//!   module docs' table of the settings searched is its `--search` files'
+//!   (defaults-search.csv, defaults-search-pairs.csv).
 //! * The set-up times (README, docs/python.md) are docs/setup-times.csv's, which
 //!   `tools/setup-times` wrote.
 //! * Each study's "N runs in T s" is the `time.csv` its sweep wrote, checked in beside its
@@ -410,6 +412,110 @@ fn contact_defaults_cost_is_its_run() {
         assert!(
             text.contains(&line),
             "the rapier module docs should read {line:?}"
+        );
+    }
+}
+
+/// The rapier module's doc text, its `//!` lines without the marker, whitespace collapsed.
+fn rapier_module_docs() -> (String, String) {
+    let module = common::root().join("crates/swarmseg-sim/src/backend/rapier/mod.rs");
+    let text = std::fs::read_to_string(&module).unwrap();
+    let prose: Vec<&str> = text.lines().filter_map(|l| l.strip_prefix("//!")).collect();
+    (text.clone(), squash(&prose.join(" ")))
+}
+
+/// A search row as the module docs' table writes it: the setting, the keys it sets (from the
+/// defaults), the deepest overlap, the wall time and its ratio to rapier's defaults.
+fn search_line(r: &Row, reference: f64) -> String {
+    let keys: Vec<String> = r["keys"]
+        .split("; ")
+        .filter(|k| !k.is_empty())
+        .map(|k| format!("`{k}`"))
+        .collect();
+    format!(
+        "//! | {} | {} | {} mm ({}%) | {} s | {} |",
+        r["setting"],
+        if keys.is_empty() {
+            "—".to_string()
+        } else {
+            keys.join(", ")
+        },
+        d1(1000.0 * num(r, "max_penetration_m")),
+        r["max_penetration_pct_r"],
+        d1(num(r, "wall_s")),
+        d2(num(r, "wall_s") / reference)
+    )
+}
+
+#[test]
+fn the_contact_search_is_its_runs() {
+    let search = rows("contact-scale", "defaults-search.csv");
+    let pairs = rows("contact-scale", "defaults-search-pairs.csv");
+    for r in search.iter().chain(&pairs) {
+        assert_eq!(
+            (r["robots"].as_str(), r["steps"].as_str()),
+            ("10000", "5000")
+        );
+    }
+    let wall = |s: &str| num(select(&search, &[("setting", s)])[0], "wall_s");
+    let (first, again) = (wall("rapier's defaults"), wall("rapier's defaults, again"));
+    let reference = 0.5 * (first + again);
+    let (text, prose) = rapier_module_docs();
+    for r in search.iter().chain(&pairs) {
+        let line = search_line(r, reference);
+        assert!(
+            text.contains(&line),
+            "the rapier module docs should read {line:?}"
+        );
+    }
+    // Which constraint binds: the cheapest setting within the 10⁴ crowd's target (10% of R_b).
+    let within: Vec<&Row> = search
+        .iter()
+        .chain(&pairs)
+        .filter(|r| num(r, "max_penetration_pct_r") <= 10.0)
+        .collect();
+    let cheapest = within
+        .iter()
+        .min_by(|a, b| num(a, "wall_s").total_cmp(&num(b, "wall_s")))
+        .unwrap();
+    let ratio = |s: &str| {
+        let r = search
+            .iter()
+            .chain(&pairs)
+            .find(|r| r["setting"] == s)
+            .unwrap();
+        num(r, "wall_s") / reference
+    };
+    says(
+        "../README.md",
+        &[format!(
+            "no setting within the crowd's penetration target took less than {}× rapier's \
+             defaults' time",
+            d2(num(cheapest, "wall_s") / reference)
+        )],
+    );
+    for phrase in [
+        format!("rapier's defaults took {} s and {} s", d1(first), d1(again)),
+        format!(
+            "the cheapest within it (\"{}\", at {}% of `R_b`) costs {}× rapier's defaults, over \
+             the 1.25× target by {}×",
+            cheapest["setting"],
+            cheapest["max_penetration_pct_r"],
+            d2(num(cheapest, "wall_s") / reference),
+            d2(num(cheapest, "wall_s") / reference - 1.25)
+        ),
+        format!(
+            "{}× of the defaults' time",
+            d2(ratio("no splitting") / ratio("the defaults"))
+        ),
+        format!(
+            "keeps them all is split by pairs at {}×",
+            d2(ratio("split by pairs"))
+        ),
+    ] {
+        assert!(
+            prose.contains(&squash(&phrase)),
+            "the rapier module docs should say {phrase:?}"
         );
     }
 }

@@ -610,6 +610,12 @@ fn drive_arena_and_colour_keys() {
             vec!["physics.contact_recycling", "bounded", "sometimes"],
         ),
         (
+            "physics-split-unknown",
+            DEFAULT,
+            "[physics]\nsplit = \"often\"".into(),
+            vec!["physics.split", "pairs", "often"],
+        ),
+        (
             "physics-frequency-negative",
             DEFAULT,
             "[physics]\ncontact_frequency = -1.0".into(),

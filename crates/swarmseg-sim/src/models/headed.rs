@@ -359,7 +359,7 @@ impl<const D: usize, K: Steering> RigidDrive<D> for OnTyres<K> {
         part: f64,
         h: f64,
         _: bool,
-    ) -> f64 {
+    ) -> Vector<D> {
         // A split sub-step turns by its part's angle (rare: only fast bodies split).
         let turn = if part != h {
             Turn::new(s.motion.omega, part)
@@ -368,7 +368,7 @@ impl<const D: usize, K: Steering> RigidDrive<D> for OnTyres<K> {
         };
         s.applied = self.wrench(&s.pose, &s.motion, &turn, &s.external, part);
         body.set_wrench(&s.applied.force(), s.applied.torque);
-        (s.pose.v + s.applied.force::<D>() * (part / self.actuator.mass)).norm_squared()
+        s.pose.v + s.applied.force::<D>() * (part / self.actuator.mass)
     }
 
     #[inline]

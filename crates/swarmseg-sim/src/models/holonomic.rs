@@ -142,7 +142,7 @@ impl<const D: usize> RigidDrive<D> for Holonomic {
         part: f64,
         _: f64,
         first: bool,
-    ) -> f64 {
+    ) -> Vector<D> {
         let a = &self.actuator;
         let mut f = s.held;
         if let Some(max) = a.max_speed {
@@ -151,12 +151,11 @@ impl<const D: usize> RigidDrive<D> for Holonomic {
                 f = (a.cap_speed(reached) - v) * (a.mass / part);
             }
         }
-        let reach = (v + f * (part / a.mass)).norm_squared();
         if first || f != s.applied {
             body.set_force(&f);
             s.applied = f;
         }
-        reach
+        v + f * (part / a.mass)
     }
 
     #[inline]

@@ -232,7 +232,7 @@ pub trait RigidDrive<const D: usize>: Send + Sync {
     ) -> Applied;
     /// Gives the body its force (and torque) for the coming physics step of `part` (the
     /// sub-step `h`, or a part of it); `v` is its velocity as last read, `first` the control
-    /// step's first. Returns the squared speed the body will reach in it.
+    /// step's first. Returns the velocity the body will reach in it (before contacts).
     fn drive(
         &self,
         s: &mut Self::Servo,
@@ -241,7 +241,7 @@ pub trait RigidDrive<const D: usize>: Send + Sync {
         part: f64,
         h: f64,
         first: bool,
-    ) -> f64;
+    ) -> Vector<D>;
     /// Reads the body after a physics step of `part` (`cap`: apply the speed cap;
     /// `fresh`: a new start, no step before it).
     fn read(

@@ -304,6 +304,7 @@ pub const KEYS: &[Key] = &[
     k("physics.prediction_distance", "m", Num(0.02), NonNegative, "rapier: how far ahead of touching contacts are made (the floor with `adaptive_prediction`)."),
     k("physics.adaptive_prediction", "", Bool(true), Switch, "rapier: the prediction distance follows the bodies' speed."),
     k("physics.max_parts", "", Int(32), MAX_ITER, "rapier: the most rapier steps a sub-step of fast bodies is split into."),
+    k("physics.split", "", Word("fastest"), Words { what: "split rule", words: &["fastest", "pairs"] }, "rapier: a sub-step splits for the fastest body's reach, or only for a pair that can meet closing more than `2·R_b`."),
     k("physics.stabilization_iterations", "", Int(1), MAX_ITER, "rapier: stabilization iterations a solver iteration."),
     k("physics.pgs_iterations", "", Int(1), MAX_ITER, "rapier: inner PGS iterations a solver iteration."),
     k("physics.contact_recycling", "", Word("bounded"), Words { what: "contact recycling", words: &["rapier", "bounded", "off"] }, "rapier: how long a pair's contact points may be reused."),

@@ -4,7 +4,7 @@
 
 use super::keys::key;
 use super::{RawPhysics, SceneError, SceneErrorKind};
-use crate::spec::physics::{PhysicsSpec, Recycling};
+use crate::spec::physics::{PhysicsSpec, Recycling, Split};
 
 /// A rapier iteration count: `physics.<name>`'s default and range.
 fn iterations(name: &str, given: Option<u32>) -> Result<u32, SceneError> {
@@ -43,6 +43,10 @@ pub(super) fn resolve(raw: RawPhysics) -> Result<PhysicsSpec, SceneError> {
         pgs_iterations: iterations("physics.pgs_iterations", raw.pgs_iterations)?,
         adaptive_prediction: key("physics.adaptive_prediction").switch(raw.adaptive_prediction),
         max_parts: iterations("physics.max_parts", raw.max_parts)?,
+        split: {
+            let split = key("physics.split");
+            Split::from_name(split.word(raw.split.as_deref())?).expect("a listed word")
+        },
         threads: threads(raw.threads)?,
         contact_recycling: match raw.contact_recycling.as_deref() {
             None => Recycling::from_name(recycling.word(None)?).expect("a listed word"),
@@ -70,6 +74,7 @@ pub(super) fn to_raw(spec: &PhysicsSpec) -> RawPhysics {
         pgs_iterations: Some(spec.pgs_iterations),
         adaptive_prediction: Some(spec.adaptive_prediction),
         max_parts: Some(spec.max_parts),
+        split: Some(spec.split.name().into()),
         contact_recycling: Some(spec.contact_recycling.name().into()),
         threads: Some(spec.threads),
     }

@@ -265,6 +265,8 @@ pub struct RawPhysics {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_parts: Option<u32>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    pub split: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub contact_recycling: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub threads: Option<u32>,

@@ -16,7 +16,7 @@ pub mod safety;
 
 pub use arena::{Arena, ArenaSpec, Wall, WallMask, WallTouches};
 pub use faults::FaultSpec;
-pub use physics::{PhysicsSpec, Recycling};
+pub use physics::{PhysicsSpec, Recycling, Split};
 pub use robot::{BicycleSpec, DriveSpec, Mapping, RobotSpec, Unicycle, UnicycleSpec};
 pub use safety::{BarrierSpec, FilterSpec, QpSolver, RobotariumSpec};
 

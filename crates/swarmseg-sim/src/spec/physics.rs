@@ -33,6 +33,9 @@ pub struct PhysicsSpec {
     /// and `R_b = 5 cm`; 256 also keeps them within 5% of `R_b`, at up to 8 times the cost of
     /// a step where bodies are that fast; the rapier backend's module docs); `1` never splits.
     pub max_parts: u32,
+    /// With `adaptive_prediction`, what splits a sub-step (default: `fastest`, the fastest
+    /// body's reach, as every run before `pairs` was added; the rapier backend's module docs).
+    pub split: Split,
     /// rapier's stabilization iterations per solver iteration (default: rapier's `1`): the
     /// passes that push interpenetrating bodies apart.
     pub stabilization_iterations: u32,
@@ -47,6 +50,38 @@ pub struct PhysicsSpec {
     /// depends on how it colours the constraints, not on how it spreads them over threads
     /// (docs/semantics.md §5.2).
     pub threads: u32,
+}
+
+/// `physics.split`: when a sub-step is taken in several rapier steps (with
+/// `adaptive_prediction`, up to `max_parts`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Split {
+    /// Whenever the fastest body moves so fast that two bodies could close more than `2·R_b`
+    /// in one rapier step, whether or not any pair is near enough to meet.
+    Fastest,
+    /// Only when a pair that can meet in the step closes more than `2·R_b` in it (their
+    /// velocities' difference), its parts as many as that pair needs: a crowd streaming fast
+    /// together does not split.
+    Pairs,
+}
+
+impl Split {
+    /// The scene file's word.
+    pub fn name(self) -> &'static str {
+        match self {
+            Split::Fastest => "fastest",
+            Split::Pairs => "pairs",
+        }
+    }
+
+    /// The rule a scene file's word names.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "fastest" => Some(Split::Fastest),
+            "pairs" => Some(Split::Pairs),
+            _ => None,
+        }
+    }
 }
 
 /// `physics.contact_recycling`: rapier reuses a pair's contact points (none, for a pair not

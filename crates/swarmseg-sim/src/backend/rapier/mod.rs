@@ -47,16 +47,19 @@
 //!   sub-step is taken in up to `max_parts` (default 32) equal rapier steps, each short enough
 //!   that they close at most a [`SPLIT_FINENESS`]-th of the cap (only fast bodies do this: at
 //!   `h = 0.01 s` and `R_b = 5 cm`, relative speeds above 10 m/s; rapier's own 400 m/s limit
-//!   would need 240 parts for that);
+//!   would need 240 parts for that); with `split = "pairs"` only when a pair near enough to
+//!   meet in the sub-step closes that fast, into as many parts as it needs (below);
 //! - **contacts of 240 Hz** (`contact_frequency`) solved in **8 iterations**
 //!   (`solver_iterations`); damping, stabilization and PGS iterations stay rapier's;
 //! - **bounded contact recycling** (`contact_recycling = "bounded"`): a pair's contact points
 //!   are reused only while it drifts less than half the prediction distance (below: "The rare
 //!   deep overlaps").
 //!
-//! Measured on `scenes/contact-scale.toml` (release, one run each, the same machine; `max
-//! penetration` the deepest overlap of two bodies after any sub-step, `time` the run's wall
-//! time, both from `swarmseg run --json`; ±30% timing noise on this machine):
+//! How these were found, in the sessions that chose them (`scenes/contact-scale.toml`, release,
+//! one run each, the same machine, no data file kept: the search below re-ran what it needs
+//! with its files; `max penetration` the deepest overlap of two bodies after any sub-step,
+//! `time` the run's wall time, both from `swarmseg run --json`; ±30% timing noise on this
+//! machine):
 //!
 //! | setting (changes from rapier's defaults) | N, force limit, steps | max penetration | time |
 //! |---|---|---|---|
@@ -90,50 +93,80 @@
 //! costs the same as rapier's over the first, crowded 10³ steps, below; over 5·10³ the two
 //! pairs cannot tell, their reference moved 27%.)
 //!
-//! ### The defaults searched again with bounded recycling
+//! ### The defaults searched again, with their data
 //!
-//! Asked: is there a configuration that keeps the crowd within its targets at no more than
-//! 1.25× rapier's defaults, now that bounded recycling removed the unannounced pairs? The 10⁴
-//! crowd (contact-scale, 1 N, seed 1, 5·10³ steps, `swarmseg run --json`), every row one run,
-//! all run one after the other in one session on the otherwise idle machine (a single-threaded
-//! run on one of the two cores); "rapier's defaults" is `adaptive_prediction = false`,
-//! `contact_frequency = 30`, `solver_iterations = 4`, `contact_recycling = "rapier"`; every
-//! other row changes only the keys it names from our defaults (so bounded recycling in all):
+//! Asked (issue 43): is there a configuration that keeps the crowd within its targets at no
+//! more than 1.25× rapier's defaults, now that bounded recycling removed the unannounced
+//! pairs? `tools/contact-defaults-cost --search` runs the 10⁴ crowd (contact-scale, 1 N,
+//! seed 1, 5·10³ steps, `swarmseg run --json`) once under each setting, one after the other
+//! in the table's order (a run takes one of the machine's two cores), and writes
+//! docs/contact-scale/defaults-search.csv; `split by pairs` was run afterwards on its own
+//! (`--only "split by pairs"`, docs/contact-scale/defaults-search-pairs.csv). A row changes
+//! only the keys it names from our defaults ("rapier's defaults": the four that put rapier's
+//! back); "× rapier's" is over the mean of the two runs of rapier's defaults, the search's
+//! first and last (tests/doc_benchmarks.rs checks every row against the files):
 //!
-//! | setting | max penetration | time | × rapier's |
-//! |---|---|---|---|
-//! | rapier's defaults | 73.5 mm | 233.0 s | 1 |
-//! | prediction fixed (`adaptive_prediction = false`), 4 iterations | 71.2 mm | 244.5 s | 1.05 |
-//! | prediction fixed, 8 iterations | 63.1 mm | 268.5 s | 1.15 |
-//! | prediction fixed at 0.05 m, 4 iterations | 30.0 mm | 306.9 s | 1.32 |
-//! | prediction fixed at 0.05 m, 8 iterations | 38.9 mm | 316.9 s | 1.36 |
-//! | adaptive, 30 Hz, 4 iterations | 25.9 mm | 425.3 s | 1.83 |
-//! | adaptive, 120 Hz, 4 iterations | 5.6 mm (11% of `R_b`) | 401.9 s | 1.72 |
-//! | adaptive, 240 Hz, 4 iterations | 2.2 mm (4.3%) | 412.8 s | 1.77 |
-//! | **the defaults** (adaptive, 240 Hz, 8 iterations) | 1.6 mm (3.2%) | 446.8 s | 1.92 |
-//! | the defaults with [`PREDICTION_MARGIN`] 2.5 (a build of its own) | 2.3 mm (4.6%) | 433.0 s | 1.86 |
-//! | [`PREDICTION_MARGIN`] 2.5, 240 Hz, 4 iterations | 1.8 mm (3.5%) | 398.6 s | 1.71 |
+//! | setting | keys set (from the defaults) | max penetration | time | × rapier's |
+//! |---|---|---|---|---|
+//! | rapier's defaults | `adaptive_prediction = false`, `contact_frequency = 30`, `solver_iterations = 4`, `contact_recycling = "rapier"` | 73.5 mm (146.97%) | 269.7 s | 1.02 |
+//! | the defaults | — | 1.6 mm (3.21%) | 546.7 s | 2.06 |
+//! | no splitting | `max_parts = 1` | 2.4 mm (4.90%) | 480.9 s | 1.81 |
+//! | no splitting, 4 iterations | `max_parts = 1`, `solver_iterations = 4` | 5.0 mm (9.96%) | 438.2 s | 1.65 |
+//! | prediction fixed at 0.1 m | `adaptive_prediction = false`, `prediction_distance = 0.1` | 2.7 mm (5.45%) | 482.7 s | 1.82 |
+//! | prediction fixed | `adaptive_prediction = false` | 63.1 mm (126.22%) | 321.6 s | 1.21 |
+//! | prediction fixed, 4 iterations | `adaptive_prediction = false`, `solver_iterations = 4` | 71.2 mm (142.41%) | 306.6 s | 1.16 |
+//! | prediction fixed at 0.05 m | `adaptive_prediction = false`, `prediction_distance = 0.05` | 38.9 mm (77.71%) | 339.6 s | 1.28 |
+//! | adaptive, 30 Hz, 4 iterations | `contact_frequency = 30`, `solver_iterations = 4` | 25.9 mm (51.74%) | 519.2 s | 1.96 |
+//! | adaptive, 120 Hz, 4 iterations | `contact_frequency = 120`, `solver_iterations = 4` | 5.6 mm (11.25%) | 486.8 s | 1.84 |
+//! | adaptive, 240 Hz, 4 iterations | `solver_iterations = 4` | 2.2 mm (4.34%) | 519.4 s | 1.96 |
+//! | rapier's defaults, again | `adaptive_prediction = false`, `contact_frequency = 30`, `solver_iterations = 4`, `contact_recycling = "rapier"` | 73.5 mm (146.97%) | 260.3 s | 0.98 |
+//! | split by pairs | `split = "pairs"` | 2.5 mm (4.91%) | 502.0 s | 1.89 |
 //!
-//! Bounded recycling alone does not hold a pressed crowd (71 mm with rapier's prediction):
-//! the deep overlaps at 10⁴ are fast pairs, and only a prediction distance that follows the
-//! bodies' speed stops them. That prediction is what costs — 1.7–1.8× whatever the stiffness
-//! and iterations, which move the time by about 10% — and no fixed distance comes near the
-//! target (0.05 m, a body radius: 30–39 mm); halving the prediction's margin saves 3–4%. The
-//! binding constraint is the 10⁴ crowd's penetration target (10% of `R_b`): every
-//! configuration within it costs at least 1.71× (over the 1.25× target by 0.46× or more), and
-//! the cheapest within it, half the margin with 4 iterations, saves 11% over the defaults
-//! (about this machine's noise) but, with 4 iterations, lets a pushed column jitter (above).
-//! So the defaults stay.
+//! **Not every row had the machine to itself.** rapier's defaults took 269.7 s and
+//! 260.3 s with the other core idle; but a release build ran at the lowest priority on
+//! the other core through the second to fifth rows, `split by pairs` ran beside the sixth and
+//! seventh, and another build and two short crowd runs beside the eighth and the start of the
+//! ninth, so those rows' times are upper bounds. The overlaps do not depend on the
+//! machine. What the search finds:
 //!
-//! A later session tried the prediction's cap, the same way (one run each, back to back):
-//! [`PREDICTION_CAP_RADII`] 1 in place of 2 (a build of its own, our defaults otherwise) ran
-//! the crowd in 569.0 s with 1.8 mm (3.7% of `R_b`), rapier's defaults in 223.1 s right after
-//! (233.0 s above): **2.55×**. A lower cap splits more sub-steps (the split starts where two
-//! bodies could close more than the cap in one), and the extra rapier steps cost more than the
-//! shorter prediction saves; a higher cap can only leave the prediction as it is or let it
-//! grow (not measured). Untried: a prediction
-//! distance per pair instead of rapier's one for the world (the crowd's fastest pair sets it
-//! for every body).
+//! - **The binding constraint is still the 10⁴ crowd's penetration target** (10% of `R_b`,
+//!   5 mm): the cheapest within it ("no splitting, 4 iterations", at 9.96% of `R_b`) costs
+//!   1.65× rapier's defaults, over the 1.25× target by 0.40×, and it keeps neither of the
+//!   other constraints: without splitting a head-on pair at 50 m/s tunnels, and with 4
+//!   iterations a pushed column jitters. The cheapest that keeps them all is split by pairs
+//!   at 1.89× (an upper bound: it ran beside other rows), then the defaults. Every setting with a fixed prediction below
+//!   `2·R_b`, rapier's 0.02 m or 0.05 m, sinks the crowd far past the target:
+//!   bounded recycling alone does not hold a pressed crowd; only a prediction that reaches as
+//!   far as the bodies close does.
+//! - **Splitting is a part of the defaults' cost.** The default splits a sub-step whenever the
+//!   fastest body could close `2·R_b` in one rapier step (5 m/s at `h = 0.01 s`), and in this
+//!   crowd bodies are that fast while it is packed (an earlier version of these docs said a
+//!   force-limited crowd never splits: it does). Without splitting (`max_parts = 1`) the crowd
+//!   takes 0.88× of the defaults' time and sinks 2.4 mm, within its target; but without
+//!   splitting two bodies fired head-on at 50 m/s pass through each other
+//!   (`tests/contact_physics.rs`), which is what splitting is for.
+//! - **`split = "pairs"`** splits only for a pair near enough to meet within the step that
+//!   closes more than `2·R_b` in it (by the difference of the two bodies' velocities), into as
+//!   many parts as that pair needs: the crowd sinks about as without splitting, and two bodies
+//!   fired head-on split and sink as under the default at 50 and at 400 m/s, while two fast
+//!   bodies abreast never split (`tests/contact_physics.rs`). It is opt-in in this version:
+//!   as the default it would move every rapier run that splits, and the studies' rapier rows
+//!   would have to be regenerated with it.
+//! - **The rest is the prediction distance.** With the prediction fixed at 0.1 m (`2·R_b`,
+//!   where the adaptive one sits whenever some body moves more than a centimetre a step) the
+//!   crowd costs about what it costs without splitting: every pair within 0.1 m of touching
+//!   is a contact for rapier to solve, and in a packed crowd that is every neighbour. The
+//!   4-iteration rows take 5–10% less time, and let a pushed column jitter (above).
+//!   rapier's own per-body prediction (soft CCD, `RigidBody::set_soft_ccd_prediction`) is no
+//!   way out: its pair filter drops a pair whose bounding boxes do not meet along their
+//!   motion within the step, so slowly closing neighbours inside the prediction distance get
+//!   no contact; tried with a build of its own over the crowd's first 10³ steps, it sank the
+//!   crowd deeper than the fixed prediction it was added to (not kept; no data file).
+//!
+//! Two builds of their own in an earlier session (their numbers are in this file's history,
+//! at commit 2571f75): [`PREDICTION_MARGIN`] 2.5 in place of 5 saved a few percent, and
+//! [`PREDICTION_CAP_RADII`] 1 in place of 2 cost more, splitting more sub-steps than the
+//! shorter prediction saved. So the defaults stay.
 //!
 //! The defaults' cost with its data (2026-12-23, `tools/contact-defaults-cost`, which runs the
 //! same crowd with the defaults and then with rapier's, one after the other, the machine
@@ -144,13 +177,12 @@
 //! | the defaults | 1.6 mm (3.21% of `R_b`) | 543.7 s | 1.90 |
 //! | rapier's defaults | 73.5 mm (146.97% of `R_b`) | 285.8 s | 1 |
 //!
-//! The overlaps are those of the table above to the digit (a run does not depend on the
-//! machine); the times are 20% above its, this machine's noise between sessions, and the ratio
-//! is within the 1.86–1.97× the earlier pairs read.
+//! The overlaps are those of the search above to the digit (a run does not depend on the
+//! machine).
 //!
-//! Splitting costs only where bodies are fast: a force-limited crowd never splits (its bodies
-//! stay below 5 m/s), an unlimited one does at most steps (the collision potential launches
-//! bodies to rapier's 400 m/s). Two bodies fired head-on at 400 m/s each
+//! Splitting costs where bodies are fast: the force-limited 10⁴ crowd splits while it is packed
+//! (above), an unlimited crowd at most steps (the collision potential launches bodies to
+//! rapier's 400 m/s). Two bodies fired head-on at 400 m/s each
 //! (`tests/contact_physics.rs`) pass through each other with no splitting, and from 50 m/s
 //! with 8 parts; with 32, 64, 128 and 256 parts they stay apart and sink at most 6.8, 4.8, 3.0
 //! and 1.9 mm. In a crowd whose force is unlimited splitting does not keep the bodies apart
@@ -232,7 +264,7 @@ pub use physics::{Ball, Physics, WorldSettings};
 
 use super::{Backend, Commands, Plant, StepReport, SubstepFn};
 use crate::models::{RigidBody, RigidDrive, RobotModel};
-use crate::spec::{Arena, Recycling};
+use crate::spec::{Arena, Recycling, Split};
 use swarmseg_core::{Dim, Vector};
 
 /// rapier's broad phase is rebuilt once the bodies have moved this many body radii on average
@@ -254,6 +286,10 @@ pub const PREDICTION_CAP_RADII: f64 = 2.0;
 /// A sub-step that fast bodies split is split into parts in which two bodies close at most
 /// the prediction cap over this (module docs: measured).
 pub const SPLIT_FINENESS: f64 = 3.0;
+
+/// With `physics.split = "pairs"`, the most comparisons a body the search for closing pairs
+/// makes before a split (past it, the fastest body's reach decides).
+pub const PAIR_SPLIT_BUDGET: usize = 64;
 
 /// The thinnest a wall is, m.
 pub const WALL_MIN_THICKNESS: f64 = 1.0;
@@ -311,6 +347,19 @@ where
     /// The farthest any body moves in the coming rapier step, m (its velocity after the held
     /// force times `h`), found while the forces are given.
     reach: f64,
+    /// Each body's velocity after the held force in the coming rapier step (before contacts),
+    /// with `pair_split` (empty otherwise).
+    ahead: Vec<Vector<D>>,
+    /// Split a sub-step only for a pair that can meet in it closing more than the prediction
+    /// cap (`physics.split = "pairs"`), not whenever the fastest body could.
+    pair_split: bool,
+    /// The bodies that move more than half the prediction cap in the coming rapier step (with
+    /// `pair_split`).
+    fast: Vec<usize>,
+    /// The bodies by their `x` (with `pair_split`), kept from one search to the next.
+    order: Vec<u32>,
+    /// `R_b`.
+    radius: f64,
 }
 
 /// One body of a world, as a model sees it ([`RigidBody`]).
@@ -431,6 +480,15 @@ where
                 (physics.prediction_distance.min(cap), cap)
             }),
             reach: 0.0,
+            ahead: if physics.split == Split::Pairs {
+                vec![Vector::<D>::zeros(); n]
+            } else {
+                Vec::new()
+            },
+            pair_split: physics.split == Split::Pairs,
+            fast: Vec::new(),
+            order: Vec::new(),
+            radius: ball.radius,
         };
         backend.read_back(false, true, true);
         backend
@@ -470,14 +528,71 @@ where
     fn give(&mut self, first: bool) {
         let (part, h) = (self.part, self.h);
         let mut reach = 0.0f64;
-        for ((b, s), v) in self.bodies.iter().zip(&mut self.servos).zip(&self.v) {
+        // A body is fast when it moves more than half the prediction cap in the step.
+        let fast = match self.prediction {
+            Some((_, cap)) if self.pair_split => (0.5 * cap / part).powi(2),
+            _ => f64::INFINITY,
+        };
+        self.fast.clear();
+        let robots = self.servos.iter_mut().zip(&self.v);
+        for (i, (b, (s, v))) in self.bodies.iter().zip(robots).enumerate() {
             let mut body = BodyRef::<D> {
                 world: &mut self.world,
                 body: *b,
             };
-            reach = reach.max(self.drive.drive(s, v, &mut body, part, h, first));
+            let ahead = self.drive.drive(s, v, &mut body, part, h, first);
+            let speed2 = ahead.norm_squared();
+            reach = reach.max(speed2);
+            // Only the pair rule keeps the velocities (the default's step as before).
+            if self.pair_split {
+                self.ahead[i] = ahead;
+                if speed2 > fast {
+                    self.fast.push(i);
+                }
+            }
         }
         self.reach = reach.sqrt() * part;
+    }
+
+    /// How much the fastest-closing pair that can meet in the coming rapier step closes in
+    /// it, m, counting only pairs that close more than `cap` (0 if none): a pair closes at
+    /// most the difference of its velocities ahead times the step, and can meet only if its
+    /// gap is less than that. Only a body that moves more than `cap / 2` (one of `fast`,
+    /// found while the forces were given) can be in such a pair; its partners are looked for
+    /// in the slab of `x` it can reach, the bodies kept sorted by `x` (a sort of an almost
+    /// sorted list from one step to the next). Past [`PAIR_SPLIT_BUDGET`] comparisons a body
+    /// the pairs are not looked at further and the fastest body's reach decides, as without
+    /// `physics.split = "pairs"`.
+    fn fastest_closing(&mut self, cap: f64) -> f64 {
+        let (q, v, order) = (&self.q, &self.ahead, &mut self.order);
+        if order.len() != q.len() {
+            *order = (0..q.len() as u32).collect();
+        }
+        order.sort_by(|&a, &b| q[a as usize][0].total_cmp(&q[b as usize][0]));
+        let (part, contact) = (self.part, 2.0 * self.radius);
+        let mut budget = PAIR_SPLIT_BUDGET * q.len();
+        let mut closing = 0.0f64;
+        for &i in &self.fast {
+            let (qi, vi) = (&q[i], &v[i]);
+            // No partner farther than this (along x too) can meet it within the step.
+            let meets = contact + (vi.norm() * part + self.reach);
+            let from = order.partition_point(|&k| q[k as usize][0] < qi[0] - meets);
+            for &k in &order[from..] {
+                let (qk, vk) = (&q[k as usize], &v[k as usize]);
+                if qk[0] > qi[0] + meets {
+                    break;
+                }
+                let Some(left) = budget.checked_sub(1) else {
+                    return 2.0 * self.reach;
+                };
+                budget = left;
+                let c = (vi - vk).norm() * part;
+                if c > cap.max(closing) && c > (qi - qk).norm() - contact {
+                    closing = c;
+                }
+            }
+        }
+        closing
     }
 
     /// Sets rapier's prediction distance for the coming step, when it follows the bodies'
@@ -555,7 +670,16 @@ where
             // Split only when two bodies could close more than the cap in one step, and then
             // finely enough that they close a third of it a part (module docs: measured).
             Some((_, cap)) if self.max_parts > 1 && 2.0 * self.reach > cap => {
-                ((SPLIT_FINENESS * 2.0 * self.reach / cap).ceil() as u32).clamp(1, self.max_parts)
+                let closing = if self.pair_split {
+                    self.fastest_closing(cap)
+                } else {
+                    2.0 * self.reach
+                };
+                if closing > cap {
+                    ((SPLIT_FINENESS * closing / cap).ceil() as u32).clamp(1, self.max_parts)
+                } else {
+                    1
+                }
             }
             _ => 1,
         };
