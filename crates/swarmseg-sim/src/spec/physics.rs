@@ -61,7 +61,9 @@ pub enum Split {
     Fastest,
     /// Only when a pair that can meet in the step closes more than `2·R_b` in it (their
     /// velocities' difference), its parts as many as that pair needs: a crowd streaming fast
-    /// together does not split.
+    /// together does not split. A fast body meeting a wall does not split either: walls are
+    /// met by rapier's continuous collision detection and the backend's backstop (the rapier
+    /// backend's module docs), under either rule.
     Pairs,
 }
 
