@@ -125,8 +125,8 @@
 //! **Not every row had the machine to itself.** rapier's defaults took 269.7 s and
 //! 260.3 s with the other core idle; but a release build ran at the lowest priority on
 //! the other core through the second to fifth rows, `split by pairs` ran beside the sixth and
-//! seventh, and another build and two short crowd runs beside the eighth and the start of the
-//! ninth, so those rows' times are upper bounds. The overlaps do not depend on the
+//! seventh, another build and two short crowd runs beside the eighth and the start of the
+//! ninth, and a third build beside the tenth, so those rows' times are upper bounds. The overlaps do not depend on the
 //! machine. What the search finds:
 //!
 //! - **The binding constraint is still the 10⁴ crowd's penetration target** (10% of `R_b`,
