@@ -397,8 +397,7 @@ fn contact_defaults_cost_is_its_run() {
             mm(theirs)
         )],
     );
-    let module = common::root().join("crates/swarmseg-sim/src/backend/rapier/mod.rs");
-    let text = std::fs::read_to_string(&module).unwrap();
+    let (text, _) = rapier_module_docs();
     for (label, r, times) in [
         ("the defaults", ours, d2(ratio)),
         ("rapier's defaults", theirs, "1".to_string()),
@@ -416,12 +415,14 @@ fn contact_defaults_cost_is_its_run() {
     }
 }
 
-/// The rapier module's doc text, its `//!` lines without the marker, whitespace collapsed.
+/// The rapier module's source, and its doc text (its `//!` lines without the marker,
+/// whitespace collapsed).
 fn rapier_module_docs() -> (String, String) {
     let module = common::root().join("crates/swarmseg-sim/src/backend/rapier/mod.rs");
     let text = std::fs::read_to_string(&module).unwrap();
     let prose: Vec<&str> = text.lines().filter_map(|l| l.strip_prefix("//!")).collect();
-    (text.clone(), squash(&prose.join(" ")))
+    let prose = squash(&prose.join(" "));
+    (text, prose)
 }
 
 /// A search row as the module docs' table writes it: the setting, the keys it sets (from the
@@ -449,19 +450,20 @@ fn search_line(r: &Row, reference: f64) -> String {
 
 #[test]
 fn the_contact_search_is_its_runs() {
-    let search = rows("contact-scale", "defaults-search.csv");
-    let pairs = rows("contact-scale", "defaults-search-pairs.csv");
-    for r in search.iter().chain(&pairs) {
+    let mut runs = rows("contact-scale", "defaults-search.csv");
+    runs.extend(rows("contact-scale", "defaults-search-pairs.csv"));
+    for r in &runs {
         assert_eq!(
             (r["robots"].as_str(), r["steps"].as_str()),
             ("10000", "5000")
         );
     }
-    let wall = |s: &str| num(select(&search, &[("setting", s)])[0], "wall_s");
+    let wall = |s: &str| num(select(&runs, &[("setting", s)])[0], "wall_s");
     let (first, again) = (wall("rapier's defaults"), wall("rapier's defaults, again"));
     let reference = 0.5 * (first + again);
+    let ratio = |s: &str| wall(s) / reference;
     let (text, prose) = rapier_module_docs();
-    for r in search.iter().chain(&pairs) {
+    for r in &runs {
         let line = search_line(r, reference);
         assert!(
             text.contains(&line),
@@ -469,29 +471,18 @@ fn the_contact_search_is_its_runs() {
         );
     }
     // Which constraint binds: the cheapest setting within the 10⁴ crowd's target (10% of R_b).
-    let within: Vec<&Row> = search
+    let cheapest = runs
         .iter()
-        .chain(&pairs)
         .filter(|r| num(r, "max_penetration_pct_r") <= 10.0)
-        .collect();
-    let cheapest = within
-        .iter()
         .min_by(|a, b| num(a, "wall_s").total_cmp(&num(b, "wall_s")))
         .unwrap();
-    let ratio = |s: &str| {
-        let r = search
-            .iter()
-            .chain(&pairs)
-            .find(|r| r["setting"] == s)
-            .unwrap();
-        num(r, "wall_s") / reference
-    };
+    let cheapest_ratio = ratio(&cheapest["setting"]);
     says(
         "../README.md",
         &[format!(
             "no setting within the crowd's penetration target took less than {}× rapier's \
              defaults' time",
-            d2(num(cheapest, "wall_s") / reference)
+            d2(cheapest_ratio)
         )],
     );
     for phrase in [
@@ -501,8 +492,8 @@ fn the_contact_search_is_its_runs() {
              the 1.25× target by {}×",
             cheapest["setting"],
             cheapest["max_penetration_pct_r"],
-            d2(num(cheapest, "wall_s") / reference),
-            d2(num(cheapest, "wall_s") / reference - 1.25)
+            d2(cheapest_ratio),
+            d2(cheapest_ratio - 1.25)
         ),
         format!(
             "{}× of the defaults' time",

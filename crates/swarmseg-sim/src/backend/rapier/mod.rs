@@ -455,6 +455,7 @@ where
             .map(|b| drive.start(&<Dim<D>>::read_pose(&world, *b)))
             .collect();
         let n = bodies.len();
+        let pair_split = physics.split == Split::Pairs;
         let mut backend = Self {
             world,
             bodies,
@@ -480,12 +481,8 @@ where
                 (physics.prediction_distance.min(cap), cap)
             }),
             reach: 0.0,
-            ahead: if physics.split == Split::Pairs {
-                vec![Vector::<D>::zeros(); n]
-            } else {
-                Vec::new()
-            },
-            pair_split: physics.split == Split::Pairs,
+            ahead: vec![Vector::<D>::zeros(); if pair_split { n } else { 0 }],
+            pair_split,
             fast: Vec::new(),
             order: Vec::new(),
             radius: ball.radius,
