@@ -18,7 +18,7 @@ pub enum Method {
     /// default Verlet skin (`0.3·r`), re-testing its list and rebuilding it when some robot has
     /// moved half the skin.
     Auto,
-    /// [`Method::Auto`] allowed all threads (a run's setting: parallel from 20,000 robots).
+    /// [`Method::Auto`] allowed all threads (a run's setting: parallel from 5,000 robots).
     AutoMt,
     /// A cell list (`grid`, no skin: binned afresh every query).
     Grid,

@@ -23,6 +23,22 @@ impl Threads {
         }
     }
 
+    /// Runs `f` on one of rayon's workers, when this swarm's loops go to the threads and the
+    /// caller is not a worker already (a sweep's runs are): each of a step's parallel loops is
+    /// then a fork on the pool that the worker itself takes part in. Called from outside the
+    /// pool, every loop would hand its work over and put the calling thread to sleep until
+    /// it is done, a sleep and a wake-up per loop, a dozen loops a step (at 10⁴ robots on two
+    /// cores the step was slower on the threads than on one: docs/benchmarks.md). Here the
+    /// caller sleeps once, for the whole of `f`.
+    pub fn on_workers<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        if !self.on || rayon::current_thread_index().is_some() {
+            return f();
+        }
+        // `rayon::scope` called from outside the pool runs its body on a worker of the global
+        // pool and blocks until it returns (`in_place_scope` would stay on this thread).
+        rayon::scope(|_| f())
+    }
+
     /// The smallest and largest of `xs` (∞ and −∞ when empty; exact on any number of threads).
     pub fn min_max(&self, xs: &[f64]) -> (f64, f64) {
         let fold = |(lo, hi): (f64, f64), &x: &f64| (f64::min(lo, x), f64::max(hi, x));
@@ -106,7 +122,7 @@ mod tests {
         let (on, off) = (Threads::for_swarm(n), Threads { on: false });
         let mut xs: Vec<Vector<2>> = (0..n).map(|i| Vector::<2>::new(i as f64, 1.0)).collect();
         assert_eq!(on.first_non_finite(&xs), None);
-        for bad in [0, 4095, 4096, 17_000, n - 1] {
+        for bad in [0, 4095, 4096, n - 3_000, n - 1] {
             let mut ys = xs.clone();
             ys[bad].y = f64::NAN;
             if bad + 3 < n {

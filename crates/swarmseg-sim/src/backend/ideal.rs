@@ -135,9 +135,10 @@ impl<const D: usize, M: RobotModel<D>> Backend<D> for IdealBackend<D, M> {
         let h = dt / substeps as f64;
         let arena = self.arena;
         // Every robot's update reads only its own state: on rayon's threads for large swarms,
-        // the same numbers bit for bit. (A lower threshold for heavier headed robots made the
-        // backend's own step of 10⁴ unicycles 1.6× faster alone but the whole control step
-        // slower: docs/benchmarks.md.)
+        // the same numbers bit for bit. (Before the step ran on one of rayon's workers,
+        // `Threads::on_workers`, a lower threshold for heavier headed robots made the backend's
+        // own step of 10⁴ unicycles 1.6× faster alone but the whole control step slower:
+        // docs/benchmarks.md.)
         let parallel = self.q.len() >= PARALLEL_MIN;
         let held = self.command(cmd, h, parallel);
         // Then one pass over the robots a sub-step, each robot on its own: the plant and the

@@ -242,6 +242,22 @@ where
         &mut self,
         external: Option<&mut (dyn ExternalController<D> + '_)>,
     ) -> Result<(), SimError> {
+        match external {
+            // The whole step on one of rayon's workers (when the swarm's loops are threaded):
+            // an outside controller (a Python one) stays on the caller's thread.
+            None => {
+                let threads = self.threads;
+                threads.on_workers(|| self.stages(None))
+            }
+            external => self.stages(external),
+        }
+    }
+
+    /// The stages of [`Simulation::step_with`], in order.
+    fn stages(
+        &mut self,
+        external: Option<&mut (dyn ExternalController<D> + '_)>,
+    ) -> Result<(), SimError> {
         let step = self.step + 1;
         self.hear(step);
         self.estimate(step)?;
