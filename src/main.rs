@@ -2,6 +2,7 @@
 //! can drive it in-process.
 
 fn main() {
+    swarmseg_cli::join_global_pool();
     let code = swarmseg_cli::main_with(
         std::env::args_os(),
         &mut std::io::stdout(),

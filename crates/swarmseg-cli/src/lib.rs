@@ -18,6 +18,7 @@ mod progress;
 mod sweep_cmd;
 mod viewer;
 
+pub use swarmseg_sim::threads::join_global_pool;
 pub use sweep_cmd::swarm_image;
 
 use anyhow::Context;

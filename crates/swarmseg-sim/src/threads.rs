@@ -9,6 +9,19 @@ use swarmseg_core::{InOrder, Robots, Vector};
 /// they save: docs/benchmarks.md).
 pub const PARALLEL_MIN: usize = swarmseg_geometry::neighbors::PARALLEL_MIN;
 
+/// Makes the calling thread one of the threads of rayon's global pool (its worker 0; the pool
+/// as large as rayon makes it, `RAYON_NUM_THREADS` or one thread a core, this one counted).
+/// A program calls it first thing in `main` (the `swarmseg` command does): a step's parallel
+/// loops then fork from the thread that runs the step, which takes part in them, stays on
+/// its own core and keeps its cache (rapier's bodies among it). Returns whether it did; it
+/// does not once the global pool is built.
+pub fn join_global_pool() -> bool {
+    rayon::ThreadPoolBuilder::new()
+        .use_current_thread()
+        .build_global()
+        .is_ok()
+}
+
 /// Runs per-robot loops on all of rayon's threads, or in order for small swarms.
 #[derive(Clone, Copy, Debug)]
 pub struct Threads {
