@@ -202,13 +202,18 @@ macro_rules! rapier_physics {
                     ..Default::default()
                 };
                 // With rapier's threads built in, its step runs on a pool of the world's own,
-                // so that the count is the scene's whichever pool the run itself is on.
+                // so that the count is the scene's whichever pool the run itself is on; unless
+                // the run's pool has that many threads: then rapier forks from the thread that
+                // runs the step (a pool of its own would take every step away from that
+                // thread's core and cache, and put it to sleep until the step is done).
                 #[cfg(feature = "parallel")]
                 let world = {
                     let mut world = world;
-                    world
-                        .configure_thread_pool(settings.threads as usize)
-                        .expect("the operating system starts rapier's threads");
+                    if settings.threads as usize != rayon::current_num_threads() {
+                        world
+                            .configure_thread_pool(settings.threads as usize)
+                            .expect("the operating system starts rapier's threads");
+                    }
                     world
                 };
                 #[cfg(not(feature = "parallel"))]
