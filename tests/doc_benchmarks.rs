@@ -162,6 +162,73 @@ fn benchmarks_doc_quotes_its_quick_runs() {
     );
 }
 
+/// The run loop on rayon's pool (commit bbda0d9) against the build before it (9446090): the
+/// two binaries alternated three times a dimension, one file each a run
+/// (docs/benchmarks/quick/workers/, `before-Dd-k.csv` and `after-Dd-k.csv`).
+#[test]
+fn the_pool_change_is_its_side_by_side_runs() {
+    let runs = |build: &str, d: &str| -> Vec<Vec<Row>> {
+        (1..=3)
+            .map(|k| rows("benchmarks/quick/workers", &format!("{build}-{d}-{k}.csv")))
+            .collect()
+    };
+    // After over before, alternation by alternation, for one workload at one size.
+    let ratios = |d: &str, n: &str, method: &str| -> Vec<f64> {
+        runs("after", d)
+            .iter()
+            .zip(runs("before", d))
+            .map(|(a, b)| {
+                let at = |r: &[Row]| mean_at(r, n, method).expect("timed in every run");
+                at(a) / at(&b)
+            })
+            .collect()
+    };
+    let shares = |build: &str, d: &str| -> Vec<f64> {
+        runs(build, d)
+            .iter()
+            .map(|r| {
+                num(
+                    select(r, &[("method", "rapier-step"), ("n", "10000")])[0],
+                    "share",
+                )
+            })
+            .collect()
+    };
+    let x = |v: Vec<f64>| format!("{}×", span(v, d2));
+    let at_1000: Vec<f64> = ["2d", "3d"]
+        .iter()
+        .flat_map(|d| {
+            let mut both = ratios(d, "1000", "ideal-step");
+            both.extend(ratios(d, "1000", "rapier-step"));
+            both
+        })
+        .collect();
+    says(
+        "benchmarks.md",
+        &[
+            format!(
+                "at 10⁴ the ideal step took {} its time before in 2D and {} in 3D",
+                x(ratios("2d", "10000", "ideal-step")),
+                x(ratios("3d", "10000", "ideal-step"))
+            ),
+            format!(
+                "the whole rapier step {} (2D) and {} (3D), against {} at 10³, where no \
+                 code a step runs changed",
+                x(ratios("2d", "10000", "rapier-step")),
+                x(ratios("3d", "10000", "rapier-step")),
+                x(at_1000)
+            ),
+            format!(
+                "our share at 10⁴ went from {} to {} in 2D and from {} to {} in 3D",
+                span(shares("before", "2d"), d2),
+                span(shares("after", "2d"), d2),
+                span(shares("before", "3d"), d2),
+                span(shares("after", "3d"), d2)
+            ),
+        ],
+    );
+}
+
 /// The Markdown tables of `text`: each run of lines that start with `|`.
 fn tables_of(text: &str) -> Vec<String> {
     let mut tables = Vec::new();
