@@ -164,7 +164,8 @@ fn benchmarks_doc_quotes_its_quick_runs() {
 
 /// The run loop on rayon's pool (commit bbda0d9) against the build before it (9446090): the
 /// two binaries alternated three times a dimension, one file each a run
-/// (docs/benchmarks/quick/workers/, `before-Dd-k.csv` and `after-Dd-k.csv`).
+/// (docs/benchmarks/quick/workers/, `before-Dd-k.csv` and `after-Dd-k.csv`); and the threads'
+/// threshold, from 1,000 robots against from 20,000 (`threshold-from-T-2d-k.csv`).
 #[test]
 fn the_pool_change_is_its_side_by_side_runs() {
     let runs = |build: &str, d: &str| -> Vec<Vec<Row>> {
@@ -203,6 +204,35 @@ fn the_pool_change_is_its_side_by_side_runs() {
             both
         })
         .collect();
+    // The threshold: threads from 1,000 robots against from 20,000, two alternations.
+    let threshold = |method: &str, sizes: &[&str]| -> String {
+        let ratios = (1..=2).flat_map(|k| {
+            let file = |from: u32| {
+                rows(
+                    "benchmarks/quick/workers",
+                    &format!("threshold-from-{from}-2d-{k}.csv"),
+                )
+            };
+            let (on, off) = (file(1000), file(20000));
+            sizes
+                .iter()
+                .map(|n| mean_at(&on, n, method).unwrap() / mean_at(&off, n, method).unwrap())
+                .collect::<Vec<_>>()
+        });
+        format!("{}×", span(ratios, d2))
+    };
+    let (small, large) = (["1000", "2000"], ["5000", "10000"]);
+    says(
+        "benchmarks.md",
+        &[format!(
+            "with the threads the ideal step took {} its time at 1,000 and 2,000 robots and {} at \
+             5,000 and 10⁴, the rapier step {} and {}",
+            threshold("ideal-step", &small),
+            threshold("ideal-step", &large),
+            threshold("rapier-step", &small),
+            threshold("rapier-step", &large)
+        )],
+    );
     says(
         "benchmarks.md",
         &[

@@ -85,10 +85,9 @@ pub const MAX_PAIRS: usize = 500_000_000;
 /// Swarms at least this large are searched on rayon's threads by a search with
 /// [`NeighborSearch::parallel`] (below it, the threads cost more than they save). The run
 /// loop's per-robot loops start at the same size. Measured on two cores with the step on one
-/// of rayon's workers (`swarmseg bench step --only ideal-step,rapier-step`, threads on from
-/// 1,000 robots against from 20,000, two alternations): at 1,000 and 2,000 robots the threads
-/// made the ideal step 1.2–1.6× slower, at 5,000 0.75–0.97× its time, at 10⁴ 0.61–0.75×
-/// (docs/benchmarks.md, "Our loops on the second core").
+/// of rayon's workers, threads from 1,000 robots against from 20,000: with them the ideal step
+/// took 1.21–1.60× its time at 1,000 and 2,000 robots, 0.61–0.97× at 5,000 and 10⁴
+/// (docs/benchmarks.md, "Our loops on the second core", with its data).
 pub const PARALLEL_MIN: usize = 5_000;
 
 /// The result of one pass: `C_i`, `K_i` and the cohesion links of every robot.
