@@ -58,6 +58,18 @@ fn a_run_is_the_same_on_any_number_of_rapier_threads() {
         assert_eq!(one, many, "summary on 1 thread vs {threads}");
         assert!(poses_one == poses_many, "poses on 1 thread vs {threads}");
     }
+    // Built and run on a thread of a pool of as many threads as the scene asks, rapier forks
+    // from that thread instead of going to a pool of its own (docs/semantics.md §5.2).
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let (forked, poses_forked) = pool.install(|| run(2));
+    assert_eq!(
+        one, forked,
+        "summary on 1 thread vs 2 forked from the run's pool"
+    );
+    assert!(poses_one == poses_forked, "poses on 1 thread vs 2 forked");
 }
 
 #[cfg(not(feature = "parallel"))]

@@ -203,13 +203,17 @@ macro_rules! rapier_physics {
                 };
                 // With rapier's threads built in, its step runs on a pool of the world's own,
                 // so that the count is the scene's whichever pool the run itself is on; unless
-                // the run's pool has that many threads: then rapier forks from the thread that
-                // runs the step (a pool of its own would take every step away from that
-                // thread's core and cache, and put it to sleep until the step is done).
+                // the world is built on a thread of a pool with that many threads (the
+                // `swarmseg` command's, a sweep's): then rapier forks from the thread that runs
+                // the step (a pool of its own would take every step away from that thread's
+                // core and cache, and put it to sleep until the step is done). From a thread
+                // outside any pool, each of rapier's parallel loops would be handed over alone.
                 #[cfg(feature = "parallel")]
                 let world = {
                     let mut world = world;
-                    if settings.threads as usize != rayon::current_num_threads() {
+                    let on_a_pool_of_that_many = rayon::current_thread_index().is_some()
+                        && settings.threads as usize == rayon::current_num_threads();
+                    if !on_a_pool_of_that_many {
                         world
                             .configure_thread_pool(settings.threads as usize)
                             .expect("the operating system starts rapier's threads");
