@@ -227,3 +227,73 @@ fn walls_hold_a_pushed_robot() {
     walls_hold::<2>();
     walls_hold::<3>();
 }
+
+/// A walled crowd pushed together under a force limit and a speed cap: many contacts a body
+/// and bodies over the cap, so the threads' loops keep writes to apply.
+fn crowd<const D: usize>(threaded: bool) -> RapierBackend<D, Holonomic>
+where
+    Dim<D>: Physics<D>,
+{
+    let act = Actuator {
+        mass: 1.0,
+        max_force: Some(1.0),
+        max_speed: Some(0.3),
+    };
+    let side = 12;
+    let count = if D == 2 { side * side } else { side * side * 3 };
+    let at: Vec<Vector<D>> = (0..count)
+        .map(|k| {
+            let cell = [k % side, (k / side) % side, k / (side * side)];
+            Vector::<D>::from_fn(|i, _| -0.4 + 0.07 * cell[i] as f64)
+        })
+        .collect();
+    let mut b = backend::<D>(&walled_scene(D), act, &at);
+    b.threads = Threads::forced(threaded);
+    b.writes = if threaded {
+        vec![None; count]
+    } else {
+        Vec::new()
+    };
+    b.read_back(false, true, true);
+    b
+}
+
+/// The backend's per-body loops on the threads (the commands, the reads with the speed cap,
+/// the contact pairs) leave the world, the robots and the reports exactly as the loops in
+/// order do, step after step.
+fn threads_change_nothing<const D: usize>()
+where
+    Dim<D>: Physics<D>,
+{
+    // The loops fork only from one of rayon's workers.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let (mut on, mut off) = (pool.install(|| crowd::<D>(true)), crowd::<D>(false));
+    let (mut capped, mut touching) = (0, 0);
+    for step in 0..60 {
+        // Toward the centre, hard enough that the fastest reach the cap.
+        let u: Vec<Vector<D>> = off.positions().iter().map(|q| -q * 20.0).collect();
+        let a = pool.install(|| on.step(&Commands::of(u.clone()), &mut |_, _| {}));
+        let b = off.step(&Commands::of(u), &mut |_, _| {});
+        assert_eq!(a, b, "{D}D, step {step}: the reports");
+        assert_eq!(on.positions(), off.positions(), "{D}D, step {step}");
+        assert_eq!(on.velocities(), off.velocities(), "{D}D, step {step}");
+        let cap = 0.3 * (1.0 - 1e-6);
+        capped += off.velocities().iter().filter(|v| v.norm() >= cap).count();
+        touching = touching.max(b.contacts_active);
+    }
+    assert!(capped > 0, "{D}D: no body reached the cap");
+    assert!(touching > 50, "{D}D: {touching} pairs touching at most");
+    assert!(
+        on.writes.iter().all(Option::is_none),
+        "{D}D: every write applied"
+    );
+}
+
+#[test]
+fn threads_change_nothing_in_the_backend() {
+    threads_change_nothing::<2>();
+    threads_change_nothing::<3>();
+}
