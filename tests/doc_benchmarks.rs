@@ -46,7 +46,7 @@ fn quick(file: &str) -> Vec<Row> {
 }
 
 /// The mean of `method` at `n` robots in `rows`.
-fn mean_at(rows: &[Row], n: &str, method: &str) -> Option<f64> {
+pub(crate) fn mean_at(rows: &[Row], n: &str, method: &str) -> Option<f64> {
     select(rows, &[("n", n), ("method", method)])
         .first()
         .map(|r| num(r, "mean_s"))
@@ -159,103 +159,6 @@ fn benchmarks_doc_quotes_its_quick_runs() {
             share_at_10k("step-2d.csv"),
             share_at_10k("step-3d.csv"),
         )],
-    );
-}
-
-/// The run loop on rayon's pool (commit bbda0d9) against the build before it (9446090): the
-/// two binaries alternated three times a dimension, one file each a run
-/// (docs/benchmarks/quick/workers/, `before-Dd-k.csv` and `after-Dd-k.csv`); and the threads'
-/// threshold, from 1,000 robots against from 20,000 (`threshold-from-T-2d-k.csv`).
-#[test]
-fn the_pool_change_is_its_side_by_side_runs() {
-    let runs = |build: &str, d: &str| -> Vec<Vec<Row>> {
-        (1..=3)
-            .map(|k| rows("benchmarks/quick/workers", &format!("{build}-{d}-{k}.csv")))
-            .collect()
-    };
-    // After over before, alternation by alternation, for one workload at one size.
-    let ratios = |d: &str, n: &str, method: &str| -> Vec<f64> {
-        runs("after", d)
-            .iter()
-            .zip(runs("before", d))
-            .map(|(a, b)| {
-                let at = |r: &[Row]| mean_at(r, n, method).expect("timed in every run");
-                at(a) / at(&b)
-            })
-            .collect()
-    };
-    let shares = |build: &str, d: &str| -> Vec<f64> {
-        runs(build, d)
-            .iter()
-            .map(|r| {
-                num(
-                    select(r, &[("method", "rapier-step"), ("n", "10000")])[0],
-                    "share",
-                )
-            })
-            .collect()
-    };
-    let x = |v: Vec<f64>| format!("{}×", span(v, d2));
-    let at_1000: Vec<f64> = ["2d", "3d"]
-        .iter()
-        .flat_map(|d| {
-            let mut both = ratios(d, "1000", "ideal-step");
-            both.extend(ratios(d, "1000", "rapier-step"));
-            both
-        })
-        .collect();
-    // The threshold: threads from 1,000 robots against from 20,000, two alternations.
-    let threshold = |method: &str, sizes: &[&str]| -> String {
-        let ratios = (1..=2).flat_map(|k| {
-            let file = |from: u32| {
-                rows(
-                    "benchmarks/quick/workers",
-                    &format!("threshold-from-{from}-2d-{k}.csv"),
-                )
-            };
-            let (on, off) = (file(1000), file(20000));
-            sizes
-                .iter()
-                .map(|n| mean_at(&on, n, method).unwrap() / mean_at(&off, n, method).unwrap())
-                .collect::<Vec<_>>()
-        });
-        format!("{}×", span(ratios, d2))
-    };
-    let (small, large) = (["1000", "2000"], ["5000", "10000"]);
-    says(
-        "benchmarks.md",
-        &[format!(
-            "with the threads the ideal step took {} its time at 1,000 and 2,000 robots and {} at \
-             5,000 and 10⁴, the rapier step {} and {}",
-            threshold("ideal-step", &small),
-            threshold("ideal-step", &large),
-            threshold("rapier-step", &small),
-            threshold("rapier-step", &large)
-        )],
-    );
-    says(
-        "benchmarks.md",
-        &[
-            format!(
-                "at 10⁴ the ideal step took {} its time before in 2D and {} in 3D",
-                x(ratios("2d", "10000", "ideal-step")),
-                x(ratios("3d", "10000", "ideal-step"))
-            ),
-            format!(
-                "the whole rapier step {} (2D) and {} (3D), against {} at 10³, where no \
-                 code a step runs changed",
-                x(ratios("2d", "10000", "rapier-step")),
-                x(ratios("3d", "10000", "rapier-step")),
-                x(at_1000)
-            ),
-            format!(
-                "our share at 10⁴ went from {} to {} in 2D and from {} to {} in 3D",
-                span(shares("before", "2d"), d2),
-                span(shares("after", "2d"), d2),
-                span(shares("before", "3d"), d2),
-                span(shares("after", "3d"), d2)
-            ),
-        ],
     );
 }
 

@@ -43,6 +43,9 @@ mod doc_benchmarks;
 #[path = "../doc_claims.rs"]
 mod doc_claims;
 
+#[path = "../doc_side_by_side.rs"]
+mod doc_side_by_side;
+
 #[path = "../doc_claims_baselines.rs"]
 mod doc_claims_baselines;
 

@@ -36,26 +36,6 @@ impl Threads {
         }
     }
 
-    /// The loops on the threads (`on`) or in order, whatever the swarm's size (for tests that
-    /// set the two side by side).
-    #[cfg(test)]
-    pub(crate) fn forced(on: bool) -> Self {
-        Self { on }
-    }
-
-    /// Whether this swarm's loops go to rayon's threads.
-    pub fn is_on(&self) -> bool {
-        self.on
-    }
-
-    /// Whether a loop called here should go to the threads: they are on, and this is one of
-    /// rayon's workers, so the loop forks on its pool (from outside, handing each loop over
-    /// costs more than it saves: [`Threads::on_workers`]). Loops that run in order otherwise
-    /// must give the same numbers either way.
-    pub fn fork_here(&self) -> bool {
-        self.on && rayon::current_thread_index().is_some()
-    }
-
     /// Runs `f` on one of rayon's workers, when this swarm's loops go to the threads and the
     /// caller is not a worker already (a sweep's runs are): each of a step's parallel loops is
     /// then a fork on the pool that the worker itself takes part in. Called from outside the

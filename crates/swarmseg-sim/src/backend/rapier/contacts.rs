@@ -4,7 +4,6 @@
 
 use super::physics::Physics;
 use crate::backend::StepReport;
-use crate::threads::Threads;
 use swarmseg_core::Dim;
 
 /// The pairs touching after the last rapier step, and scratch for this step's.
@@ -18,8 +17,6 @@ pub(super) struct Contacts {
     walls_scratch: Vec<(u32, u32)>,
     /// rapier rests bodies a few µm apart: a contact point this close counts as touching.
     touch_tolerance: f64,
-    /// The pairs as the threads read them (`i`, `j`, impulse, closest point).
-    readings: Vec<(u32, u32, f64, f64)>,
 }
 
 impl Contacts {
@@ -31,7 +28,6 @@ impl Contacts {
             walls_touching: Vec::new(),
             walls_scratch: Vec::new(),
             touch_tolerance,
-            readings: Vec::new(),
         }
     }
 
@@ -42,7 +38,6 @@ impl Contacts {
         world: &<Dim<D> as Physics<D>>::World,
         n: u32,
         h: f64,
-        threads: Threads,
         report: &mut StepReport,
     ) where
         Dim<D>: Physics<D>,
@@ -51,7 +46,7 @@ impl Contacts {
         self.walls_scratch.clear();
         let tol = self.touch_tolerance;
         let (scratch, walls) = (&mut self.scratch, &mut self.walls_scratch);
-        let mut visit = |a: u32, b: u32, impulse: f64, closest: f64| {
+        <Dim<D>>::contact_pairs(world, &mut |a, b, impulse, closest| {
             // Touching: the solver pushed the pair apart this step, or a contact point is at
             // (or within a hair of) zero distance.
             let touching = impulse > 0.0 || closest <= tol;
@@ -69,17 +64,7 @@ impl Contacts {
             if touching {
                 scratch.push((lo, hi));
             }
-        };
-        if threads.fork_here() {
-            // The pairs read on the threads, then tallied here in the same order (the sums'
-            // rounding is the loop's in order).
-            super::shared::pair_readings::<D>(world, &mut self.readings);
-            for &(a, b, impulse, closest) in &self.readings {
-                visit(a, b, impulse, closest);
-            }
-        } else {
-            <Dim<D>>::contact_pairs(world, &mut visit);
-        }
+        });
         report.contacts_started += onsets(&mut self.scratch, &self.touching);
         report.contacts_active = self.scratch.len();
         std::mem::swap(&mut self.touching, &mut self.scratch);

@@ -258,7 +258,6 @@
 
 mod contacts;
 mod physics;
-mod shared;
 
 pub use crate::models::BodyPose;
 pub use physics::{Ball, Physics, WorldSettings};
@@ -266,7 +265,6 @@ pub use physics::{Ball, Physics, WorldSettings};
 use super::{Backend, Commands, Plant, StepReport, SubstepFn};
 use crate::models::{RigidBody, RigidDrive, RobotModel};
 use crate::spec::{Arena, Recycling, Split};
-use crate::threads::Threads;
 use swarmseg_core::{Dim, Vector};
 
 /// rapier's broad phase is rebuilt once the bodies have moved this many body radii on average
@@ -362,10 +360,6 @@ where
     order: Vec<u32>,
     /// `R_b`.
     radius: f64,
-    /// Whether the per-body loops go to rayon's threads ([`shared`]: where the step runs on one
-    /// of their workers), and the writes they keep (one slot a body when they can).
-    threads: Threads,
-    writes: Vec<Option<shared::Write<D>>>,
 }
 
 /// One body of a world, as a model sees it ([`RigidBody`]).
@@ -492,12 +486,7 @@ where
             fast: Vec::new(),
             order: Vec::new(),
             radius: ball.radius,
-            threads: Threads::for_swarm(n),
-            writes: Vec::new(),
         };
-        if backend.threads.is_on() {
-            backend.writes = vec![None; n];
-        }
         backend.read_back(false, true, true);
         backend
     }
@@ -621,26 +610,15 @@ where
     fn read_back(&mut self, cap: bool, fresh: bool, last: bool) -> f64 {
         let part = self.part;
         let mut skid = 0.0f64;
-        if self.threads.fork_here() {
-            let out = shared::Readings {
-                q: &mut self.q,
-                v: &mut self.v,
-                servos: &mut self.servos,
-                writes: &mut self.writes,
+        let robots = self.q.iter_mut().zip(&mut self.v).zip(&mut self.servos);
+        for (b, ((q, v), s)) in self.bodies.iter().zip(robots) {
+            let mut body = BodyRef::<D> {
+                world: &mut self.world,
+                body: *b,
             };
-            let (world, bodies) = (&mut self.world, &self.bodies);
-            skid = shared::read_back(world, bodies, &self.drive, out, part, cap, fresh);
-        } else {
-            let robots = self.q.iter_mut().zip(&mut self.v).zip(&mut self.servos);
-            for (b, ((q, v), s)) in self.bodies.iter().zip(robots) {
-                let mut body = BodyRef::<D> {
-                    world: &mut self.world,
-                    body: *b,
-                };
-                let r = self.drive.read(s, &mut body, part, cap, fresh);
-                (*q, *v) = (r.q, r.v);
-                skid = skid.max(r.skid);
-            }
+            let r = self.drive.read(s, &mut body, part, cap, fresh);
+            (*q, *v) = (r.q, r.v);
+            skid = skid.max(r.skid);
         }
         if M::HEADED && last {
             for (theta, s) in self.headings.iter_mut().zip(&self.servos) {
@@ -675,7 +653,7 @@ where
         self.physics_time += start.elapsed();
         let n = self.bodies.len() as u32;
         self.contacts
-            .collect::<D>(&self.world, n, self.part, self.threads, report);
+            .collect::<D>(&self.world, n, self.part, report);
     }
 
     /// One sub-step of `h` under the held command (`first`/`last`: the control step's), in one
@@ -746,12 +724,14 @@ where
         self.maybe_rebuild_broad_phase();
         let mut report = StepReport::default();
         let dt = self.h * self.substeps as f64;
-        let (drives, threaded) = (cmd.drive.as_deref(), self.threads.fork_here());
-        let servos = &mut self.servos;
-        let tally = shared::command(&self.drive, servos, &cmd.u, drives, dt, self.h, threaded);
-        report.max_applied = tally.max_applied;
-        report.saturated = tally.saturated;
-        report.over_limit = tally.over_limit;
+        let drives = cmd.drive.as_deref();
+        for (i, (s, u)) in self.servos.iter_mut().zip(&cmd.u).enumerate() {
+            let drive = drives.and_then(|d| d[i]);
+            let applied = self.drive.command(s, u, dt, self.h, drive);
+            report.max_applied = report.max_applied.max(applied.force);
+            report.saturated += usize::from(applied.saturated);
+            report.over_limit += usize::from(applied.over);
+        }
         for k in 1..=self.substeps {
             let skid = self.substep(k == 1, k == self.substeps, &mut report);
             report.max_skid_speed = report.max_skid_speed.max(skid);

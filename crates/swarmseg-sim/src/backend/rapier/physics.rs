@@ -13,10 +13,10 @@ use swarmseg_geometry::Space;
 /// ([`super::RapierBackend`]) is written once over them. Implemented for `Dim<2>` and `Dim<3>` by one
 /// macro (`rapier_physics!`), the crates' APIs being the same but for their paths.
 pub trait Physics<const D: usize>: Space<D> {
-    /// rapier's `PhysicsWorld` (read from many threads at once: [`super::shared`]).
-    type World: Send + Sync;
+    /// rapier's `PhysicsWorld`.
+    type World: Send;
     /// rapier's `RigidBodyHandle`.
-    type Body: Copy + Send + Sync;
+    type Body: Copy + Send;
 
     /// An empty world without gravity stepping `h` seconds (see [`WorldSettings`]).
     fn world(h: f64, settings: &WorldSettings) -> Self::World;
@@ -48,23 +48,7 @@ pub trait Physics<const D: usize>: Space<D> {
         world: &mut Self::World,
         body: Self::Body,
         max: Option<f64>,
-    ) -> (Vector<D>, Vector<D>) {
-        let (q, v, capped) = Self::peek_capped(world, body, max);
-        if capped {
-            Self::set_linvel(world, body, &v);
-        }
-        (q, v)
-    }
-    /// The body's position and its velocity capped at `max` (if any), without writing the
-    /// cap back; `true` when it capped (then [`Physics::set_linvel`] of that velocity gives
-    /// the body exactly it: rapier's `f32` is exact in `f64`).
-    fn peek_capped(
-        world: &Self::World,
-        body: Self::Body,
-        max: Option<f64>,
-    ) -> (Vector<D>, Vector<D>, bool);
-    /// Sets the body's velocity (and wakes it).
-    fn set_linvel(world: &mut Self::World, body: Self::Body, v: &Vector<D>);
+    ) -> (Vector<D>, Vector<D>);
     /// One rapier step.
     fn step(world: &mut Self::World);
     /// Sets how far ahead of touching rapier makes contacts from the next step on, m (with
@@ -76,18 +60,7 @@ pub trait Physics<const D: usize>: Space<D> {
     /// Calls `f(i, j, impulse, closest)` for every narrow-phase contact pair: the robots'
     /// indices, the pair's total impulse this step and its closest contact-point distance
     /// (`∞` without points).
-    fn contact_pairs(world: &Self::World, f: &mut impl FnMut(u32, u32, f64, f64)) {
-        for pair in Self::pairs(world) {
-            let (a, b, impulse, closest) = Self::pair_reading(pair);
-            f(a, b, impulse, closest);
-        }
-    }
-    /// rapier's `ContactPair`.
-    type Pair: Sync;
-    /// The narrow phase's contact pairs, in its order.
-    fn pairs(world: &Self::World) -> impl Iterator<Item = &Self::Pair>;
-    /// A pair as [`Physics::contact_pairs`] reads it: `(i, j, impulse, closest)`.
-    fn pair_reading(pair: &Self::Pair) -> (u32, u32, f64, f64);
+    fn contact_pairs(world: &Self::World, f: &mut impl FnMut(u32, u32, f64, f64));
     /// Puts the body at `q` with velocity `v`.
     fn teleport(world: &mut Self::World, body: Self::Body, q: &Vector<D>, v: &Vector<D>);
 
@@ -323,32 +296,27 @@ macro_rules! rapier_physics {
                     yaw_rate: $yaw::rate(b.angvel()),
                 }
             }
-            fn peek_capped(
-                world: &Self::World,
+            fn read_capped(
+                world: &mut Self::World,
                 body: Self::Body,
                 max: Option<f64>,
-            ) -> (Vector<$d>, Vector<$d>, bool) {
+            ) -> (Vector<$d>, Vector<$d>) {
                 // Read through `Index`: `IndexMut` marks the body modified for rapier's next
-                // step, which only a body over the cap is (`set_linvel`).
+                // step, which only a body over the cap is.
                 let b = &world.bodies[body];
                 let (q, mut v) = (b.translation().to_array(), b.linvel());
-                let mut capped = false;
                 if let Some(max) = max {
                     let speed = v.length() as f64;
                     if speed > max {
                         v *= (max / speed) as f32;
-                        capped = true;
+                        world.bodies[body].set_linvel(v, true);
                     }
                 }
                 let v = v.to_array();
                 (
                     Vector::<$d>::from_fn(|k, _| q[k] as f64),
                     Vector::<$d>::from_fn(|k, _| v[k] as f64),
-                    capped,
                 )
-            }
-            fn set_linvel(world: &mut Self::World, body: Self::Body, v: &Vector<$d>) {
-                world.bodies[body].set_linvel(to_rapier!($rapier, v), true);
             }
             fn step(world: &mut Self::World) {
                 world.step();
@@ -367,20 +335,18 @@ macro_rules! rapier_physics {
                     p.normalized_contact_recycle_distance = 0.5 * p.normalized_prediction_distance;
                 }
             }
-            type Pair = $rapier::prelude::ContactPair;
-            fn pairs(world: &Self::World) -> impl Iterator<Item = &Self::Pair> {
-                world.narrow_phase.contact_pairs()
-            }
-            fn pair_reading(pair: &Self::Pair) -> (u32, u32, f64, f64) {
-                let closest = pair
-                    .manifolds()
-                    .iter()
-                    .flat_map(|m| m.points.iter().map(|p| p.dist as f64))
-                    .fold(f64::INFINITY, f64::min);
-                // The `i`-th collider is robot `i`'s (`add_ball`).
-                let a = pair.collider1.into_raw_parts().0;
-                let b = pair.collider2.into_raw_parts().0;
-                (a, b, pair.total_impulse_magnitude() as f64, closest)
+            fn contact_pairs(world: &Self::World, f: &mut impl FnMut(u32, u32, f64, f64)) {
+                for pair in world.narrow_phase.contact_pairs() {
+                    let closest = pair
+                        .manifolds()
+                        .iter()
+                        .flat_map(|m| m.points.iter().map(|p| p.dist as f64))
+                        .fold(f64::INFINITY, f64::min);
+                    // The `i`-th collider is robot `i`'s (`add_ball`).
+                    let a = pair.collider1.into_raw_parts().0;
+                    let b = pair.collider2.into_raw_parts().0;
+                    f(a, b, pair.total_impulse_magnitude() as f64, closest);
+                }
             }
             fn teleport(world: &mut Self::World, body: Self::Body, q: &Vector<$d>, v: &Vector<$d>) {
                 let b = &mut world.bodies[body];
