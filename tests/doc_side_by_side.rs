@@ -38,15 +38,21 @@ impl SideBySide {
             .collect()
     }
 
-    /// `build`'s share line at 10⁴, run by run, as `lo–hi`.
-    fn shares(&self, build: &str, d: &str) -> String {
+    /// The share line at 10⁴, run by run, as `lo–hi`: before and after in 2D, then in 3D.
+    fn shares(&self) -> [String; 4] {
         let at_10k = |r: &Vec<Row>| {
             num(
                 select(r, &[("method", "rapier-step"), ("n", "10000")])[0],
                 "share",
             )
         };
-        span(self.runs(build, d).iter().map(at_10k), d2)
+        let of = |build: &str, d: &str| span(self.runs(build, d).iter().map(at_10k), d2);
+        [
+            of("before", "2d"),
+            of("after", "2d"),
+            of("before", "3d"),
+            of("after", "3d"),
+        ]
     }
 }
 
@@ -77,6 +83,7 @@ fn the_pool_change_is_its_side_by_side_runs() {
         x(ratios.collect())
     };
     let (small, large) = (["1000", "2000"], ["5000", "10000"]);
+    let [b2, a2, b3, a3] = runs.shares();
     says(
         "benchmarks.md",
         &[format!(
@@ -103,13 +110,7 @@ fn the_pool_change_is_its_side_by_side_runs() {
                 x(runs.ratios("3d", "10000", "rapier-step")),
                 x(at_1000)
             ),
-            format!(
-                "our share at 10⁴ went from {} to {} in 2D and from {} to {} in 3D",
-                runs.shares("before", "2d"),
-                runs.shares("after", "2d"),
-                runs.shares("before", "3d"),
-                runs.shares("after", "3d")
-            ),
+            format!("our share at 10⁴ went from {b2} to {a2} in 2D and from {b3} to {a3} in 3D"),
         ],
     );
 }
@@ -122,15 +123,13 @@ fn the_threaded_bookkeeping_is_its_side_by_side_runs() {
     let runs = SideBySide {
         dir: "benchmarks/quick/bookkeeping",
     };
+    let [b2, a2, b3, a3] = runs.shares();
     says(
         "benchmarks.md",
         &[
             format!(
-                "our share at 10⁴ read {} before and {} after in 2D, {} before and {} after in 3D",
-                runs.shares("before", "2d"),
-                runs.shares("after", "2d"),
-                runs.shares("before", "3d"),
-                runs.shares("after", "3d")
+                "our share at 10⁴ read {b2} before and {a2} after in 2D, {b3} before and {a3} \
+                 after in 3D"
             ),
             format!(
                 "the crowd's step at 10⁴ took {} its time before in 2D and {} in 3D, against {} \
