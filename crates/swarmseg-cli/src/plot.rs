@@ -549,12 +549,12 @@ fn axis_panels(
         .x_desc(short)
         .label_style(("sans-serif", 13))
         .draw()?;
+    // The median of the tables (docs/semantics.md §6 "Study tables": the mean of the two
+    // middle runs for an even count), not a quantile of its own.
     let max_steps = cells
         .iter()
-        .filter_map(|c| c.quantile(0.5))
-        .max()
-        .unwrap_or(1)
-        .max(1) as f64;
+        .filter_map(|c| c.median_steps().0)
+        .fold(1.0, f64::max);
     let mut bottom = ChartBuilder::on(bottom_area)
         .margin(12)
         .x_label_area_size(40)
@@ -580,7 +580,7 @@ fn axis_panels(
         top.draw_series(frac.iter().map(|&p| Circle::new(p, 4, c.filled())))?;
         let med: Vec<(f64, f64)> = pts
             .iter()
-            .filter_map(|(x, cs)| Some((*x, cs.quantile(0.5)? as f64)))
+            .filter_map(|(x, cs)| Some((*x, cs.median_steps().0?)))
             .collect();
         bottom.draw_series(LineSeries::new(med.clone(), c.stroke_width(2)))?;
         bottom.draw_series(med.iter().map(|&p| Circle::new(p, 4, c.filled())))?;
