@@ -417,7 +417,7 @@ fn contact_defaults_cost_is_its_run() {
 
 /// The rapier module's source, and its doc text (its `//!` lines without the marker,
 /// whitespace collapsed).
-fn rapier_module_docs() -> (String, String) {
+pub(crate) fn rapier_module_docs() -> (String, String) {
     let module = common::root().join("crates/swarmseg-sim/src/backend/rapier/mod.rs");
     let text = std::fs::read_to_string(&module).unwrap();
     let prose: Vec<&str> = text.lines().filter_map(|l| l.strip_prefix("//!")).collect();

@@ -1,9 +1,11 @@
 //! docs/benchmarks.md's readings of two builds timed side by side, held to their data: the
 //! binaries alternated three times a dimension, one `--csv` file a run, checked in under
 //! docs/benchmarks/quick/<change>/ as `before-Dd-K.csv` and `after-Dd-K.csv` (K = 1, 2, 3).
+//! And the rapier module docs' table of two split rules run side by side over two studies.
 
 use crate::claims;
-use crate::doc_benchmarks::mean_at;
+use crate::doc_benchmarks::{mean_at, rapier_module_docs};
+use swarmseg::swarmseg_study::stats;
 
 use claims::*;
 
@@ -140,4 +142,107 @@ fn the_threaded_bookkeeping_is_its_side_by_side_runs() {
             ),
         ],
     );
+}
+
+/// The pair rule tried as the default: the robustness and baselines studies under it
+/// (docs/contact-scale/split-pairs/) against their own runs under `fastest`, cell by cell, as
+/// the rapier module docs' table writes them; every other backend's rows unchanged, and every
+/// fraction within the interval of the other rule's.
+#[test]
+fn the_pair_rule_trial_is_its_runs() {
+    // (study, the table's label, the runs' cells but for σ, the σ the table has)
+    let all = ["0.01", "0.02", "0.05", "0.1"];
+    let table: [(&str, &str, &str, &[&str]); 3] = [
+        ("robustness", "robustness", "backend=rapier", &all),
+        (
+            "baselines",
+            "baselines, curve",
+            "curve, backend=rapier",
+            &all,
+        ),
+        (
+            "baselines",
+            "baselines, santos2014",
+            "santos2014, backend=rapier",
+            &all[2..],
+        ),
+    ];
+    let (text, prose) = rapier_module_docs();
+    let mut lines = 0;
+    for study in ["robustness", "baselines"] {
+        let fastest = rows(study, "runs.csv");
+        let pairs = rows("contact-scale/split-pairs", &format!("{study}-runs.csv"));
+        assert_eq!(fastest.len(), pairs.len(), "{study}: the same runs");
+        for (f, p) in fastest.iter().zip(&pairs) {
+            assert_eq!(f["run"], p["run"]);
+            if f["backend"] != "rapier" {
+                assert_eq!(f, p, "{study}: only rapier rows move");
+            }
+        }
+        // Every cell's fraction within the interval of the other rule's.
+        let cells: std::collections::BTreeSet<&String> =
+            fastest.iter().map(|r| &r["cell"]).collect();
+        for cell in cells {
+            let interval = |rows: &[Row]| {
+                let runs = select(rows, &[("cell", cell)]);
+                stats::wilson(runs.iter().filter(|r| segregated(r)).count(), runs.len())
+            };
+            let (a, b) = (interval(&fastest), interval(&pairs));
+            assert!(
+                a.1 >= b.0 && b.1 >= a.0,
+                "{study}, {cell}: the fractions differ"
+            );
+        }
+        for &(_, label, prefix, sigmas) in table.iter().filter(|t| t.0 == study) {
+            for sigma in sigmas {
+                let cell = format!("{prefix}, faults.position_noise={sigma}");
+                let (a, b) = (
+                    select(&fastest, &[("cell", &cell)]),
+                    select(&pairs, &[("cell", &cell)]),
+                );
+                let deepest = |r: &[&Row]| {
+                    d1(1e3
+                        * r.iter()
+                            .map(|r| num(r, "max_penetration"))
+                            .fold(0.0, f64::max))
+                };
+                let seg = |r: &[&Row]| r.iter().filter(|r| segregated(r)).count();
+                let line = format!(
+                    "//! | {label} | σ = {sigma} m | {} → {} | {} → {} mm | {} → {} of {} |",
+                    d0(sum(&a, "collisions")),
+                    d0(sum(&b, "collisions")),
+                    deepest(&a),
+                    deepest(&b),
+                    seg(&a),
+                    seg(&b),
+                    a.len()
+                );
+                assert!(
+                    text.contains(&line),
+                    "the rapier module docs should read {line:?}"
+                );
+                lines += 1;
+            }
+        }
+        if study == "baselines" {
+            // The run followed: its onsets and depth under both rules.
+            let cell = "santos2014, backend=rapier, faults.position_noise=0.1";
+            let run = |r: &[Row]| {
+                let r = select(r, &[("seed", "5030540386722796548"), ("cell", cell)]);
+                assert_eq!(r.len(), 1);
+                (
+                    d0(num(r[0], "collisions")),
+                    d1(1e3 * num(r[0], "max_penetration")),
+                )
+            };
+            let ((c0, m0), (c1, m1)) = (run(&fastest), run(&pairs));
+            let phrase =
+                format!("{c0} onsets and {m0} mm under `fastest`, {c1} and {m1} mm under `pairs`");
+            assert!(
+                prose.contains(&squash(&phrase)),
+                "the rapier module docs should say {phrase:?}"
+            );
+        }
+    }
+    assert_eq!(lines, 10, "the table's ten rows");
 }

@@ -134,7 +134,9 @@
 //!   1.65× rapier's defaults, over the 1.25× target by 0.40×, and it keeps neither of the
 //!   other constraints: without splitting a head-on pair at 50 m/s tunnels, and with 4
 //!   iterations a pushed column jitters. The cheapest that keeps them all is split by pairs
-//!   at 1.89× (an upper bound: it ran beside other rows), then the defaults. Every setting with a fixed prediction below
+//!   at 1.89× (an upper bound: it ran beside other rows), then the defaults; tried as the
+//!   default, the pair rule let bodies under unlimited forces sink up to 99 mm (below), so
+//!   the defaults stay. Every setting with a fixed prediction below
 //!   `2·R_b`, rapier's 0.02 m or 0.05 m, sinks the crowd far past the target:
 //!   bounded recycling alone does not hold a pressed crowd; only a prediction that reaches as
 //!   far as the bodies close does.
@@ -149,9 +151,9 @@
 //!   closes more than `2·R_b` in it (by the difference of the two bodies' velocities), into as
 //!   many parts as that pair needs: the crowd sinks about as without splitting, and two bodies
 //!   fired head-on split and sink as under the default at 50 and at 400 m/s, while two fast
-//!   bodies abreast never split (`tests/contact_physics.rs`). It is opt-in in this version:
-//!   as the default it would move every rapier run that splits, and the studies' rapier rows
-//!   would have to be regenerated with it.
+//!   bodies abreast never split (`tests/contact_physics.rs`). It stays opt-in: tried as the
+//!   default, it let bodies under unlimited forces sink far deeper ("The pair rule as the
+//!   default: tried, not kept", below).
 //! - **The rest is the prediction distance.** With the prediction fixed at 0.1 m (`2·R_b`,
 //!   where the adaptive one sits whenever some body moves more than a centimetre a step) the
 //!   crowd costs about what it costs without splitting: every pair within 0.1 m of touching
@@ -162,6 +164,43 @@
 //!   motion within the step, so slowly closing neighbours inside the prediction distance get
 //!   no contact; tried with a build of its own over the crowd's first 10³ steps, it sank the
 //!   crowd deeper than the fixed prediction it was added to (not kept; no data file).
+//!
+//! ### The pair rule as the default: tried, not kept
+//!
+//! `split = "pairs"` was the cheapest setting of the search that keeps every constraint it
+//! names, so it was tried as the default: the key's default changed and nothing else, and
+//! every study with rapier rows was run again (`swarmseg sweep`, the command in each study's
+//! doc). baselines-failures, robot-models and robot-models-curve-a came out byte-identical
+//! (their bodies never split). robustness and baselines moved, on rapier rows of the noise
+//! and message-loss axes only, where the unsaturated controllers drive bodies at tens of m/s;
+//! their runs under the pair rule are docs/contact-scale/split-pairs/ (the studies' own
+//! runs.csv are the same swarms under `fastest`; tests/doc_side_by_side.rs checks this table
+//! against both):
+//!
+//! | study | rapier cell | overlap onsets, `fastest` → `pairs` | deepest overlap | segregated |
+//! |---|---|---|---|---|
+//! | robustness | σ = 0.01 m | 38 → 29 | 20.7 → 31.4 mm | 19 → 16 of 20 |
+//! | robustness | σ = 0.02 m | 64 → 61 | 21.9 → 24.5 mm | 1 → 5 of 20 |
+//! | robustness | σ = 0.05 m | 79 → 96 | 19.1 → 25.4 mm | 0 → 0 of 20 |
+//! | robustness | σ = 0.1 m | 135 → 137 | 20.5 → 86.6 mm | 0 → 1 of 20 |
+//! | baselines, curve | σ = 0.01 m | 7 → 9 | 7.0 → 6.8 mm | 9 → 9 of 10 |
+//! | baselines, curve | σ = 0.02 m | 38 → 33 | 11.6 → 28.9 mm | 3 → 3 of 10 |
+//! | baselines, curve | σ = 0.05 m | 39 → 45 | 20.4 → 26.3 mm | 1 → 0 of 10 |
+//! | baselines, curve | σ = 0.1 m | 78 → 83 | 21.1 → 58.2 mm | 0 → 0 of 10 |
+//! | baselines, santos2014 | σ = 0.05 m | 10 → 7 | 9.6 → 68.7 mm | 8 → 6 of 10 |
+//! | baselines, santos2014 | σ = 0.1 m | 166 → 1606 | 40.6 → 99.0 mm | 0 → 1 of 10 |
+//!
+//! No fraction segregated of the two studies differs between the rules (in every cell their
+//! 95% intervals overlap); what moved is how deep bodies sink, up to almost a whole body (99
+//! mm of a 100 mm diameter). Followed in one run (baselines, santos2014 at σ = 0.1 m, seed
+//! 5030540386722796548: 11 onsets and 8.8 mm under `fastest`, 163 and 97.1 mm under `pairs`;
+//! the split decisions printed by a throw-away build, not kept): the whole swarm streams at
+//! about 65 m/s, every body moving more than half the cap a step, so the fastest body's rule splits
+//! every step into its 32 parts; no pair closes fast, so the pair rule splits none, and two
+//! robots that the noisy forces (kN) press together sink 30–46 mm into each other step after
+//! step. The splitting made for speed was also what made rapier's soft contacts act 32 times
+//! a step against those forces. So the default stays `fastest`. The pair rule keeps its
+//! place where it was measured, in force-limited crowds (the search: 4.91% of `R_b`, 1.89×).
 //!
 //! Two builds of their own in an earlier session (their numbers are in this file's history,
 //! at commit 2571f75): [`PREDICTION_MARGIN`] 2.5 in place of 5 saved a few percent, and
