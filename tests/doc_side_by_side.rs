@@ -170,52 +170,14 @@ fn the_pair_rule_trial_is_its_runs() {
     let (text, prose) = rapier_module_docs();
     let mut lines = 0;
     for study in ["robustness", "baselines"] {
-        let fastest = rows(study, "runs.csv");
-        let pairs = rows("contact-scale/split-pairs", &format!("{study}-runs.csv"));
-        assert_eq!(fastest.len(), pairs.len(), "{study}: the same runs");
-        for (f, p) in fastest.iter().zip(&pairs) {
-            assert_eq!(f["run"], p["run"]);
-            if f["backend"] != "rapier" {
-                assert_eq!(f, p, "{study}: only rapier rows move");
-            }
-        }
-        // Every cell's fraction within the interval of the other rule's.
-        let cells: std::collections::BTreeSet<&String> =
-            fastest.iter().map(|r| &r["cell"]).collect();
-        for cell in cells {
-            let interval = |rows: &[Row]| {
-                let runs = select(rows, &[("cell", cell)]);
-                stats::wilson(runs.iter().filter(|r| segregated(r)).count(), runs.len())
-            };
-            let (a, b) = (interval(&fastest), interval(&pairs));
-            assert!(
-                a.1 >= b.0 && b.1 >= a.0,
-                "{study}, {cell}: the fractions differ"
-            );
-        }
+        let (fastest, pairs) = trial_runs(study);
         for &(_, label, prefix, sigmas) in table.iter().filter(|t| t.0 == study) {
             for sigma in sigmas {
                 let cell = format!("{prefix}, faults.position_noise={sigma}");
-                let (a, b) = (
-                    select(&fastest, &[("cell", &cell)]),
-                    select(&pairs, &[("cell", &cell)]),
-                );
-                let deepest = |r: &[&Row]| {
-                    d1(1e3
-                        * r.iter()
-                            .map(|r| num(r, "max_penetration"))
-                            .fold(0.0, f64::max))
-                };
-                let seg = |r: &[&Row]| r.iter().filter(|r| segregated(r)).count();
-                let line = format!(
-                    "//! | {label} | σ = {sigma} m | {} → {} | {} → {} mm | {} → {} of {} |",
-                    d0(sum(&a, "collisions")),
-                    d0(sum(&b, "collisions")),
-                    deepest(&a),
-                    deepest(&b),
-                    seg(&a),
-                    seg(&b),
-                    a.len()
+                let line = trial_line(
+                    label,
+                    sigma,
+                    &[&fastest, &pairs].map(|r| select(r, &[("cell", &cell)])),
                 );
                 assert!(
                     text.contains(&line),
@@ -224,25 +186,74 @@ fn the_pair_rule_trial_is_its_runs() {
                 lines += 1;
             }
         }
-        if study == "baselines" {
-            // The run followed: its onsets and depth under both rules.
-            let cell = "santos2014, backend=rapier, faults.position_noise=0.1";
-            let run = |r: &[Row]| {
-                let r = select(r, &[("seed", "5030540386722796548"), ("cell", cell)]);
-                assert_eq!(r.len(), 1);
-                (
-                    d0(num(r[0], "collisions")),
-                    d1(1e3 * num(r[0], "max_penetration")),
-                )
-            };
-            let ((c0, m0), (c1, m1)) = (run(&fastest), run(&pairs));
-            let phrase =
-                format!("{c0} onsets and {m0} mm under `fastest`, {c1} and {m1} mm under `pairs`");
-            assert!(
-                prose.contains(&squash(&phrase)),
-                "the rapier module docs should say {phrase:?}"
-            );
-        }
     }
     assert_eq!(lines, 10, "the table's ten rows");
+    // The run followed: its onsets and depth under both rules.
+    let (fastest, pairs) = trial_runs("baselines");
+    let cell = "santos2014, backend=rapier, faults.position_noise=0.1";
+    let run = |r: &[Row]| {
+        let r = select(r, &[("seed", "5030540386722796548"), ("cell", cell)]);
+        assert_eq!(r.len(), 1);
+        (
+            d0(num(r[0], "collisions")),
+            d1(1e3 * num(r[0], "max_penetration")),
+        )
+    };
+    let ((c0, m0), (c1, m1)) = (run(&fastest), run(&pairs));
+    let phrase = format!("{c0} onsets and {m0} mm under `fastest`, {c1} and {m1} mm under `pairs`");
+    assert!(
+        prose.contains(&squash(&phrase)),
+        "the rapier module docs should say {phrase:?}"
+    );
+}
+
+/// `study`'s runs under `fastest` (its own runs.csv) and under the pair rule, checked to be
+/// the same runs, to differ only on rapier, and to differ in no cell's fraction segregated
+/// (their Wilson intervals overlap).
+fn trial_runs(study: &str) -> (Vec<Row>, Vec<Row>) {
+    let fastest = rows(study, "runs.csv");
+    let pairs = rows("contact-scale/split-pairs", &format!("{study}-runs.csv"));
+    assert_eq!(fastest.len(), pairs.len(), "{study}: the same runs");
+    for (f, p) in fastest.iter().zip(&pairs) {
+        assert_eq!(f["run"], p["run"]);
+        if f["backend"] != "rapier" {
+            assert_eq!(f, p, "{study}: only rapier rows move");
+        }
+    }
+    let cells: std::collections::BTreeSet<&String> = fastest.iter().map(|r| &r["cell"]).collect();
+    for cell in cells {
+        let interval = |rows: &[Row]| {
+            let runs = select(rows, &[("cell", cell)]);
+            stats::wilson(runs.iter().filter(|r| segregated(r)).count(), runs.len())
+        };
+        let (a, b) = (interval(&fastest), interval(&pairs));
+        assert!(
+            a.1 >= b.0 && b.1 >= a.0,
+            "{study}, {cell}: the fractions differ"
+        );
+    }
+    (fastest, pairs)
+}
+
+/// A row of the trial's table: one cell's overlap onsets, deepest overlap and runs segregated,
+/// under `fastest` and under the pair rule (`runs`, in that order).
+fn trial_line(label: &str, sigma: &str, runs: &[Vec<&Row>; 2]) -> String {
+    let deepest = |r: &[&Row]| {
+        d1(1e3
+            * r.iter()
+                .map(|r| num(r, "max_penetration"))
+                .fold(0.0, f64::max))
+    };
+    let seg = |r: &[&Row]| r.iter().filter(|r| segregated(r)).count();
+    let [a, b] = runs;
+    format!(
+        "//! | {label} | σ = {sigma} m | {} → {} | {} → {} mm | {} → {} of {} |",
+        d0(sum(a, "collisions")),
+        d0(sum(b, "collisions")),
+        deepest(a),
+        deepest(b),
+        seg(a),
+        seg(b),
+        a.len()
+    )
 }

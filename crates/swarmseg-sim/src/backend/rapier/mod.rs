@@ -195,12 +195,13 @@
 //! mm of a 100 mm diameter). Followed in one run (baselines, santos2014 at σ = 0.1 m, seed
 //! 5030540386722796548: 11 onsets and 8.8 mm under `fastest`, 163 and 97.1 mm under `pairs`;
 //! the split decisions printed by a throw-away build, not kept): the whole swarm streams at
-//! about 65 m/s, every body moving more than half the cap a step, so the fastest body's rule splits
-//! every step into its 32 parts; no pair closes fast, so the pair rule splits none, and two
-//! robots that the noisy forces (kN) press together sink 30–46 mm into each other step after
-//! step. The splitting made for speed was also what made rapier's soft contacts act 32 times
-//! a step against those forces. So the default stays `fastest`. The pair rule keeps its
-//! place where it was measured, in force-limited crowds (the search: 4.91% of `R_b`, 1.89×).
+//! about 65 m/s, every body moving more than half the cap a step, so the fastest body's rule
+//! splits every step into its 32 parts; no pair closes fast, so the pair rule splits none,
+//! and two robots that the noisy forces (hundreds of kN, `max_applied`) press together sink
+//! 10–75 mm into each other, step after step. The splitting made for speed was also what
+//! made rapier's soft contacts act 32 times a step against those forces. So the default
+//! stays `fastest`. The pair rule keeps its place where it was measured, in force-limited
+//! crowds (the search: 4.91% of `R_b`, 1.89×).
 //!
 //! Two builds of their own in an earlier session (their numbers are in this file's history,
 //! at commit 2571f75): [`PREDICTION_MARGIN`] 2.5 in place of 5 saved a few percent, and
