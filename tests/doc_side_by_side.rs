@@ -146,8 +146,8 @@ fn the_threaded_bookkeeping_is_its_side_by_side_runs() {
 
 /// The pair rule tried as the default: the robustness and baselines studies under it
 /// (docs/contact-scale/split-pairs/) against their own runs under `fastest`, cell by cell, as
-/// the rapier module docs' table writes them; every other backend's rows unchanged, and every
-/// fraction within the interval of the other rule's.
+/// the rapier module docs' table writes them; every other backend's rows unchanged, and no
+/// cell's fraction segregated differing between the rules (their intervals overlap).
 #[test]
 fn the_pair_rule_trial_is_its_runs() {
     // (study, the table's label, the runs' cells but for σ, the σ the table has)
