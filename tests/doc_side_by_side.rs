@@ -169,15 +169,15 @@ fn the_pair_rule_trial_is_its_runs() {
     ];
     let (text, prose) = rapier_module_docs();
     let mut lines = 0;
-    for study in ["robustness", "baselines"] {
-        let (fastest, pairs) = trial_runs(study);
-        for &(_, label, prefix, sigmas) in table.iter().filter(|t| t.0 == study) {
+    let studies = ["robustness", "baselines"].map(|study| (study, trial_runs(study)));
+    for (study, (fastest, pairs)) in &studies {
+        for &(_, label, prefix, sigmas) in table.iter().filter(|t| t.0 == *study) {
             for sigma in sigmas {
                 let cell = format!("{prefix}, faults.position_noise={sigma}");
                 let line = trial_line(
                     label,
                     sigma,
-                    &[&fastest, &pairs].map(|r| select(r, &[("cell", &cell)])),
+                    &[fastest, pairs].map(|r| select(r, &[("cell", &cell)])),
                 );
                 assert!(
                     text.contains(&line),
@@ -189,7 +189,7 @@ fn the_pair_rule_trial_is_its_runs() {
     }
     assert_eq!(lines, 10, "the table's ten rows");
     // The run followed: its onsets and depth under both rules.
-    let (fastest, pairs) = trial_runs("baselines");
+    let (fastest, pairs) = &studies[1].1;
     let cell = "santos2014, backend=rapier, faults.position_noise=0.1";
     let run = |r: &[Row]| {
         let r = select(r, &[("seed", "5030540386722796548"), ("cell", cell)]);
@@ -199,7 +199,7 @@ fn the_pair_rule_trial_is_its_runs() {
             d1(1e3 * num(r[0], "max_penetration")),
         )
     };
-    let ((c0, m0), (c1, m1)) = (run(&fastest), run(&pairs));
+    let ((c0, m0), (c1, m1)) = (run(fastest), run(pairs));
     let phrase = format!("{c0} onsets and {m0} mm under `fastest`, {c1} and {m1} mm under `pairs`");
     assert!(
         prose.contains(&squash(&phrase)),
