@@ -476,6 +476,20 @@ mod tests {
                 "{share:?}"
             );
             assert!(share.ours_over_rapier() > 0.0);
+            // The stage clock ran in the same steps: every one counted, rapier's part the
+            // same as the share's, every stage within the step's whole time, and the split's
+            // two parts adding up to the share.
+            let st = &share.stages;
+            assert_eq!(st.steps, share.steps, "{st:?}");
+            assert_eq!(st.physics, physics, "{st:?}");
+            assert!(st.total() <= share.total, "{st:?} {share:?}");
+            assert!(
+                st.loops() > Duration::ZERO && st.backend > Duration::ZERO,
+                "{st:?}"
+            );
+            let (loops, rest) = share.split();
+            assert!(loops > 0.0 && rest > 0.0, "{loops} {rest}");
+            assert!((loops + rest - share.ours_over_rapier()).abs() < 1e-12);
             assert!(rows.iter().all(|r| r.samples >= 4), "{order:?}: {rows:?}");
             assert!(rows.iter().all(|r| r.mean > Duration::ZERO), "{rows:?}");
             if order == Order::InTurn {

@@ -9,6 +9,7 @@ use swarmseg_geometry::{BvhMode, NeighborSearch, ProximityPass, Radii, SearchMet
 use swarmseg_sim::backend::rapier::RapierBackend;
 use swarmseg_sim::backend::{Actuator, Backend, Commands};
 use swarmseg_sim::models::holonomic::Holonomic;
+use swarmseg_sim::run::StageTimes;
 use swarmseg_sim::{BackendKind, Scene, SimDim, Simulation};
 
 /// What one timed call does.
@@ -152,6 +153,8 @@ pub struct Share {
     pub physics: Vec<Duration>,
     /// Broad-phase rebuilds among them.
     pub rebuilds: u64,
+    /// Their time by stage, read off the run loop's clock inside the same steps.
+    pub stages: StageTimes,
 }
 
 impl Share {
@@ -159,6 +162,15 @@ impl Share {
     pub fn ours_over_rapier(&self) -> f64 {
         let physics = self.physics.iter().sum::<Duration>().as_secs_f64();
         (self.total.as_secs_f64() - physics) / physics
+    }
+
+    /// The share's two parts, each over rapier's own step: the step's own loops (estimates,
+    /// law, filters, the neighbour pass and the measures) and the rest (the backend's
+    /// bookkeeping around rapier's step, and what lies between the stages).
+    pub fn split(&self) -> (f64, f64) {
+        let physics = self.physics.iter().sum::<Duration>().as_secs_f64();
+        let loops = self.stages.loops().as_secs_f64() / physics;
+        (loops, self.ours_over_rapier() - loops)
     }
 }
 
@@ -240,7 +252,9 @@ where
                 toml::Value::Integer(threads.into()),
             )])
             .expect("a thread count this build takes");
-        let sim = Simulation::<D>::new(&scene).expect("the bench scene is valid");
+        let mut sim = Simulation::<D>::new(&scene).expect("the bench scene is valid");
+        // `rapier-step` splits its share by stage, from the run loop's own clock.
+        sim.time_stages(kind == StepKind::Rapier);
         let bare = (kind == StepKind::RapierBare).then(|| {
             let model = Holonomic {
                 actuator: Actuator::of(scene.robot()),
@@ -370,6 +384,7 @@ where
                 share.total += took;
                 share.physics.push(self.sim.physics_time() - physics);
                 share.rebuilds += self.sim.broad_phase_rebuilds() - rebuilds;
+                share.stages.add(&self.sim.take_stage_times());
                 took
             }
             StepKind::Ideal

@@ -311,6 +311,22 @@ fn rapier_overhead(
             s.rebuilds
         )
         .map_err(table_unwritten)?;
+        let (loops, rest) = s.split();
+        let t = &s.stages;
+        let us = |d: Duration| d.as_secs_f64() * 1e6 / t.steps.max(1) as f64;
+        writeln!(
+            out,
+            "  of it, timed by stage inside those steps: the step's own loops {loops:.2} \
+             (estimates {:.0} µs a step, law {:.0}, filters {:.0}, neighbour pass and measures \
+             {:.0}), the rest {rest:.2} (the backend's bookkeeping around rapier's step {:.0} \
+             µs a step)",
+            us(t.estimates),
+            us(t.law),
+            us(t.filters),
+            us(t.pass),
+            us(t.backend)
+        )
+        .map_err(table_unwritten)?;
     }
     let find = |k: StepKind| rows.iter().find(|r| r.name == k.name());
     if let (Some(step), Some(bare)) = (find(StepKind::Rapier), find(StepKind::RapierBare)) {

@@ -46,6 +46,13 @@ pub struct Record {
     pub share_steps: Option<u64>,
     /// Broad-phase rebuilds among them.
     pub rebuilds: Option<u64>,
+    /// The share's part that is the step's own loops, timed by stage in the same steps (files
+    /// written before it was added lack the column).
+    #[serde(default)]
+    pub share_loops: Option<f64>,
+    /// The backend's bookkeeping around rapier's step, µs a step, timed by stage likewise.
+    #[serde(default)]
+    pub bookkeeping_us: Option<f64>,
     /// The jammed crowd's robot-steps a second, from its mean step.
     pub crowd_robot_steps_per_s: Option<f64>,
     /// Its contacts a robot, averaged over its steps.
@@ -92,6 +99,9 @@ impl Record {
                     rec.share = Some(s.ours_over_rapier());
                     rec.share_steps = Some(s.steps);
                     rec.rebuilds = Some(s.rebuilds);
+                    rec.share_loops = Some(s.split().0);
+                    let steps = s.stages.steps.max(1) as f64;
+                    rec.bookkeeping_us = Some(s.stages.backend.as_secs_f64() * 1e6 / steps);
                 }
             }
             if rec.method == StepKind::RapierCrowd.name() {

@@ -15,10 +15,12 @@
 //!    robot's model making its actuation of them; overlaps are checked after every sub-step;
 //! 7. **observe** — `C_i`, `K_i` at `P_k`, the measures of `P_k`, the run's totals.
 
+mod clock;
 mod error;
 mod overlap;
 mod totals;
 
+pub use clock::StageTimes;
 pub use error::SimError;
 
 use crate::backend::rapier::Physics;
@@ -86,6 +88,8 @@ where
     /// What filters and the summary need of the robots' model; the walls.
     robots: Facts,
     arena: Option<Arena<D>>,
+    /// The steps' time by stage, when asked for ([`Simulation::time_stages`]).
+    clock: clock::StageClock,
 }
 
 impl<const D: usize> Simulation<D>
@@ -141,6 +145,7 @@ where
             filter_report: FilterReport::default(),
             robots: facts(scene.robot()),
             arena: scene.arena::<D>(),
+            clock: clock::StageClock::default(),
         };
         if sim.robots.unicycle.is_some() && sim.arena.is_some() {
             sim.totals.robotarium = Some(Default::default());
@@ -191,6 +196,18 @@ where
     /// `ideal`).
     pub fn broad_phase_rebuilds(&self) -> u64 {
         self.backend.broad_phase_rebuilds()
+    }
+
+    /// Times every step's stages from now on (`on`), or stops. Off by default: a run that does
+    /// not ask reads no clock for it. What the bench splits our share of a step with.
+    pub fn time_stages(&mut self, on: bool) {
+        self.clock.set(on);
+    }
+
+    /// The stages' times summed over the steps since the last call (or since
+    /// [`Simulation::time_stages`]), the sums then set back to zero.
+    pub fn take_stage_times(&mut self) -> StageTimes {
+        std::mem::take(&mut self.clock.times)
     }
 
     /// The measures of the current positions.
@@ -259,13 +276,21 @@ where
         external: Option<&mut (dyn ExternalController<D> + '_)>,
     ) -> Result<(), SimError> {
         let step = self.step + 1;
+        self.clock.start();
         self.hear(step);
         self.estimate(step)?;
+        self.clock.lap(|t| &mut t.estimates);
         self.command(step, external)?;
+        self.clock.lap(|t| &mut t.law);
         self.filter(step);
         self.apply_faults(step)?;
+        self.clock.lap(|t| &mut t.filters);
+        let physics = self.backend.physics_time();
         let (report, collisions) = self.advance(step)?;
+        self.clock
+            .lap_backend(self.backend.physics_time() - physics);
         self.observe(report, collisions);
+        self.clock.end(|t| &mut t.pass);
         if let Some(pairs) = self.search.overflowed() {
             return Err(SimError::TooDense { step, pairs });
         }
