@@ -2,7 +2,8 @@
 //! binaries alternated three times a dimension, one `--csv` file a run, checked in under
 //! docs/benchmarks/quick/<change>/ as `before-Dd-K.csv` and `after-Dd-K.csv` (K = 1, 2, 3).
 //! The share at 10⁴ split into the step's own loops and the bookkeeping, from six of those
-//! runs. And the rapier module docs' table of two split rules run side by side over two studies.
+//! runs, and split again by the run loop's stage clock inside the rapier steps (`stages/`,
+//! `stages-Dd-K.csv`). And the rapier module docs' table of two split rules run side by side over two studies.
 
 use crate::claims;
 use crate::doc_benchmarks::{mean_at, rapier_module_docs};
@@ -222,6 +223,67 @@ fn the_share_splits_into_the_loops_and_the_bookkeeping() {
                 room(&p2),
                 room(&p3)
             ),
+        ],
+    );
+}
+
+/// The share at 10⁴ split by the run loop's own stage clock, inside the `rapier-step` steps it
+/// is of (three runs a dimension): the loops, the rest, the whole share, the loops inside over
+/// the ideal step alone, and what the rest would have to fall to for the 0.25 in 3D. The 2D
+/// claim that the loops alone are above the 0.25 is checked run by run.
+#[test]
+fn the_share_splits_by_stage_inside_the_same_steps() {
+    let stages = SideBySide {
+        dir: "benchmarks/quick/stages",
+    };
+    // Each run's (loops, whole share, ideal step over rapier's own) at 10⁴.
+    let parts = |d: &str| -> Vec<(f64, f64, f64)> {
+        stages
+            .runs("stages", d)
+            .iter()
+            .map(|r| {
+                let mean = |m: &str| mean_at(r, "10000", m).expect("timed in every run");
+                let step = select(r, &[("method", "rapier-step"), ("n", "10000")]);
+                (
+                    num(step[0], "share_loops"),
+                    num(step[0], "share"),
+                    mean("ideal-step") / mean("rapier-physics"),
+                )
+            })
+            .collect()
+    };
+    let (p2, p3) = (parts("2d"), parts("3d"));
+    let of = |p: &[(f64, f64, f64)], f: fn(&(f64, f64, f64)) -> f64| span(p.iter().map(f), d2);
+    let loops = |x: &(f64, f64, f64)| x.0;
+    let rest = |x: &(f64, f64, f64)| x.1 - x.0;
+    let whole = |x: &(f64, f64, f64)| x.1;
+    let inside = |x: &(f64, f64, f64)| x.0 / x.2;
+    assert!(p2.iter().all(|x| x.0 > 0.25), "2D loops alone: {p2:?}");
+    let room3 = 0.25 - p3.iter().map(|x| x.0).fold(f64::INFINITY, f64::min);
+    says(
+        "benchmarks.md",
+        &[
+            format!(
+                "* The loops are **{} of rapier's step in 2D** and **{} in 3D**.",
+                of(&p2, loops),
+                of(&p3, loops)
+            ),
+            format!(
+                "* The rest is {} in 2D and {} in 3D.",
+                of(&p2, rest),
+                of(&p3, rest)
+            ),
+            format!(
+                "* The whole share reads {} in 2D and {} in 3D.",
+                of(&p2, whole),
+                of(&p3, whole)
+            ),
+            format!(
+                "the loops take {}× (2D) and {}× (3D) the time the ideal step takes alone",
+                of(&p2, inside),
+                of(&p3, inside)
+            ),
+            format!("only with the rest at {} or less", d2(room3)),
         ],
     );
 }
