@@ -260,29 +260,16 @@ fn the_share_splits_by_stage_inside_the_same_steps() {
     let inside = |x: &(f64, f64, f64)| x.0 / x.2;
     assert!(p2.iter().all(|x| x.0 > 0.25), "2D loops alone: {p2:?}");
     let room3 = 0.25 - p3.iter().map(|x| x.0).fold(f64::INFINITY, f64::min);
+    let both = |f: fn(&(f64, f64, f64)) -> f64| (of(&p2, f), of(&p3, f));
+    let ((l2, l3), (r2, r3), (w2, w3), (i2, i3)) =
+        (both(loops), both(rest), both(whole), both(inside));
     says(
         "benchmarks.md",
         &[
-            format!(
-                "* The loops are **{} of rapier's step in 2D** and **{} in 3D**.",
-                of(&p2, loops),
-                of(&p3, loops)
-            ),
-            format!(
-                "* The rest is {} in 2D and {} in 3D.",
-                of(&p2, rest),
-                of(&p3, rest)
-            ),
-            format!(
-                "* The whole share reads {} in 2D and {} in 3D.",
-                of(&p2, whole),
-                of(&p3, whole)
-            ),
-            format!(
-                "the loops take {}× (2D) and {}× (3D) the time the ideal step takes alone",
-                of(&p2, inside),
-                of(&p3, inside)
-            ),
+            format!("* The loops are **{l2} of rapier's step in 2D** and **{l3} in 3D**."),
+            format!("* The rest is {r2} in 2D and {r3} in 3D."),
+            format!("* The whole share reads {w2} in 2D and {w3} in 3D."),
+            format!("the loops take {i2}× (2D) and {i3}× (3D) the time the ideal step takes alone"),
             format!("only with the rest at {} or less", d2(room3)),
         ],
     );
