@@ -204,8 +204,8 @@ where
         self.clock.set(on);
     }
 
-    /// The stages' times summed over the steps since the last call (or since
-    /// [`Simulation::time_stages`]), the sums then set back to zero.
+    /// The stages' times summed over the steps timed since the last call (since the start for
+    /// the first), the sums then set back to zero.
     pub fn take_stage_times(&mut self) -> StageTimes {
         std::mem::take(&mut self.clock.times)
     }
