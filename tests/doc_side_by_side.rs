@@ -3,7 +3,8 @@
 //! docs/benchmarks/quick/<change>/ as `before-Dd-K.csv` and `after-Dd-K.csv` (K = 1, 2, 3).
 //! The share at 10⁴ split into the step's own loops and the bookkeeping, from six of those
 //! runs, and split again by the run loop's stage clock inside the rapier steps (`stages/`,
-//! `stages-Dd-K.csv`). And the rapier module docs' table of two split rules run side by side over two studies.
+//! `stages-Dd-K.csv`). And the rapier module docs' table of two split rules run side by side
+//! over two studies.
 
 use crate::claims;
 use crate::doc_benchmarks::{mean_at, rapier_module_docs};

@@ -160,7 +160,7 @@ pub struct Share {
 impl Share {
     /// Our part of a step over rapier's: `(step − physics) / physics`.
     pub fn ours_over_rapier(&self) -> f64 {
-        let physics = self.physics.iter().sum::<Duration>().as_secs_f64();
+        let physics = self.physics_s();
         (self.total.as_secs_f64() - physics) / physics
     }
 
@@ -168,9 +168,13 @@ impl Share {
     /// law, filters, the neighbour pass and the measures) and the rest (the backend's
     /// bookkeeping around rapier's step, and what lies between the stages).
     pub fn split(&self) -> (f64, f64) {
-        let physics = self.physics.iter().sum::<Duration>().as_secs_f64();
-        let loops = self.stages.loops().as_secs_f64() / physics;
+        let loops = self.stages.loops().as_secs_f64() / self.physics_s();
         (loops, self.ours_over_rapier() - loops)
+    }
+
+    /// The steps' time inside rapier's step, s.
+    fn physics_s(&self) -> f64 {
+        self.physics.iter().sum::<Duration>().as_secs_f64()
     }
 }
 

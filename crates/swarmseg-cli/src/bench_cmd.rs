@@ -313,7 +313,7 @@ fn rapier_overhead(
         .map_err(table_unwritten)?;
         let (loops, rest) = s.split();
         let t = &s.stages;
-        let us = |d: Duration| d.as_secs_f64() * 1e6 / t.steps.max(1) as f64;
+        let us = |d: Duration| t.per_step_us(d);
         writeln!(
             out,
             "  of it, timed by stage inside those steps: the step's own loops {loops:.2} \

@@ -100,8 +100,7 @@ impl Record {
                     rec.share_steps = Some(s.steps);
                     rec.rebuilds = Some(s.rebuilds);
                     rec.share_loops = Some(s.split().0);
-                    let steps = s.stages.steps.max(1) as f64;
-                    rec.bookkeeping_us = Some(s.stages.backend.as_secs_f64() * 1e6 / steps);
+                    rec.bookkeeping_us = Some(s.stages.per_step_us(s.stages.backend));
                 }
             }
             if rec.method == StepKind::RapierCrowd.name() {

@@ -1,6 +1,6 @@
 //! A step's wall time by stage ([`StageTimes`]), for splitting our share of a rapier step into
 //! the step's own loops and the backend's bookkeeping from inside the very steps it is of
-//! (docs/benchmarks.md, "What binds the share at 10⁴"). Off unless asked for
+//! (docs/benchmarks.md, "Timed by stage, inside the same steps"). Off unless asked for
 //! ([`super::Simulation::time_stages`]): a run that does not ask reads no clock for it.
 
 use std::time::{Duration, Instant};
@@ -36,6 +36,11 @@ impl StageTimes {
     /// Every stage together.
     pub fn total(&self) -> Duration {
         self.loops() + self.backend + self.physics
+    }
+
+    /// `stage`'s mean over the steps counted, µs a step (0 before any step).
+    pub fn per_step_us(&self, stage: Duration) -> f64 {
+        stage.as_secs_f64() * 1e6 / self.steps.max(1) as f64
     }
 
     /// `self` and `other` summed.
