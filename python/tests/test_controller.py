@@ -79,6 +79,24 @@ def test_curve_controllers_observe_their_desired_points():
     assert seen[-1] is None
 
 
+def test_neighbour_lists_are_the_steps_own_when_read_late():
+    # The observation is a copy: one kept past its step and read after the run has moved on
+    # gives the lists its controller was handed, as int64 arrays nobody can write to.
+    s = scene("curve-a.toml", steps=40)
+    seen = []
+    # Pulled together, so that the lists change.
+    sim = swarmseg.Simulation(s, controller=lambda o: seen.append(o) or -5.0 * o.positions)
+    handed = []
+    for _ in range(40):
+        handed.append(tuple(np.array(a) for a in sim.neighbors()))
+        sim.step()
+    assert not np.array_equal(handed[0][1], handed[-1][1]), "the lists never changed"
+    for obs, (indptr, indices) in zip(seen, handed):
+        assert obs.indptr.dtype == np.int64 and not obs.indices.flags.writeable
+        assert np.array_equal(obs.indptr, indptr) and np.array_equal(obs.indices, indices)
+        assert obs.indices is obs.indices
+
+
 def _stops(controller, match, tmp_path=None, **edits):
     s = scene("curve-a.toml", steps=20, **edits)
     sim = swarmseg.Simulation(s, controller=controller)
