@@ -160,11 +160,6 @@ pub fn update_estimates_heard<const D: usize>(
     };
     state.scratch_rank = std::mem::replace(&mut state.rank, next);
     increment_and_agree(model, state, links, dt, robots, |i| triggers[i].0);
-    if events.offset_draws == 0 {
-        // No conflict: the loops below would change nothing (most steps of a settled swarm).
-        state.scratch_triggers = triggers;
-        return events;
-    }
     // Each conflicting robot draws from its own stream: the draws are independent.
     let half_width = &state.half_width;
     robots.update(&mut state.rngs, &mut state.offset, |i, rng, w| {
@@ -242,19 +237,22 @@ fn increment_and_agree<const D: usize>(
 ) {
     let p = &model.params;
     let b = &state.distance;
-    // One loop for both: a neighbour's incremented `b_j` is recomputed where it is read (the
-    // same sum in the same order as with the increments stored first). Without a branch
-    // (whether a neighbour hears another group is a coin flip where groups mix): `b_j + 0`
-    // is `b_j` for every `b_j ≥ 0`.
-    let raised = |i: usize| b[i] + p.delta_b * f64::from(u8::from(hears(i)));
-    let gain = dt * p.k_b;
     robots.map(&mut state.scratch_distance, |i| {
-        let bi = raised(i);
+        if hears(i) {
+            b[i] + p.delta_b
+        } else {
+            b[i]
+        }
+    });
+    std::mem::swap(&mut state.distance, &mut state.scratch_distance);
+    let gain = dt * p.k_b;
+    let b = &state.distance;
+    robots.map(&mut state.scratch_distance, |i| {
         let mut flow = 0.0;
         for &j in links.of(i) {
-            flow += raised(j as usize) - bi;
+            flow += b[j as usize] - b[i];
         }
-        bi + gain * flow
+        b[i] + gain * flow
     });
     std::mem::swap(&mut state.distance, &mut state.scratch_distance);
 }
