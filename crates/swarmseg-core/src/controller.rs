@@ -63,17 +63,6 @@ pub struct ControllerState<const D: usize> {
     scratch_flags: Vec<bool>,
     /// Per robot: (hears another group, offset conflicts), the triggers of steps 2 and 3.
     scratch_triggers: Vec<(bool, bool)>,
-    /// Per robot: what the three rules read of it as a neighbour, side by side.
-    scratch_heard: Vec<Heard<D>>,
-}
-
-/// What the three rules of [`update_estimates_heard`] read of a neighbour `j` (`h_j`, `r_j`,
-/// `w_j`) in one place: a neighbour costs one cache line, not one in each of three arrays.
-#[derive(Clone, Copy, Debug)]
-struct Heard<const D: usize> {
-    h: i64,
-    r: u32,
-    w: Vector<D>,
 }
 
 /// Counts of what happened in [`update_estimates`], for reporting.
@@ -103,7 +92,6 @@ impl<const D: usize> ControllerState<D> {
             scratch_distance: vec![0.0; n],
             scratch_flags: vec![false; n],
             scratch_triggers: vec![(false, false); n],
-            scratch_heard: Vec::new(),
         }
     }
 
@@ -157,38 +145,14 @@ pub fn update_estimates_heard<const D: usize>(
     // order are the counts.
     let mut next = std::mem::take(&mut state.scratch_rank);
     let mut triggers = std::mem::take(&mut state.scratch_triggers);
-    let mut heard = std::mem::take(&mut state.scratch_heard);
-    let n = state.len();
-    heard.resize(
-        n,
-        Heard {
-            h: 0,
-            r: 0,
-            w: Vector::<D>::zeros(),
-        },
-    );
-    let (h, st) = (&model.hierarchy, &*state);
-    robots.map(&mut heard, |j| Heard {
-        h: h[j],
-        r: st.rank[j],
-        w: st.offset[j],
-    });
-    let c_out = model.params.c_out;
+    let st = &*state;
     robots.update(&mut next, &mut triggers, |i, rank, trigger| {
-        // `rank_rule`, `hears_another_group` and `offset_conflict` in one pass.
-        let me = heard[i];
-        let (mut ri, mut other, mut conflict) = (me.r, false, false);
-        for &j in comm.of(i) {
-            let you = &heard[j as usize];
-            let heard_rank = (you.r + u32::from(you.h < me.h)) * u32::from(you.h <= me.h);
-            ri = ri.max(heard_rank);
-            other |= you.h != me.h;
-            conflict |= (you.h == me.h) & within(&you.w, &me.w, c_out);
-        }
-        *rank = ri;
-        *trigger = (other, conflict);
+        *rank = rank_rule(model, st, comm, i);
+        *trigger = (
+            hears_another_group(model, comm, i),
+            offset_conflict(model, st, comm, i),
+        );
     });
-    state.scratch_heard = heard;
     let events = EstimateEvents {
         rank_changes: state.rank.iter().zip(&next).filter(|(a, b)| a != b).count(),
         distance_increments: triggers.iter().filter(|t| t.0).count(),
